@@ -1,0 +1,29 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>flexgait_bringup</name>
+  <version>0.1.0</version>
+  <description>flexgait bringup: the flexgait CLI, graph launcher, recorder, experiments and optimizer.</description>
+  <maintainer email="maintainers@flexgait.org">flexgait maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>flexgait_msgs</exec_depend>
+  <exec_depend>flexgait_sim</exec_depend>
+  <exec_depend>flexgait_spinal</exec_depend>
+  <exec_depend>flexgait_supraspinal</exec_depend>
+  <!-- Python packages from PyPI, pinned in ros2_ws/requirements.lock (no rosdep keys for all of them) -->
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

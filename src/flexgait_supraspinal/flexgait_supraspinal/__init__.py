@@ -1,0 +1,1 @@
+"""flexgait_supraspinal."""
