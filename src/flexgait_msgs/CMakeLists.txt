@@ -16,6 +16,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/GaitEvent.msg"
   "msg/GaitMetrics.msg"
   "msg/Heartbeat.msg"
+  "msg/BodyState.msg"
   DEPENDENCIES std_msgs
 )
 

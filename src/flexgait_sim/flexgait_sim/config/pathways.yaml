@@ -1,0 +1,73 @@
+# Every signal pathway between the nodes of flexgait and its one-way conduction delay.
+# The one table: docs/DELAYS.md is generated from it (`flexgait delays --markdown`), the ROS nodes
+# expose the values as parameters, and the in-process runner uses the same numbers.
+#
+# A sample stamped t (the simulated time its signal was generated) takes effect at the receiver
+# at exactly t + delay. All delays are whole control ticks (tick_s), and none is zero.
+#
+# Sources: MODEL_REFERENCE.md section 4.5 (delays.short 2.5 ms, mid 5 ms, long 10 ms, longloop
+# 30 ms, from nms3D_cInit.m and the Simulink model, itself after Song & Geyer 2015). The original
+# model applies each transport delay once between sensor and motor neuron and has no efferent
+# delay. Here every inter-node link has a delay, so a reflex loop is afferent + efferent; the
+# efferent link takes one tick and the afferent link the rest, with loops rounded up to the tick:
+#   hip loop 2.5 ms -> 3 ms (2 + 1), knee 5 ms (4 + 1), ankle 10 ms (9 + 1),
+#   trunk roll to the lateral-balance reflex 15 + 2.5 ms -> 18 ms (17 + 1).
+
+tick_s: 0.001
+
+muscle_group:            # which joint a muscle's reflex belongs to (Geyer & Herr 2010; section 4.2)
+  HAB: hip
+  HAD: hip
+  HFL: hip
+  GLU: hip
+  HAM: hip
+  RF: hip
+  VAS: knee
+  BFSH: knee
+  GAS: ankle
+  SOL: ankle
+  TA: ankle
+joint_group:
+  hip_flex: hip
+  hip_abd: hip
+  knee: knee
+  ankle: ankle
+
+pathways:
+  efferent:
+    from: spinal_cord
+    to: plant
+    topic: /efferent
+    message: flexgait_msgs/MuscleStimulation
+    delay_s: 0.001
+    source: "alpha motor neuron to muscle; the original has none, one tick is the least a link between nodes can take"
+  afferent:
+    from: plant
+    to: spinal_cord
+    topic: /afferent
+    message: flexgait_msgs/AfferentSignals
+    # muscle spindle / Golgi tendon organ and joint signals, by the group of the muscle or joint
+    delay_s: {hip: 0.002, knee: 0.004, ankle: 0.009}
+    trunk_delay_s: 0.017
+    source: "delays.short/mid/long (2.5/5/10 ms) sensor-to-motor-neuron loops minus the efferent tick, rounded up; trunk roll: delays.longloop/2 + delays.short"
+  ascending:
+    from: plant
+    to: supraspinal
+    topic: /afferent
+    message: flexgait_msgs/AfferentSignals
+    delay_s: 0.010
+    source: "delays.long (10 ms): the original's 10 ms sensor filters of the inverse models and propulsion"
+  descending:
+    from: supraspinal
+    to: spinal_cord
+    topic: /descending
+    message: flexgait_msgs/DescendingCommand
+    delay_s: 0.005
+    source: "delays.mid (5 ms); the original has no descending delay"
+  gait_command:
+    from: operator
+    to: supraspinal
+    topic: /gait_command
+    message: flexgait_msgs/GaitCommand
+    delay_s: 0.0
+    source: "not a neural pathway: applied at the planner's next tick and stamped with that tick's simulated time"

@@ -1,0 +1,208 @@
+"""Conduction delays: the pathway table and the one delay-line type every pathway uses.
+
+Time is counted in integer control ticks (``tick_s``, 1 ms) so that "the signal as it was
+exactly ``delay`` ago" is an exact index, with no floating-point rounding. A sample pushed for
+tick k is read back at tick k + delay[c] for channel c; the result is the same whether samples
+arrive one at a time or in batches.
+"""
+from __future__ import annotations
+
+import pathlib
+from dataclasses import dataclass
+from importlib import resources
+
+import numba as nb
+import numpy as np
+import yaml
+
+from .layout import Layout
+from .signals import AfferentLayout
+
+
+class DelayError(RuntimeError):
+    """A delayed sample was asked for before it arrived (or after it was overwritten)."""
+
+
+@nb.njit(cache=True)
+def _gather(ring, tick_of_row, delays, tick, initial, out):
+    cap = ring.shape[0]
+    ok = True
+    for c in range(ring.shape[1]):
+        k = tick - delays[c]
+        if k < 0:
+            out[c] = initial[c]
+            continue
+        row = k % cap
+        if tick_of_row[row] != k:
+            ok = False
+            out[c] = np.nan
+        else:
+            out[c] = ring[row, c]
+    return ok
+
+
+class DelayLine:
+    """Ring buffer of samples indexed by tick, read back with a per-channel delay (in ticks).
+
+    ``read(t)`` returns, for each channel c, the sample pushed for tick t - delay[c]; for
+    t - delay[c] < 0 (before the run started) it returns ``initial`` (the original model's
+    transport delays output their initial value until the delay has elapsed).
+    """
+
+    def __init__(self, width: int, delay_ticks, *, capacity: int | None = None, initial=0.0):
+        self.width = int(width)
+        d = np.broadcast_to(np.asarray(delay_ticks, dtype=np.int64), (self.width,)).copy()
+        if (d < 0).any():
+            raise ValueError(f"delay_ticks must be >= 0, got {d.min()}")
+        self.delays = d
+        self.max_delay = int(d.max()) if self.width else 0
+        self.min_delay = int(d.min()) if self.width else 0
+        cap = capacity if capacity is not None else max(8, 2 * (self.max_delay + 64))
+        if cap <= self.max_delay:
+            raise ValueError(f"capacity {cap} must exceed the largest delay {self.max_delay}")
+        self.capacity = int(cap)
+        self.ring = np.zeros((self.capacity, self.width))
+        self.tick_of_row = np.full(self.capacity, -1, dtype=np.int64)
+        self.initial = np.broadcast_to(np.asarray(initial, dtype=float), (self.width,)).copy()
+        self.newest = -1  # last tick pushed
+
+    def reset(self) -> None:
+        self.tick_of_row[:] = -1
+        self.newest = -1
+
+    def push(self, tick: int, sample) -> None:
+        """Store the sample generated at ``tick``; ticks must arrive in order without gaps."""
+        if tick != self.newest + 1:
+            raise DelayError(f"delay line expected tick {self.newest + 1}, got {tick}")
+        row = tick % self.capacity
+        self.ring[row] = sample
+        self.tick_of_row[row] = tick
+        self.newest = tick
+
+    def push_batch(self, first_tick: int, samples) -> None:
+        """Store consecutive samples generated at first_tick, first_tick + 1, ..."""
+        samples = np.asarray(samples, dtype=float).reshape(-1, self.width)
+        for k in range(samples.shape[0]):
+            self.push(first_tick + k, samples[k])
+
+    def readable_until(self) -> int:
+        """The last tick at which every channel can be read with the samples held now."""
+        return self.newest + self.min_delay
+
+    def read(self, tick: int, out: np.ndarray | None = None) -> np.ndarray:
+        """The delayed sample for ``tick`` (channel c as pushed for tick - delay[c])."""
+        if out is None:
+            out = np.empty(self.width)
+        if not _gather(self.ring, self.tick_of_row, self.delays, int(tick), self.initial, out):
+            raise DelayError(f"delayed sample for tick {tick} not available (newest pushed: {self.newest}, "
+                             f"delays {self.min_delay}..{self.max_delay} ticks, capacity {self.capacity})")
+        return out
+
+
+# ----------------------------------------------------------------------------- pathway table
+def pathways_path() -> pathlib.Path:
+    return pathlib.Path(str(resources.files("flexgait_sim") / "config" / "pathways.yaml"))
+
+
+@dataclass
+class Pathways:
+    """The pathway table (config/pathways.yaml) with delays converted to ticks."""
+
+    raw: dict
+    tick_s: float
+
+    @classmethod
+    def load(cls, path: str | pathlib.Path | None = None, overrides: dict | None = None) -> "Pathways":
+        p = pathlib.Path(path) if path else pathways_path()
+        try:
+            raw = yaml.safe_load(p.read_text())
+        except (OSError, yaml.YAMLError) as exc:
+            raise ValueError(f"cannot read the pathway table {p}: {exc}") from exc
+        for name, delay in (overrides or {}).items():
+            raw["pathways"][name]["delay_s"] = delay
+        obj = cls(raw=raw, tick_s=float(raw["tick_s"]))
+        obj._validate()
+        return obj
+
+    def ticks(self, seconds: float, what: str) -> int:
+        n = round(float(seconds) / self.tick_s)
+        if abs(n * self.tick_s - float(seconds)) > 1e-9:
+            raise ValueError(f"{what}: delay {seconds} s is not a whole number of {self.tick_s} s ticks")
+        return int(n)
+
+    def _validate(self) -> None:
+        for name, pw in self.raw["pathways"].items():
+            if name == "gait_command":
+                continue
+            d = pw["delay_s"]
+            values = d.values() if isinstance(d, dict) else [d]
+            for v in values:
+                if self.ticks(v, f"pathway {name}") < 1:
+                    raise ValueError(f"pathway {name}: every pathway between nodes needs a delay of at least "
+                                     f"one tick ({self.tick_s} s), got {v}")
+
+    def delay_s(self, name: str):
+        return self.raw["pathways"][name]["delay_s"]
+
+    @property
+    def efferent_ticks(self) -> int:
+        return self.ticks(self.delay_s("efferent"), "efferent")
+
+    @property
+    def ascending_ticks(self) -> int:
+        return self.ticks(self.delay_s("ascending"), "ascending")
+
+    @property
+    def descending_ticks(self) -> int:
+        return self.ticks(self.delay_s("descending"), "descending")
+
+    def group_of_muscle(self, muscle_type: str) -> str:
+        return self.raw["muscle_group"][muscle_type]
+
+    def group_of_joint(self, joint_type: str) -> str:
+        return self.raw["joint_group"][joint_type]
+
+    def afferent_ticks(self, al: AfferentLayout) -> np.ndarray:
+        """Per-channel delays (ticks) of the afferent sample on the plant -> spinal cord pathway.
+
+        Muscle signals take their muscle's group delay, joint signals their joint's, trunk
+        signals the trunk delay; foot and whole-body signals (not used by the spinal cord) the
+        largest group delay.
+        """
+        lay: Layout = al.layout
+        by_group = {g: self.ticks(v, f"afferent.{g}") for g, v in self.delay_s("afferent").items()}
+        trunk = self.ticks(self.raw["pathways"]["afferent"]["trunk_delay_s"], "afferent.trunk")
+        d = np.full(al.size, max(by_group.values()), dtype=np.int64)
+        mg = [by_group[self.group_of_muscle(n.rsplit("_", 1)[0])] for n in lay.muscles]
+        jg = [by_group[self.group_of_joint(n.rsplit("_", 1)[0])] for n in lay.joints]
+        for field in ("l_ce", "v_ce", "force"):
+            d[al.fields[field]] = mg
+        for field in ("phi", "phidot", "phiddot"):
+            d[al.fields[field]] = jg
+        for field in ("trunk_pos", "trunk_quat", "trunk_vel", "trunk_angvel"):
+            d[al.fields[field]] = trunk
+        return d
+
+    def rows(self) -> list[dict]:
+        """One row per pathway (and per afferent group) for tables and parameters."""
+        out = []
+        for name, pw in self.raw["pathways"].items():
+            d = pw["delay_s"]
+            if isinstance(d, dict):
+                for g, v in d.items():
+                    out.append(dict(pathway=f"{name}.{g}", frm=pw["from"], to=pw["to"], topic=pw["topic"],
+                                    delay_s=float(v), source=pw["source"]))
+                if "trunk_delay_s" in pw:
+                    out.append(dict(pathway=f"{name}.trunk", frm=pw["from"], to=pw["to"], topic=pw["topic"],
+                                    delay_s=float(pw["trunk_delay_s"]), source=pw["source"]))
+            else:
+                out.append(dict(pathway=name, frm=pw["from"], to=pw["to"], topic=pw["topic"], delay_s=float(d),
+                                source=pw["source"]))
+        return out
+
+    def markdown(self) -> str:
+        lines = ["| pathway | from | to | topic | one-way delay | source |", "|---|---|---|---|---|---|"]
+        for r in self.rows():
+            lines.append(f"| {r['pathway']} | {r['frm']} | {r['to']} | `{r['topic']}` | "
+                         f"{r['delay_s'] * 1e3:g} ms | {r['source']} |")
+        return "\n".join(lines)

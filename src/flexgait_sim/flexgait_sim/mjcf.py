@@ -1,0 +1,194 @@
+"""Generate the MuJoCo model (MJCF) of the plant from a model parameter file.
+
+Never edit a generated model: change the parameter file. ``build_mjcf(p)`` returns XML text,
+``build_model(p)`` the compiled ``mujoco.MjModel``. Two variants come from the same file:
+the 3D body (free trunk, 14 DoF) and, with ``p.sagittal``, the sagittal-plane body (trunk
+restricted to x, z and pitch; hip ab/adduction removed) used as an optimization stepping stone.
+
+All actuation is by generalized forces (``qfrc_applied``) computed from the Hill-type muscles
+and the soft limits; MuJoCo's own muscle actuators are not used (their equations differ).
+"""
+from __future__ import annotations
+
+from xml.sax.saxutils import quoteattr
+
+import mujoco
+
+from .params import ModelParams
+
+FOOT_SPHERES = ("heel_in", "heel_out", "ball_in", "ball_out")
+
+
+def _v(x) -> str:
+    return " ".join(f"{float(a):.10g}" for a in x)
+
+
+def side_sign(leg: str) -> float:
+    """+1 for the left leg (world +y), -1 for the right leg."""
+    return 1.0 if leg == "l" else -1.0
+
+
+def contact_points(p: ModelParams, leg: str) -> dict[str, tuple[float, float, float]]:
+    """Foot-frame positions of the four contact points (on the sole) of one foot."""
+    f = p.section("segments")["foot"]
+    s = side_sign(leg)
+    z = -float(f["ankle_height_m"])
+    return {
+        "heel_in": (f["heel_x_m"], -s * f["heel_half_width_m"], z),
+        "heel_out": (f["heel_x_m"], s * f["heel_half_width_m"], z),
+        "ball_in": (f["ball_x_m"], -s * f["ball_half_width_m"], z),
+        "ball_out": (f["ball_x_m"], s * f["ball_half_width_m"], z),
+    }
+
+
+def leg_bodies_xml(p: ModelParams, leg: str, *, with_contacts: bool = True, with_abduction: bool = True,
+                   rgba: str = "0.75 0.7 0.65 1", name_prefix: str = "") -> str:
+    """XML of one leg (thigh, shank, foot) attached at the hip, in the trunk frame.
+
+    Shared by the plant and the planner's internal models so that both are built from the same
+    numbers. Joint names are ``<prefix><joint>_<leg>``.
+    """
+    seg = p.section("segments")
+    th, sh, ft = seg["thigh"], seg["shank"], seg["foot"]
+    s = side_sign(leg)
+    hip = seg["trunk"]["hip_offset_m"]
+    hip_pos = (hip[0], s * hip[1], hip[2])
+    joints = {j.name: j for j in p.joints}
+    pre = name_prefix
+
+    def joint(name: str, mirror_x: bool = False) -> str:
+        j = joints[name]
+        axis = list(j.axis)
+        if mirror_x and leg == "r":
+            axis = [-a for a in axis]
+        return f'<joint name="{pre}{name}_{leg}" type="hinge" axis="{_v(axis)}"/>'
+
+    contacts = ""
+    if with_contacts:
+        r = float(p.section("contact")["sphere_radius_m"])
+        for nm, (x, y, z) in contact_points(p, leg).items():
+            contacts += (f'<geom name="{pre}{nm}_{leg}" class="contact" type="sphere" size="{r:.6g}" '
+                         f'pos="{_v((x, y, z + r))}"/>'
+                         # touch-sensor zone: holds the contact point of its sphere, none other
+                         f'<site name="{pre}{nm}_{leg}_touch" type="sphere" size="{2.5 * r:.6g}" pos="{_v((x, y, z + r))}"/>')
+    sites = p.section("sites")
+    abd = joint("hip_abd", mirror_x=True) if with_abduction else ""
+    L_th, L_sh = float(th["length_m"]), float(sh["length_m"])
+    fz = -float(ft["ankle_height_m"])
+    return f"""
+      <body name="{pre}thigh_{leg}" pos="{_v(hip_pos)}">
+        {joint("hip_flex")}{abd}
+        <inertial pos="0 0 {-th['com_below_joint_m']:.10g}" mass="{th['mass_kg']:.10g}" diaginertia="{_v(th['inertia_kg_m2'])}"/>
+        <geom class="visual" type="capsule" fromto="0 0 0 0 0 {-L_th:.10g}" size="{th['radius_m']:.6g}" rgba="{rgba}"/>
+        <site name="{pre}hip_{leg}" pos="0 0 0" size="0.01"/>
+        <body name="{pre}shank_{leg}" pos="0 0 {-L_th:.10g}">
+          {joint("knee")}
+          <inertial pos="0 0 {-sh['com_below_joint_m']:.10g}" mass="{sh['mass_kg']:.10g}" diaginertia="{_v(sh['inertia_kg_m2'])}"/>
+          <geom class="visual" type="capsule" fromto="0 0 0 0 0 {-L_sh:.10g}" size="{sh['radius_m']:.6g}" rgba="{rgba}"/>
+          <site name="{pre}knee_{leg}" pos="0 0 0" size="0.01"/>
+          <body name="{pre}foot_{leg}" pos="0 0 {-L_sh:.10g}">
+            {joint("ankle")}
+            <inertial pos="{_v(ft['com_m'])}" mass="{ft['mass_kg']:.10g}" diaginertia="{_v(ft['inertia_kg_m2'])}"/>
+            <geom class="visual" type="box" pos="{(ft['heel_x_m'] + ft['ball_x_m']) / 2:.6g} 0 {fz / 2 + 0.005:.6g}"
+                  size="{(ft['ball_x_m'] - ft['heel_x_m']) / 2:.6g} {ft['ball_half_width_m']:.6g} {-fz / 2 - 0.005:.6g}" rgba="{rgba}"/>
+            <site name="{pre}ankle_{leg}" pos="0 0 0" size="0.01"/>
+            <site name="{pre}heel_{leg}" pos="{_v(sites['heel'])}" size="0.01"/>
+            <site name="{pre}ball_{leg}" pos="{_v(sites['ball'])}" size="0.01"/>
+            {contacts}
+          </body>
+        </body>
+      </body>"""
+
+
+def trunk_inertial_xml(p: ModelParams) -> str:
+    t = p.section("segments")["trunk"]
+    return f'<inertial pos="{_v(t["com_m"])}" mass="{t["mass_kg"]:.10g}" diaginertia="{_v(t["inertia_kg_m2"])}"/>'
+
+
+def build_mjcf(p: ModelParams, *, visual_extras: bool = False) -> str:
+    """MJCF text of the plant. ``visual_extras`` adds a skybox, textures and lights for rendering."""
+    w = p.section("world")
+    mj = w.get("mujoco", {})
+    c = p.section("contact")
+    t = p.section("segments")["trunk"]
+    if p.sagittal:
+        trunk_joints = ('<joint name="trunk_x" type="slide" axis="1 0 0"/>'
+                        '<joint name="trunk_z" type="slide" axis="0 0 1"/>'
+                        '<joint name="trunk_pitch" type="hinge" axis="0 1 0"/>')
+    else:
+        trunk_joints = '<freejoint name="trunk"/>'
+    pairs = "".join(f'<pair geom1="floor" geom2="{nm}_{leg}" friction="{c["friction"]:.6g} {c["friction"]:.6g}" '
+                    f'solref="{_v(c["solref"])}" solimp="{_v(c["solimp"])}" condim="3"/>'
+                    for leg in p.legs for nm in FOOT_SPHERES)
+    legs = "".join(leg_bodies_xml(p, leg, with_abduction=not p.sagittal) for leg in p.legs)
+    assets = ""
+    floor_mat = 'rgba="0.85 0.87 0.9 1"'
+    if visual_extras:
+        assets = """<asset>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.84 0.87" rgb2="0.72 0.74 0.78" width="512" height="512" mark="edge" markrgb="0.6 0.6 0.65"/>
+    <material name="grid" texture="grid" texrepeat="1 1" texuniform="true" reflectance="0.05"/>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.95 0.96 0.98" rgb2="0.75 0.8 0.88" width="256" height="256"/>
+  </asset>"""
+        floor_mat = 'material="grid"'
+    return f"""<mujoco model={quoteattr(p.name + ('_sagittal' if p.sagittal else ''))}>
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="{w['timestep_s']:.10g}" gravity="0 0 {-w['gravity_m_s2']:.10g}"
+          integrator="{mj.get('integrator', 'Euler')}" solver="{mj.get('solver', 'Newton')}"
+          iterations="{int(mj.get('iterations', 20))}" ls_iterations="{int(mj.get('ls_iterations', 10))}"
+          cone="{mj.get('cone', 'pyramidal')}" jacobian="{mj.get('jacobian', 'dense')}" tolerance="{mj.get('tolerance', 1e-8):.3g}"/>
+  <visual><global offwidth="1920" offheight="1080"/><quality shadowsize="2048"/></visual>
+  <default>
+    <geom contype="0" conaffinity="0" density="0"/>
+    <default class="contact"><geom rgba="0.9 0.3 0.2 1" group="1"/></default>
+    <default class="visual"><geom group="2"/></default>
+    <site group="3" rgba="0.2 0.6 0.9 0.6"/>
+  </default>
+  {assets}
+  <worldbody>
+    <light name="sun" pos="0 0 6" dir="0 0.2 -1" directional="true" diffuse="0.7 0.7 0.7" castshadow="true"/>
+    <geom name="floor" type="plane" size="0 0 0.05" {floor_mat}/>
+    <body name="trunk" pos="0 0 {p.section('initial_state')['trunk_position_m'][2]:.6g}">
+      {trunk_joints}
+      {trunk_inertial_xml(p)}
+      <geom class="visual" type="box" size="{_v([x / 2 for x in t['box_size_m']])}" rgba="0.45 0.55 0.7 1"/>
+      <site name="trunk_ref" pos="0 0 0" size="0.02"/>
+      <camera name="side" pos="0 -3.2 0.1" xyaxes="1 0 0 0 0 1" mode="trackcom"/>
+      <camera name="front" pos="3.2 0 0.1" xyaxes="0 1 0 0 0 1" mode="trackcom"/>
+      {legs}
+    </body>
+  </worldbody>
+  <contact>{pairs}</contact>
+  <sensor>{sensors_xml(p)}</sensor>
+</mujoco>
+"""
+
+
+# Sensor order in mjData.sensordata; flexgait_sim.plant reads them by these names.
+BODY_POINTS = ("hip", "knee", "ankle", "heel", "ball")
+
+
+def sensors_xml(p: ModelParams) -> str:
+    """Position/velocity sensors (valid after mj_step1) then contact sensors (after mj_step2)."""
+    out = ['<framepos name="trunk_pos" objtype="site" objname="trunk_ref"/>',
+           '<framequat name="trunk_quat" objtype="body" objname="trunk"/>',
+           '<framelinvel name="trunk_vel" objtype="site" objname="trunk_ref"/>',
+           '<frameangvel name="trunk_angvel" objtype="site" objname="trunk_ref"/>',
+           '<subtreecom name="com" body="trunk"/>',
+           '<subtreelinvel name="com_vel" body="trunk"/>']
+    for leg in p.legs:
+        for pt in BODY_POINTS:
+            out.append(f'<framepos name="{pt}_{leg}_pos" objtype="site" objname="{pt}_{leg}"/>')
+    for leg in p.legs:
+        for nm in FOOT_SPHERES:
+            out.append(f'<framepos name="{nm}_{leg}_pos" objtype="geom" objname="{nm}_{leg}"/>')
+    for leg in p.legs:
+        for nm in FOOT_SPHERES:
+            out.append(f'<touch name="{nm}_{leg}_touch" site="{nm}_{leg}_touch"/>')
+    # the accelerometer makes MuJoCo compute cfrc_ext, i.e. the full ground reaction on each foot
+    out.append('<accelerometer name="trunk_acc" site="trunk_ref"/>')
+    return "".join(out)
+
+
+def build_model(p: ModelParams, *, visual_extras: bool = False) -> mujoco.MjModel:
+    """Compile the plant model."""
+    return mujoco.MjModel.from_xml_string(build_mjcf(p, visual_extras=visual_extras))

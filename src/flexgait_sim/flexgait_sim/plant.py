@@ -1,0 +1,385 @@
+"""The plant core: MuJoCo body + 22 Hill-type MTUs + soft limits + sensors. ROS-free.
+
+    plant = Plant()                       # from models/human_3d.yaml
+    plant.reset(initial_speed=1.25)
+    sample = plant.tick(stimulation)      # one control tick; returns the afferent sample at t
+    plant.fallen                          # None or the abort reason
+
+Timing of one tick (t_k -> t_k+1, dt = world.timestep_s):
+  * the muscle forces F(t_k) and the soft limits at t_k act as joint torques over the step;
+  * MuJoCo integrates the body (mj_step2 after an mj_step1 done at the end of the last tick);
+  * the activation and CE-length ODEs integrate over the same step with the tick's
+    stimulation held, the joints moving linearly from phi(t_k) to phi(t_k+1);
+  * the afferent sample of t_k is complete (ground reactions are known only after the
+    constraint solve) and is returned.
+"""
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numba as nb
+import numpy as np
+
+from . import mjcf
+from .angles import AngleMap
+from .layout import LEFT, RIGHT, Layout
+from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, joint_torques, mtu_geometry,
+                      muscle_state_outputs, soft_limit_torques)
+from .params import ModelParams, load_model
+from .signals import AfferentLayout
+
+# indices into the sensor-address table SA
+SA_TRUNK_POS, SA_TRUNK_QUAT, SA_TRUNK_VEL, SA_TRUNK_ANGVEL, SA_COM, SA_COM_VEL = range(6)
+SA_POINTS = 6                                    # 2 legs x 5 body points (framepos)
+SA_SPHERES = SA_POINTS + 2 * len(mjcf.BODY_POINTS)   # 8 sphere positions
+SA_TOUCH = SA_SPHERES + 8                          # 8 touch sensors
+SA_SIZE = SA_TOUCH + 8
+
+FALL_NONE, FALL_TRUNK_LOW, FALL_ANKLE_HIGH, FALL_JOINT, FALL_NONFINITE = 0, 1, 2, 3, 4
+FALL_REASONS = {FALL_TRUNK_LOW: "trunk reference below the minimum height",
+                FALL_ANKLE_HIGH: "an ankle above the maximum height",
+                FALL_JOINT: "a joint beyond its soft limit by more than the abort margin",
+                FALL_NONFINITE: "the state became non-finite"}
+
+
+@nb.njit(cache=True)
+def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi, A, l_ce, S, MP, PJ, PM, PP, C,
+             dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall):
+    """Everything the plant does between two mj_step calls, in one compiled call.
+
+    mode 1 (a tick, right after mj_step t_k -> t_k+1; mjData kinematics, contacts and sensors
+    still describe t_k): complete the afferent sample of t_k, integrate the muscles over the
+    step with S held, then (as in mode 0) prepare the coming step.
+    mode 0 (prepare, also after reset): muscle outputs at the current joint state, joint
+    torques (muscles + soft limits) and the initial push for the coming step, abort checks.
+
+    W is the plant's float workspace: rows l_mtu, v_ce, F, f_l, f_v (per muscle) and phi, phidot,
+    phi_next, tau_muscle, tau_limit, damping, phi_buf (per joint), l_mtu_buf, grf (2 x 3).
+    ``par`` = [k_limit, w_max, push_on, push_gain, v_init, sphere_r, min_trunk_z, max_ankle_z,
+    abort_margin]; ``bodies`` = [trunk, foot_l, foot_r].
+    """
+    nm = A.shape[0]
+    nj = JQ.shape[0]
+    o = OFF
+    l_mtu, v_ce, F, f_l, f_v = W[0, :nm], W[1, :nm], W[2, :nm], W[3, :nm], W[4, :nm]
+    phi, phidot, phi_next = W[5, :nj], W[6, :nj], W[7, :nj]
+    tau_m, tau_lim, damp, phi_buf = W[8, :nj], W[9, :nj], W[10, :nj], W[11, :nj]
+    l_mtu_buf = W[12, :nm]
+    grf = W[13, :6]
+    if mode == 1:
+        # --- the sample of t_k: muscle and joint state stored at t_k, the rest from mjData
+        for i in range(nm):
+            sample[o[0] + i] = l_ce[i]
+            sample[o[1] + i] = v_ce[i]
+            sample[o[2] + i] = F[i]
+        for j in range(nj):
+            sample[o[3] + j] = phi[j]
+            sample[o[4] + j] = phidot[j]
+            sample[o[5] + j] = sign[j] * qacc[JD[j]] if JD[j] >= 0 else 0.0
+        r = par[5]
+        total = 0.0
+        cx = 0.0
+        cy = 0.0
+        for leg in range(2):
+            c = 0.0
+            load = 0.0
+            for s in range(4):
+                adr = SA[SA_SPHERES + 4 * leg + s]
+                if sd[adr + 2] < r:       # a sphere penetrates the flat ground
+                    c = 1.0
+                fs = sd[SA[SA_TOUCH + 4 * leg + s]]
+                load += fs
+                cx += fs * sd[adr]
+                cy += fs * sd[adr + 1]
+            sample[o[6] + leg] = c
+            sample[o[7] + leg] = load
+            total += load
+            for k in range(3):
+                grf[3 * leg + k] = cfrc_ext[bodies[1 + leg], 3 + k]
+        if total > 0.0:
+            sample[o[13]] = cx / total
+            sample[o[13] + 1] = cy / total
+            sample[o[13] + 2] = 0.0
+        else:
+            sample[o[13]] = np.nan
+            sample[o[13] + 1] = np.nan
+            sample[o[13] + 2] = np.nan
+        for k in range(3):
+            sample[o[8] + k] = sd[SA[SA_TRUNK_POS] + k]
+            sample[o[10] + k] = sd[SA[SA_TRUNK_VEL] + k]
+            sample[o[11] + k] = sd[SA[SA_TRUNK_ANGVEL] + k]
+            sample[o[12] + k] = sd[SA[SA_COM] + k]
+        for k in range(4):
+            sample[o[9] + k] = sd[SA[SA_TRUNK_QUAT] + k]
+        # --- muscles over [t_k, t_k+1]
+        for j in range(nj):
+            phi_next[j] = offset[j] + sign[j] * qpos[JQ[j]] if JQ[j] >= 0 else offset[j]
+        integrate_muscles(A, l_ce, S, phi, phi_next, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_tau, phi_buf)
+    # --- prepare the coming step from the joint state now in qpos/qvel
+    for j in range(nj):
+        if JQ[j] >= 0:
+            phi[j] = offset[j] + sign[j] * qpos[JQ[j]]
+            phidot[j] = sign[j] * qvel[JD[j]]
+        else:
+            phi[j] = offset[j]
+            phidot[j] = 0.0
+    mtu_geometry(phi, MP, PJ, PM, PP, l_mtu, r_tau)
+    muscle_state_outputs(A, l_ce, l_mtu, MP, C, v_ce, F, f_l, f_v)
+    joint_torques(F, PJ, r_tau, tau_m)
+    soft_limit_torques(phi, phidot, lo, hi, par[0], par[1], tau_lim, damp)
+    for j in range(nj):
+        if JD[j] >= 0:
+            qfrc[JD[j]] = sign[j] * (tau_m[j] + tau_lim[j])
+            dof_damping[JD[j]] = damp[j]
+    # initial push along the trunk's own x axis, at its COM, from the last sensed trunk state
+    tb = bodies[0]
+    for k in range(6):
+        xfrc[tb, k] = 0.0
+    if par[2] > 0.0:
+        a = SA[SA_TRUNK_QUAT]
+        w, x, y, z = sd[a], sd[a + 1], sd[a + 2], sd[a + 3]
+        ax0 = 1.0 - 2.0 * (y * y + z * z)
+        ax1 = 2.0 * (x * y + w * z)
+        ax2 = 2.0 * (x * z - w * y)
+        f = par[3] * (par[4] - sd[SA[SA_TRUNK_VEL]])
+        xfrc[tb, 0] = f * ax0
+        xfrc[tb, 1] = f * ax1
+        xfrc[tb, 2] = f * ax2
+    # abort conditions (MODEL_REFERENCE 2.6); heights from the last sensed kinematics
+    fall[0] = 0
+    if sd[SA[SA_TRUNK_POS] + 2] <= par[6]:
+        fall[0] = 1
+    for leg in range(2):
+        if sd[SA[SA_POINTS + 5 * leg + 2] + 2] > par[7]:
+            fall[0] = 2
+    for j in range(nj):
+        if phi[j] > hi[j] + par[8] or phi[j] < lo[j] - par[8]:
+            fall[0] = 3
+    for k in range(qpos.shape[0]):
+        if not math.isfinite(qpos[k]) or not math.isfinite(qvel[min(k, qvel.shape[0] - 1)]):
+            fall[0] = 4
+
+
+class Plant:
+    """MuJoCo body with Hill-type muscles; one instance per simulation."""
+
+    def __init__(self, params: ModelParams | str = "human_3d", *, sagittal: bool | None = None):
+        if not isinstance(params, ModelParams):
+            params = load_model(params, sagittal=bool(sagittal))
+        elif sagittal is not None and sagittal != params.sagittal:
+            params = load_model(params.path, sagittal=sagittal, overrides=params.overrides)
+        self.params = params
+        self.layout = Layout.from_params(params)
+        self.afferent_layout = AfferentLayout(self.layout)
+        self.angles = AngleMap(params)
+        self.muscles = MuscleSet(params)
+        self.model = mjcf.build_model(params)
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        w = params.section("world")
+        self.dt = float(m.opt.timestep)
+        self.nsub = int(w.get("muscle_substeps", 4))
+        nj = self.layout.n_joints
+        self.JQ = np.full(nj, -1, dtype=np.int64)
+        self.JD = np.full(nj, -1, dtype=np.int64)
+        for j, name in enumerate(self.layout.joints):
+            jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)
+            if jid >= 0:
+                self.JQ[j] = m.jnt_qposadr[jid]
+                self.JD[j] = m.jnt_dofadr[jid]
+        self.sign = self.angles.sign.astype(float)
+        self.offset = self.angles.offset.astype(float)
+        self.lo = self.angles.limit_low.astype(float)
+        self.hi = self.angles.limit_high.astype(float)
+        self.trunk_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
+        self.foot_bodies = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"foot_{leg}")
+                                     for leg in params.legs], dtype=np.int64)
+        names = ["trunk_pos", "trunk_quat", "trunk_vel", "trunk_angvel", "com", "com_vel"]
+        names += [f"{pt}_{leg}_pos" for leg in params.legs for pt in mjcf.BODY_POINTS]
+        names += [f"{nm}_{leg}_pos" for leg in params.legs for nm in mjcf.FOOT_SPHERES]
+        names += [f"{nm}_{leg}_touch" for leg in params.legs for nm in mjcf.FOOT_SPHERES]
+        self.SA = np.array([m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)] for n in names],
+                           dtype=np.int64)
+        assert len(self.SA) == SA_SIZE
+        sl = params.section("soft_limits")
+        ab = params.section("abort")
+        c = params.section("contact")
+        self._push = params.section("initial_state")["initial_push"]
+        self.par = np.array([math.degrees(1.0) * sl["stiffness_n_m_per_deg"],      # N m / rad
+                             math.radians(sl["velocity_scale_deg_s"]),              # rad / s
+                             0.0, float(self._push["gain_n_per_m_s"]), 0.0, float(c["sphere_radius_m"]),
+                             float(ab["min_trunk_height_m"]), float(ab["max_ankle_height_m"]),
+                             math.radians(sl["abort_beyond_deg"])])
+        n = self.muscles.n
+        self.A = np.zeros(n)
+        self.l_ce = np.zeros(n)
+        self.r_tau = np.zeros((n, 2))
+        # float workspace of the kernel (see _advance); named views below
+        self._W = np.zeros((14, max(n, nj, 6)))
+        W = self._W
+        self.l_mtu, self.v_ce, self.F, self.f_l, self.f_v = W[0, :n], W[1, :n], W[2, :n], W[3, :n], W[4, :n]
+        self.phi, self.phidot = W[5, :nj], W[6, :nj]
+        self.tau_muscle, self.tau_limit, self.limit_damping = W[8, :nj], W[9, :nj], W[10, :nj]
+        self.grf = W[13, :6].reshape(2, 3)   # ground reaction force per foot at the last completed sample [N]
+        self.sample = self.afferent_layout.empty()
+        self._bodies = np.array([self.trunk_body, *self.foot_bodies], dtype=np.int64)
+        self._fall = np.zeros(1, dtype=np.int64)
+        self.stimulation = np.zeros(n)
+        # cached views of MuJoCo's arrays (each attribute access creates a new view)
+        d = self.data
+        self._qpos, self._qvel, self._qacc, self._sd = d.qpos, d.qvel, d.qacc, d.sensordata
+        self._qfrc, self._xfrc, self._cfrc = d.qfrc_applied, d.xfrc_applied, d.cfrc_ext
+        self._dof_damping = m.dof_damping
+        self.time = 0.0
+        self.tick_index = 0
+        self.v_init = float(self._push["default_speed_m_s"])
+        self.push_enabled = True
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+    def reset(self, initial_speed: float | None = None, joint_angles: dict | None = None,
+              trunk_velocity=None, trunk_position=None, trunk_rpy=None, place_on_ground: bool = False,
+              push: bool = True) -> None:
+        """Put the body in its initial state (MODEL_REFERENCE 2.6), or a variant of it.
+
+        ``initial_speed``: target of the initial push [m/s] (v_init); ``joint_angles``: overrides
+        of internal angles by joint name [rad]; ``trunk_velocity``, ``trunk_position`` [m] and
+        ``trunk_rpy`` (roll, pitch, yaw [rad], pitch > 0 leans forward) override the trunk state;
+        ``place_on_ground`` shifts the body vertically so that its lowest contact sphere just
+        touches the ground; ``push=False`` disables the initial push.
+        """
+        p = self.params
+        m, d = self.model, self.data
+        mujoco.mj_resetData(m, d)
+        ini = p.section("initial_state")
+        if initial_speed is not None:
+            v = float(initial_speed)
+            if not math.isfinite(v) or v < 0.0 or v > 5.0:
+                raise ValueError(f"initial_speed: {initial_speed!r} is not allowed (finite, 0 to 5 m/s)")
+            self.v_init = v
+        phi = np.zeros(self.layout.n_joints)
+        for li, leg in enumerate(p.legs):
+            phi[self.layout.leg_joints(li)] = np.radians(ini["joint_angles_deg"][leg])
+        for name, val in (joint_angles or {}).items():
+            phi[self.layout.joint(name)] = float(val)
+        if p.sagittal:
+            for leg in p.legs:
+                phi[self.layout.joint(f"hip_abd_{leg}")] = 0.0
+        q = self.angles.q_from_phi(phi)
+        for j in range(self.layout.n_joints):
+            if self.JQ[j] >= 0:
+                d.qpos[self.JQ[j]] = q[j]
+        pos = list(ini["trunk_position_m"] if trunk_position is None else trunk_position)
+        vel = ini["trunk_velocity_m_s"] if trunk_velocity is None else trunk_velocity
+        rpy = [ini["trunk_roll_rad"], ini["trunk_pitch_rad"], ini["trunk_yaw_rad"]] if trunk_rpy is None else trunk_rpy
+        self.push_enabled = bool(push)
+        if p.sagittal:
+            def adr(name, kind="qpos"):
+                jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)
+                return m.jnt_qposadr[jid] if kind == "qpos" else m.jnt_dofadr[jid]
+            # the trunk body is declared at the initial height, so trunk_z is relative to it
+            d.qpos[adr("trunk_x")] = pos[0]
+            d.qpos[adr("trunk_z")] = pos[2] - m.body_pos[self.trunk_body][2]
+            d.qpos[adr("trunk_pitch")] = rpy[1]
+            d.qvel[adr("trunk_x", "dof")] = vel[0]
+            d.qvel[adr("trunk_z", "dof")] = vel[2]
+        else:
+            d.qpos[0:3] = pos            # the free joint's position is absolute
+            quat = np.zeros(4)
+            mujoco.mju_euler2Quat(quat, np.array(rpy, dtype=float), "xyz")
+            d.qpos[3:7] = quat
+            d.qvel[0:3] = vel
+        self.A[:] = self.muscles.initial_activation
+        self.l_ce[:] = initial_ce_length(self.muscles, phi)
+        self.stimulation[:] = self.muscles.initial_activation
+        self.time = 0.0
+        self.tick_index = 0
+        self._W[:] = 0.0
+        self.sample[:] = 0.0
+        mujoco.mj_forward(m, d)
+        if place_on_ground:
+            r = float(p.section("contact")["sphere_radius_m"])
+            lowest = min(self._sd[self.SA[SA_SPHERES + k] + 2] for k in range(8)) - r
+            zadr = (m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "trunk_z")]
+                    if p.sagittal else 2)
+            d.qpos[zadr] -= lowest
+            mujoco.mj_forward(m, d)
+        self._run_kernel(0)
+
+    def _run_kernel(self, mode: int) -> None:
+        # the push acts during the steps that start at t <= duration_s
+        self.par[2] = 1.0 if self.push_enabled and self.time <= float(self._push["duration_s"]) + 1e-9 else 0.0
+        self.par[4] = self.v_init
+        ms = self.muscles
+        _advance(mode, self._qpos, self._qvel, self._qacc, self._sd, self._cfrc, self.JQ, self.JD, self.sign,
+                 self.offset, self.lo, self.hi, self.A, self.l_ce, self.stimulation, ms.MP, ms.PJ, ms.PM, ms.PP,
+                 ms.C, self.dt, self.nsub, self._W, self.r_tau, self._qfrc, self._dof_damping, self._xfrc,
+                 self._bodies, self.sample, self.afferent_layout.offsets, self.SA, self.par, self._fall)
+
+    # ------------------------------------------------------------------ stepping
+    def tick(self, stimulation: np.ndarray) -> np.ndarray:
+        """Advance one control tick with ``stimulation`` (22 values, clipped to [0.001, 1]) held.
+
+        Returns the completed afferent sample of the tick's start time (a buffer that the next
+        tick overwrites: copy it to keep it). ``self.time`` is then the tick's end time.
+        """
+        self.stimulation[:] = stimulation
+        mujoco.mj_step(self.model, self.data)
+        self.tick_index += 1
+        self.time = self.tick_index * self.dt
+        self._run_kernel(1)
+        return self.sample
+
+    def step(self, stimulation: np.ndarray, duration_s: float) -> None:
+        """Advance ``duration_s`` (a whole number of ticks) with the stimulation held."""
+        n = int(round(duration_s / self.dt))
+        if n < 0 or abs(n * self.dt - duration_s) > 1e-9:
+            raise ValueError(f"duration_s: {duration_s} is not a non-negative multiple of the tick {self.dt} s")
+        for _ in range(n):
+            self.tick(stimulation)
+            if self.fallen:
+                break
+
+    # ------------------------------------------------------------------ reading
+    @property
+    def fallen(self) -> str | None:
+        """None while the run may go on, else the abort condition that ended it."""
+        code = int(self._fall[0])
+        return FALL_REASONS.get(code) if code else None
+
+    def body_point(self, name: str) -> np.ndarray:
+        """World position of a body point (``ankle_l``, ``heel_r``, ``hip_l``, ``ball_r``, ``knee_l``,
+        ``trunk_ref``) at the current time."""
+        if name == "trunk_ref":
+            return self._sd[self.SA[SA_TRUNK_POS]:self.SA[SA_TRUNK_POS] + 3].copy()
+        leg = name[-1]
+        pt = name[:-2]
+        li = self.params.legs.index(leg)
+        k = SA_POINTS + 5 * li + mjcf.BODY_POINTS.index(pt)
+        return self._sd[self.SA[k]:self.SA[k] + 3].copy()
+
+    def body_points(self) -> dict:
+        return {f"{pt}_{leg}": self.body_point(f"{pt}_{leg}") for leg in self.params.legs
+                for pt in mjcf.BODY_POINTS} | {"trunk_ref": self.body_point("trunk_ref")}
+
+    def kinetic_energy(self) -> float:
+        mujoco.mj_energyVel(self.model, self.data)
+        return float(self.data.energy[1])
+
+    def potential_energy(self) -> float:
+        mujoco.mj_energyPos(self.model, self.data)
+        return float(self.data.energy[0])
+
+    @property
+    def com(self) -> np.ndarray:
+        a = self.SA[SA_COM]
+        return self._sd[a:a + 3].copy()
+
+    @property
+    def com_velocity(self) -> np.ndarray:
+        a = self.SA[SA_COM_VEL]
+        return self._sd[a:a + 3].copy()
+
+
+__all__ = ["Plant", "LEFT", "RIGHT", "FALL_REASONS"]
