@@ -1,0 +1,1 @@
+"""One module per `flexgait` verb: add_arguments(parser) and main(args)."""
