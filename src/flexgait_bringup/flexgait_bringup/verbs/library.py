@@ -1,0 +1,90 @@
+"""``flexgait library``: interpolate control parameters for a target gait, or summarize a library.
+
+  flexgait library interpolate --cadence C --step-length S [--library FILE]
+                               [--method original|paper|nearest] [--allow-extrapolation] [--json]
+  flexgait library show [--library FILE] [--json]
+
+A refused target (not a finite positive number, or outside the library's covered region
+without --allow-extrapolation) or an unreadable library exits with code 2 and the reason on
+stderr.
+"""
+from __future__ import annotations
+
+import json
+import sys
+
+EXIT_REFUSED = 2
+
+
+def add_arguments(p) -> None:
+    sub = p.add_subparsers(dest="action", metavar="ACTION")
+    sub.required = True
+    ip = sub.add_parser("interpolate", help="control parameters for a target cadence and step length",
+                        description="Interpolate the control parameters for a target gait from the gait library "
+                                    "(docs/GAIT_LIBRARY.md).")
+    ip.add_argument("--cadence", type=float, required=True, metavar="C", help="target cadence [steps/min]")
+    ip.add_argument("--step-length", type=float, required=True, metavar="S", help="target step length [m]")
+    ip.add_argument("--library", default=None, metavar="FILE", help="library CSV (default: the shipped one)")
+    ip.add_argument("--method", default="original", choices=("original", "paper", "nearest"),
+                    help="original: LinearCombinationsNN.m of the original code (default); paper: appendix A2; "
+                         "nearest: the nearest basis point")
+    ip.add_argument("--allow-extrapolation", action="store_true",
+                    help="accept targets outside the convex hull of the library's gait points")
+    ip.add_argument("--json", action="store_true", help="print one JSON object (parameter names as keys)")
+    sp = sub.add_parser("show", help="summary of a library: points, ranges, how many in the human region")
+    sp.add_argument("--library", default=None, metavar="FILE", help="library CSV (default: the shipped one)")
+    sp.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+
+
+def main(args) -> int:
+    from flexgait_supraspinal.control_parameters import FIELDS, GaitRequestError
+    from flexgait_supraspinal.library import LibraryFileError, load_library
+
+    try:
+        lib = load_library(args.library)
+        if args.action == "show":
+            return _show(lib, args.json)
+        result = lib.interpolate(args.cadence, args.step_length, method=args.method,
+                                 allow_extrapolation=args.allow_extrapolation)
+    except (GaitRequestError, LibraryFileError) as e:
+        print(f"flexgait library: {e}", file=sys.stderr)
+        return EXIT_REFUSED
+    if args.json:
+        print(json.dumps(result.to_dict()))
+        return 0
+    print(f"target      cadence {result.target_cadence_steps_per_min:g} steps/min, "
+          f"step length {result.target_step_length_m:g} m   (method {result.method})")
+    print(f"library     {result.library}")
+    print("neighbours  rows " + " ".join(str(r) for r in result.neighbour_rows)
+          + "  (0-based)   weights " + " ".join(f"{c:+.4f}" for c in result.coefficients))
+    print(f"predicted   cadence {result.predicted_cadence_steps_per_min:.3f} steps/min, "
+          f"step length {result.predicted_step_length_m:.4f} m")
+    flags = []
+    if result.extrapolated:
+        flags.append("EXTRAPOLATED: outside the library's covered region")
+    flags.append("inside" if result.inside_human_region else "outside")
+    print("region      " + "; ".join(flags[:-1] + [f"{flags[-1]} the normal human walking region"]))
+    values = result.parameters.to_dict()
+    for spec in FIELDS:
+        print(f"  {spec.name:<30} {values[spec.name]:12.6f} {spec.unit:<6} {'/'.join(spec.library_columns)}")
+    return 0
+
+
+def _show(lib, as_json: bool) -> int:
+    s = lib.summary()
+    if as_json:
+        print(json.dumps(s))
+        return 0
+    print(f"library     {s['library']}")
+    print(f"points      {s['points']}")
+    print(f"human region  {s['inside_human_region_polygon']} inside the polygon, "
+          f"{s['inside_human_region_exact']} inside the exact interval intersection")
+    print(f"covered region  convex hull with {s['covered_region_vertices']} vertices")
+    print(f"speed       {s['speed_m_s'][0]:.3f} - {s['speed_m_s'][1]:.3f} m/s")
+    print("ranges")
+    for name, (lo, hi) in s["ranges"].items():
+        print(f"  {name:<24} {lo:12.6f} {hi:12.6f}")
+    print("sources")
+    for src, n in s["sources"].items():
+        print(f"  {n:4d}  {src}")
+    return 0
