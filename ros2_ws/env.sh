@@ -26,6 +26,6 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export RMW_IMPLEMENTATION=rmw_fastrtps_cpp
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-42}"
 # compiled model kernels (numba) cache next to the sources
-export NUMBA_CACHE_DIR="${NUMBA_CACHE_DIR:-$_fg_ws/.numba_cache}"
+export FLEXGAIT_NUMBA_CACHE="${FLEXGAIT_NUMBA_CACHE:-$_fg_ws/.numba_cache}"
 export MUJOCO_GL="${MUJOCO_GL:-egl}"
 unset _fg_ws _fg_d

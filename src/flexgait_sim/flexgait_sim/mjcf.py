@@ -105,13 +105,17 @@ def trunk_inertial_xml(p: ModelParams) -> str:
     return f'<inertial pos="{_v(t["com_m"])}" mass="{t["mass_kg"]:.10g}" diaginertia="{_v(t["inertia_kg_m2"])}"/>'
 
 
-def build_mjcf(p: ModelParams, *, visual_extras: bool = False) -> str:
-    """MJCF text of the plant. ``visual_extras`` adds a skybox, textures and lights for rendering."""
+def build_mjcf(p: ModelParams, *, visual_extras: bool = False, fixed_trunk: bool = False) -> str:
+    """MJCF text of the plant. ``visual_extras`` adds a skybox, textures and lights for rendering;
+    ``fixed_trunk`` welds the trunk to the world 2 m up (legs hanging clear of the ground: for
+    integration studies of the muscle-skeleton coupling without balance)."""
     w = p.section("world")
     mj = w.get("mujoco", {})
     c = p.section("contact")
     t = p.section("segments")["trunk"]
-    if p.sagittal:
+    if fixed_trunk:
+        trunk_joints = ""
+    elif p.sagittal:
         trunk_joints = ('<joint name="trunk_x" type="slide" axis="1 0 0"/>'
                         '<joint name="trunk_z" type="slide" axis="0 0 1"/>'
                         '<joint name="trunk_pitch" type="hinge" axis="0 1 0"/>')
@@ -147,7 +151,7 @@ def build_mjcf(p: ModelParams, *, visual_extras: bool = False) -> str:
   <worldbody>
     <light name="sun" pos="0 0 6" dir="0 0.2 -1" directional="true" diffuse="0.7 0.7 0.7" castshadow="true"/>
     <geom name="floor" type="plane" size="0 0 0.05" {floor_mat}/>
-    <body name="trunk" pos="0 0 {p.section('initial_state')['trunk_position_m'][2]:.6g}">
+    <body name="trunk" pos="0 0 {2.0 if fixed_trunk else p.section('initial_state')['trunk_position_m'][2]:.6g}">
       {trunk_joints}
       {trunk_inertial_xml(p)}
       <geom class="visual" type="box" size="{_v([x / 2 for x in t['box_size_m']])}" rgba="0.45 0.55 0.7 1"/>
@@ -189,6 +193,6 @@ def sensors_xml(p: ModelParams) -> str:
     return "".join(out)
 
 
-def build_model(p: ModelParams, *, visual_extras: bool = False) -> mujoco.MjModel:
+def build_model(p: ModelParams, *, visual_extras: bool = False, fixed_trunk: bool = False) -> mujoco.MjModel:
     """Compile the plant model."""
-    return mujoco.MjModel.from_xml_string(build_mjcf(p, visual_extras=visual_extras))
+    return mujoco.MjModel.from_xml_string(build_mjcf(p, visual_extras=visual_extras, fixed_trunk=fixed_trunk))

@@ -14,8 +14,8 @@ length l_ce [m]. Inputs: stimulation S in [0.001, 1] and internal joint angles p
     tau_j    = -s r_j(phi_j) F                                   joint torque (internal convention)
 
 The kernels are compiled with numba so the per-step cost stays far below MuJoCo's own.
-The CE-length ODE is stiff where A f_l is small; it is integrated with a linearly implicit
-Euler step on ``muscle_substeps`` sub-steps, activation exactly (exponential) for a held S.
+The CE-length ODE is stiff where A f_l is small; it is integrated with an L-stable second-order
+Rosenbrock step on ``muscle_substeps`` sub-steps, activation exactly (exponential) for a held S.
 docs/CONVERGENCE.md records the step-size study that fixes these choices.
 """
 from __future__ import annotations
@@ -226,34 +226,56 @@ def muscle_state_outputs(A, l_ce, l_mtu, MP, C, v_ce, F, f_l, f_v):
         f_v[i] = fv
 
 
+_GAMMA = 1.0 + 1.0 / math.sqrt(2.0)  # ROS2 (Verwer et al. 1999): L-stable, second order
+
+
 @nb.njit(cache=True)
 def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_buf, phi_buf):
     """Advance A and l_ce over one body step of ``dt`` for held stimulation S.
 
-    The joints move linearly from phi0 to phi1 (the body step's start and end). Sub-steps
-    h = dt/nsub; activation is integrated exactly for the held S; l_ce with a linearly implicit
-    Euler step, l <- l + h v/(1 - h dv/dl) where dv/dl < 0 (analytic Jacobian), which
-    stays stable where the explicit step would not (A f_l small).
+    The joints move linearly from phi0 to phi1 (the body step's start and end), so l_MTU(t) is
+    known over the step. Sub-steps h = dt/nsub. Activation is integrated exactly for the held S,
+    A(t + h) = S + (A - S) exp(-h/tau). The CE-length ODE l' = v(l, t) is stiff where A f_l is
+    small; it takes a two-stage Rosenbrock step (ROS2, gamma = 1 + 1/sqrt 2, Verwer et al. 1999),
+    L-stable and second order, with the analytic Jacobian J = dv/dl:
+        k1 = v(l_n, t_n) / (1 - gamma h J)
+        k2 = (v(l_n + h k1, t_n+1) - 2 k1) / (1 - gamma h J)
+        l_n+1 = l_n + h (3 k1 + k2) / 2
+    (J is clamped to <= 0 so that the step never amplifies; where v grows with l the system is
+    locally unstable and the explicit part carries it).
     """
     n = A.shape[0]
+    nj = phi0.shape[0]
     h = dt / nsub
     decay = math.exp(-h / C[C_TAU])
     smin, smax = C[C_SMIN], C[C_SMAX]
+    # geometry at the first sub-step's start
+    for j in range(nj):
+        phi_buf[j] = phi0[j]
+    mtu_geometry(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf)
+    lm_start = np.empty(n)
+    for i in range(n):
+        lm_start[i] = l_mtu_buf[i]
     for s in range(nsub):
-        frac = (s + 1.0) / nsub  # geometry at the sub-step's end: implicit in the MTU length
-        for j in range(phi0.shape[0]):
+        frac = (s + 1.0) / nsub
+        for j in range(nj):
             phi_buf[j] = phi0[j] + (phi1[j] - phi0[j]) * frac
-        mtu_geometry(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf)
+        mtu_geometry(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf)   # l_MTU at the sub-step's end
         for i in range(n):
             si = min(max(S[i], smin), smax)
-            a_new = si + (A[i] - si) * decay
+            a0 = A[i]
+            a1 = si + (a0 - si) * decay
             lo, ls, vm = MP[i, L_OPT], MP[i, L_SLACK], MP[i, V_MAX]
-            v0, _, _, _, jac = _ce_velocity(a_new, l_ce[i], l_mtu_buf[i], lo, ls, vm, C)
-            if jac < 0.0:
-                l_ce[i] += h * v0 / (1.0 - h * jac)
-            else:
-                l_ce[i] += h * v0
-            A[i] = a_new
+            v0, _, _, _, jac = _ce_velocity(a0, l_ce[i], lm_start[i], lo, ls, vm, C)
+            if jac > 0.0:
+                jac = 0.0
+            w = 1.0 / (1.0 - _GAMMA * h * jac)
+            k1 = v0 * w
+            v1, _, _, _, _ = _ce_velocity(a1, l_ce[i] + h * k1, l_mtu_buf[i], lo, ls, vm, C)
+            k2 = (v1 - 2.0 * k1) * w
+            l_ce[i] += h * (1.5 * k1 + 0.5 * k2)
+            A[i] = a1
+            lm_start[i] = l_mtu_buf[i]
 
 
 @nb.njit(cache=True)

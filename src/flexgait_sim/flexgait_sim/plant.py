@@ -57,7 +57,7 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     W is the plant's float workspace: rows l_mtu, v_ce, F, f_l, f_v (per muscle) and phi, phidot,
     phi_next, tau_muscle, tau_limit, damping, phi_buf (per joint), l_mtu_buf, grf (2 x 3).
     ``par`` = [k_limit, w_max, push_on, push_gain, v_init, sphere_r, min_trunk_z, max_ankle_z,
-    abort_margin]; ``bodies`` = [trunk, foot_l, foot_r].
+    abort_margin, muscles_on, limits_on]; ``bodies`` = [trunk, foot_l, foot_r].
     """
     nm = A.shape[0]
     nj = JQ.shape[0]
@@ -128,6 +128,13 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     muscle_state_outputs(A, l_ce, l_mtu, MP, C, v_ce, F, f_l, f_v)
     joint_torques(F, PJ, r_tau, tau_m)
     soft_limit_torques(phi, phidot, lo, hi, par[0], par[1], tau_lim, damp)
+    if par[9] == 0.0:
+        for j in range(nj):
+            tau_m[j] = 0.0
+    if par[10] == 0.0:
+        for j in range(nj):
+            tau_lim[j] = 0.0
+            damp[j] = 0.0
     for j in range(nj):
         if JD[j] >= 0:
             qfrc[JD[j]] = sign[j] * (tau_m[j] + tau_lim[j])
@@ -164,7 +171,10 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
 class Plant:
     """MuJoCo body with Hill-type muscles; one instance per simulation."""
 
-    def __init__(self, params: ModelParams | str = "human_3d", *, sagittal: bool | None = None):
+    def __init__(self, params: ModelParams | str = "human_3d", *, sagittal: bool | None = None,
+                 muscles: bool = True, soft_limits: bool = True, fixed_trunk: bool = False):
+        """``muscles=False`` / ``soft_limits=False`` switch those joint torques off (for tests of the
+        bare rigid-body dynamics); ``fixed_trunk=True`` welds the trunk to the world (legs hanging)."""
         if not isinstance(params, ModelParams):
             params = load_model(params, sagittal=bool(sagittal))
         elif sagittal is not None and sagittal != params.sagittal:
@@ -174,7 +184,8 @@ class Plant:
         self.afferent_layout = AfferentLayout(self.layout)
         self.angles = AngleMap(params)
         self.muscles = MuscleSet(params)
-        self.model = mjcf.build_model(params)
+        self.fixed_trunk = bool(fixed_trunk)
+        self.model = mjcf.build_model(params, fixed_trunk=self.fixed_trunk)
         self.data = mujoco.MjData(self.model)
         m = self.model
         w = params.section("world")
@@ -210,7 +221,9 @@ class Plant:
                              math.radians(sl["velocity_scale_deg_s"]),              # rad / s
                              0.0, float(self._push["gain_n_per_m_s"]), 0.0, float(c["sphere_radius_m"]),
                              float(ab["min_trunk_height_m"]), float(ab["max_ankle_height_m"]),
-                             math.radians(sl["abort_beyond_deg"])])
+                             math.radians(sl["abort_beyond_deg"]), 1.0, 1.0])
+        self.par[9] = 1.0 if muscles else 0.0
+        self.par[10] = 1.0 if soft_limits else 0.0
         n = self.muscles.n
         self.A = np.zeros(n)
         self.l_ce = np.zeros(n)
@@ -274,7 +287,9 @@ class Plant:
         vel = ini["trunk_velocity_m_s"] if trunk_velocity is None else trunk_velocity
         rpy = [ini["trunk_roll_rad"], ini["trunk_pitch_rad"], ini["trunk_yaw_rad"]] if trunk_rpy is None else trunk_rpy
         self.push_enabled = bool(push)
-        if p.sagittal:
+        if self.fixed_trunk:
+            pass
+        elif p.sagittal:
             def adr(name, kind="qpos"):
                 jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)
                 return m.jnt_qposadr[jid] if kind == "qpos" else m.jnt_dofadr[jid]
@@ -301,6 +316,8 @@ class Plant:
         if place_on_ground:
             r = float(p.section("contact")["sphere_radius_m"])
             lowest = min(self._sd[self.SA[SA_SPHERES + k] + 2] for k in range(8)) - r
+            if self.fixed_trunk:
+                raise ValueError("place_on_ground: not possible with a fixed trunk")
             zadr = (m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "trunk_z")]
                     if p.sagittal else 2)
             d.qpos[zadr] -= lowest
@@ -308,8 +325,8 @@ class Plant:
         self._run_kernel(0)
 
     def _run_kernel(self, mode: int) -> None:
-        # the push acts during the steps that start at t <= duration_s
-        self.par[2] = 1.0 if self.push_enabled and self.time <= float(self._push["duration_s"]) + 1e-9 else 0.0
+        # the push acts for t <= duration_s: during the steps that start before duration_s
+        self.par[2] = 1.0 if self.push_enabled and self.time < float(self._push["duration_s"]) - 1e-9 else 0.0
         self.par[4] = self.v_init
         ms = self.muscles
         _advance(mode, self._qpos, self._qvel, self._qacc, self._sd, self._cfrc, self.JQ, self.JD, self.sign,

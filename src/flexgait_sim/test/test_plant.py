@@ -1,0 +1,198 @@
+"""The plant core: model generation, passive dynamics, energy, symmetry, standing, errors."""
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from flexgait_sim import mjcf
+from flexgait_sim.angles import AngleMap
+from flexgait_sim.layout import Layout
+from flexgait_sim.params import ModelFileError, load_model
+from flexgait_sim.plant import Plant
+from flexgait_sim.standing import load_pattern, reset_standing, standing_posture, standing_time
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_model()
+
+
+def test_model_generated_from_the_file(params):
+    m = mjcf.build_model(params)
+    seg = params.section("segments")
+    # total mass: trunk + 2 (thigh + shank + foot) = 53.5 + 2 (8.5 + 3.5 + 1.25) = 80 kg
+    expected_mass = seg["trunk"]["mass_kg"] + 2 * sum(seg[s]["mass_kg"] for s in ("thigh", "shank", "foot"))
+    assert sum(m.body_mass) == pytest.approx(expected_mass)
+    assert expected_mass == pytest.approx(80.0)
+    # 6 free-trunk DoF + 2 legs x 4 joints = 14 DoF; 4 contact spheres per foot, each paired with the floor
+    assert m.nv == 14
+    assert m.npair == 8
+    sag = mjcf.build_model(load_model(sagittal=True))
+    # sagittal: trunk x, z, pitch + 2 legs x (hip flex, knee, ankle) = 9 DoF
+    assert sag.nv == 9
+
+
+def test_straight_leg_geometry(params):
+    """With all hinges at zero the sole lies hip-to-sole = thigh + shank + ankle height = 1.00 m
+    below the hip, and the hips sit 0.35 m below the trunk reference point."""
+    p = Plant(params)
+    d = p.data
+    d.qpos[:] = 0.0
+    d.qpos[2] = 2.0
+    d.qpos[3] = 1.0
+    mujoco.mj_forward(p.model, d)
+    hip = p.body_point("hip_l")
+    heel = p.body_point("heel_l")
+    assert hip[2] == pytest.approx(2.0 - 0.35)
+    assert hip[1] == pytest.approx(0.10)
+    assert hip[2] - heel[2] == pytest.approx(0.46 + 0.46 + 0.08)
+    assert p.body_point("ball_l")[0] - heel[0] == pytest.approx(0.20)
+
+
+def test_angle_map_round_trip_and_neutral_posture(params):
+    am = AngleMap(params)
+    phi = np.array([2.9, 0.1, 3.0, 1.7, 3.3, -0.05, 2.5, 1.4])
+    assert am.phi_from_q(am.q_from_phi(phi)) == pytest.approx(phi)
+    # hinges at zero = upright straight stance: hip pi, abduction 0, knee pi, ankle pi/2
+    assert am.phi_from_q(np.zeros(8)) == pytest.approx([math.pi, 0, math.pi, math.pi / 2] * 2)
+
+
+def test_hinge_directions_match_internal_angles(params):
+    """A positive internal hip angle change is extension: the foot moves backward (-x). A positive
+    ankle change is plantarflexion: the ball moves down. Abduction moves each foot outward."""
+    p = Plant(params)
+    base = standing_posture(knee_deg=170)
+
+    def points(**delta):
+        post = dict(base)
+        for k, v in delta.items():
+            post[k] += v
+        p.reset(joint_angles=post, trunk_velocity=[0, 0, 0], trunk_position=[0, 0, 2.0], trunk_rpy=[0, 0, 0])
+        return p.body_points()
+
+    ref = points()
+    assert points(hip_flex_l=0.1)["ankle_l"][0] < ref["ankle_l"][0]
+    assert points(ankle_l=0.1)["ball_l"][2] < ref["ball_l"][2]
+    assert points(hip_abd_l=0.1)["ankle_l"][1] > ref["ankle_l"][1]   # left leg moves to +y
+    assert points(hip_abd_r=0.1)["ankle_r"][1] < ref["ankle_r"][1]   # right leg moves to -y
+    assert points(knee_l=-0.3)["ankle_l"][0] < ref["ankle_l"][0]     # knee flexion swings the shank back
+
+
+def test_passive_drop_falls_and_soft_limits_hold(params):
+    """With zero stimulation the body collapses (fall detected within 1 s). The soft limits keep
+    every joint within the 20 deg abort margin beyond its range while it falls; without them the
+    ankles go far past it (the feet fold under the body's weight)."""
+    worst = {}
+    for limits in (True, False):
+        p = Plant(params, soft_limits=limits)
+        reset_standing(p)
+        w = 0.0
+        t_fall = None
+        for _ in range(1000):
+            p.tick(np.zeros(22))
+            w = max(w, float(np.max(np.maximum(p.phi - p.hi, p.lo - p.phi))))
+            if p.fallen:
+                t_fall = p.time
+                break
+        assert t_fall is not None and t_fall < 1.0
+        worst[limits] = math.degrees(w)
+    margin = params.section("soft_limits")["abort_beyond_deg"]
+    assert worst[True] < margin
+    assert worst[False] > worst[True]
+
+
+def test_energy_conserved_without_muscles_damping_contacts():
+    """Muscles, soft limits (the only damping) and contacts off: a free multibody under gravity
+    conserves kinetic + potential energy. With RK4 at 1 ms (local error O(h^5)) the drift over 2 s
+    stays below 1e-4 J while 15 kJ are exchanged between the two forms; with the plant's own
+    semi-implicit Euler (first order) it stays below 0.1 % of the exchange."""
+    drifts = {}
+    for integrator in ("RK4", "Euler"):
+        p = Plant(load_model(overrides={"world": {"mujoco": {"integrator": integrator}}}), muscles=False,
+                  soft_limits=False)
+        m, d = p.model, p.data
+        m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+        m.opt.enableflags |= int(mujoco.mjtEnableBit.mjENBL_ENERGY)
+        p.reset(push=False)
+        d.qvel[3:6] = [0.3, -0.5, 0.2]
+        d.qvel[6:] = [2.0, 0.5, -3.0, 1.0, -1.5, -0.4, 2.5, -2.0]
+        mujoco.mj_forward(m, d)
+        p._run_kernel(0)
+        e0 = d.energy.sum()
+        ke0 = d.energy[1]
+        drift = 0.0
+        for _ in range(2000):
+            p.tick(np.zeros(22))
+            drift = max(drift, abs(d.energy.sum() - e0))
+        exchange = abs(d.energy[1] - ke0)
+        drifts[integrator] = (drift, exchange)
+    assert drifts["RK4"][1] > 1e4
+    assert drifts["RK4"][0] < 1e-4
+    assert drifts["Euler"][0] < 1e-3 * drifts["Euler"][1]
+
+
+def test_symmetric_stimulation_keeps_left_and_right_symmetric(params):
+    """A mirror-symmetric body in a mirror-symmetric state with the same stimulation on both legs
+    stays symmetric: left and right internal angles equal, no lateral drift, no roll. Only
+    floating-point round-off (different summation order of the legs) separates them."""
+    p = Plant(params)
+    stim11, posture = load_pattern()
+    reset_standing(p, posture)
+    stim = np.tile(stim11, 2)
+    lay = p.layout
+    for _ in range(1000):
+        s = p.tick(stim)
+    phi = s[p.afferent_layout.phi]
+    assert phi[lay.leg_joints(0)] == pytest.approx(phi[lay.leg_joints(1)], abs=1e-6)
+    assert s[p.afferent_layout.trunk_pos][1] == pytest.approx(0.0, abs=1e-6)
+    F = s[p.afferent_layout.force]
+    assert F[lay.leg_muscles(0)] == pytest.approx(F[lay.leg_muscles(1)], rel=1e-6, abs=1e-6)
+
+
+def test_stands_five_seconds_with_the_shipped_constant_pattern(params):
+    stim11, posture = load_pattern()
+    t, _ = standing_time(Plant(params), stim11, 5.0, posture)
+    assert t == pytest.approx(5.0)
+
+
+def test_initial_push_reaches_the_target_speed():
+    """For t <= 50 ms a force 7000 (v_init - v_x) N pushes the trunk. With about 80 kg behind it
+    the speed error decays with tau ~ 80/7000 s = 11 ms, so after 50 ms (4.4 tau) about 1 % of the
+    initial 0.3 m/s error is left; the body hangs free here, so nothing else acts along x."""
+    p = Plant()
+    p.reset(initial_speed=1.5, trunk_position=[0.0, 0.0, 3.0])
+    lay = p.afferent_layout
+    for _ in range(50):
+        s = p.tick(np.full(22, 0.01))
+    assert s[lay.trunk_vel][0] == pytest.approx(1.5, abs=0.02)
+    assert p.par[2] == 0.0  # the push is over
+
+
+def test_fall_conditions():
+    p = Plant()
+    p.reset(trunk_position=[0.0, 0.0, 0.95], trunk_velocity=[0, 0, 0])
+    assert p.fallen == "trunk reference below the minimum height"
+
+
+def test_bad_model_file_and_bad_input(tmp_path):
+    with pytest.raises(ModelFileError, match="not found"):
+        load_model(tmp_path / "missing.yaml")
+    bad = tmp_path / "bad.yaml"
+    text = load_model().path.read_text().replace("f_max_n: 6000", "f_max_n: -6000")
+    bad.write_text(text)
+    with pytest.raises(ModelFileError, match=r"muscle VAS.*f_max_n.*positive"):
+        load_model(bad)
+    with pytest.raises(ModelFileError, match="unknown model"):
+        load_model("no_such_model")
+    with pytest.raises(ValueError, match="initial_speed.*not allowed"):
+        Plant().reset(initial_speed=float("nan"))
+
+
+def test_layout_is_declared_once(params):
+    lay = Layout.from_params(params)
+    assert lay.n_muscles == 22 and lay.n_joints == 8
+    assert lay.muscle("SOL_r") == 11 + 9
+    assert lay.layout_id == Layout.from_params(load_model(sagittal=True)).layout_id
+    with pytest.raises(KeyError, match="unknown muscle"):
+        lay.muscle("SOL_x")
