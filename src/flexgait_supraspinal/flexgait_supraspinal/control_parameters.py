@@ -76,6 +76,7 @@ class FieldSpec:
     range_reason: str
 
     def allowed(self) -> str:
+        """The allowed range as text, e.g. "[0.2, 1.5] s"."""
         return f"[{_fmt(self.low)}, {_fmt(self.high)}] {self.unit}"
 
 
@@ -280,6 +281,7 @@ class ControlParameters:
 
     @classmethod
     def from_json(cls, text: str) -> "ControlParameters":
+        """Inverse of :meth:`to_json` (a JSON object holding exactly the field names)."""
         try:
             d = json.loads(text)
         except json.JSONDecodeError as e:

@@ -111,6 +111,7 @@ class Interpolation:
 
     @property
     def extrapolated(self) -> bool:
+        """True when the target lies outside the library's covered region."""
         return not self.inside_covered_region
 
     def to_dict(self) -> dict:
@@ -177,6 +178,7 @@ class GaitLibrary:
 
     @property
     def name(self) -> str:
+        """The file the library was read from, for messages."""
         return str(self.path) if self.path is not None else "<in memory>"
 
     # --- files -------------------------------------------------------------------------------
