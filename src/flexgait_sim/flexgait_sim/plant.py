@@ -69,49 +69,7 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     grf = W[13, :6]
     if mode == 1:
         # --- the sample of t_k: muscle and joint state stored at t_k, the rest from mjData
-        for i in range(nm):
-            sample[o[0] + i] = l_ce[i]
-            sample[o[1] + i] = v_ce[i]
-            sample[o[2] + i] = F[i]
-        for j in range(nj):
-            sample[o[3] + j] = phi[j]
-            sample[o[4] + j] = phidot[j]
-            sample[o[5] + j] = sign[j] * qacc[JD[j]] if JD[j] >= 0 else 0.0
-        r = par[5]
-        total = 0.0
-        cx = 0.0
-        cy = 0.0
-        for leg in range(2):
-            c = 0.0
-            load = 0.0
-            for s in range(4):
-                adr = SA[SA_SPHERES + 4 * leg + s]
-                if sd[adr + 2] < r:       # a sphere penetrates the flat ground
-                    c = 1.0
-                fs = sd[SA[SA_TOUCH + 4 * leg + s]]
-                load += fs
-                cx += fs * sd[adr]
-                cy += fs * sd[adr + 1]
-            sample[o[6] + leg] = c
-            sample[o[7] + leg] = load
-            total += load
-            for k in range(3):
-                grf[3 * leg + k] = cfrc_ext[bodies[1 + leg], 3 + k]
-        if total > 0.0:
-            sample[o[13]] = cx / total
-            sample[o[13] + 1] = cy / total
-            sample[o[13] + 2] = 0.0
-        else:
-            sample[o[13]] = np.nan
-            sample[o[13] + 1] = np.nan
-            sample[o[13] + 2] = np.nan
-        for k in range(3):
-            sample[o[8] + k] = sd[SA[SA_TRUNK_POS] + k]
-            sample[o[10] + k] = sd[SA[SA_TRUNK_VEL] + k]
-            sample[o[11] + k] = sd[SA[SA_TRUNK_ANGVEL] + k]
-            sample[o[12] + k] = sd[SA[SA_COM] + k]
-        for k in range(4):
-            sample[o[9] + k] = sd[SA[SA_TRUNK_QUAT] + k]
+        _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf)
         # --- muscles over [t_k, t_k+1]
         for j in range(nj):
             phi_next[j] = offset[j] + sign[j] * qpos[JQ[j]] if JQ[j] >= 0 else offset[j]
@@ -166,6 +124,60 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     for k in range(qpos.shape[0]):
         if not math.isfinite(qpos[k]) or not math.isfinite(qvel[min(k, qvel.shape[0] - 1)]):
             fall[0] = 4
+    if mode == 0:
+        # after a reset: the sample of the current state (mj_forward made every sensor current)
+        _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf)
+
+
+@nb.njit(cache=True)
+def _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf):
+    """Write one afferent sample from the stored muscle and joint state and mjData's sensors."""
+    o = OFF
+    nm = l_ce.shape[0]
+    nj = JD.shape[0]
+    for i in range(nm):
+        sample[o[0] + i] = l_ce[i]
+        sample[o[1] + i] = v_ce[i]
+        sample[o[2] + i] = F[i]
+    for j in range(nj):
+        sample[o[3] + j] = phi[j]
+        sample[o[4] + j] = phidot[j]
+        sample[o[5] + j] = sign[j] * qacc[JD[j]] if JD[j] >= 0 else 0.0
+    r = par[5]
+    total = 0.0
+    cx = 0.0
+    cy = 0.0
+    for leg in range(2):
+        c = 0.0
+        load = 0.0
+        for s in range(4):
+            adr = SA[SA_SPHERES + 4 * leg + s]
+            if sd[adr + 2] < r:       # a sphere penetrates the flat ground
+                c = 1.0
+            fs = sd[SA[SA_TOUCH + 4 * leg + s]]
+            load += fs
+            cx += fs * sd[adr]
+            cy += fs * sd[adr + 1]
+        sample[o[6] + leg] = c
+        sample[o[7] + leg] = load
+        total += load
+        for k in range(3):
+            grf[3 * leg + k] = cfrc_ext[bodies[1 + leg], 3 + k]
+    if total > 0.0:
+        sample[o[13]] = cx / total
+        sample[o[13] + 1] = cy / total
+        sample[o[13] + 2] = 0.0
+    else:
+        sample[o[13]] = np.nan
+        sample[o[13] + 1] = np.nan
+        sample[o[13] + 2] = np.nan
+    for k in range(3):
+        sample[o[8] + k] = sd[SA[SA_TRUNK_POS] + k]
+        sample[o[10] + k] = sd[SA[SA_TRUNK_VEL] + k]
+        sample[o[11] + k] = sd[SA[SA_TRUNK_ANGVEL] + k]
+        sample[o[12] + k] = sd[SA[SA_COM] + k]
+    for k in range(4):
+        sample[o[9] + k] = sd[SA[SA_TRUNK_QUAT] + k]
 
 
 class Plant:
@@ -253,14 +265,15 @@ class Plant:
     # ------------------------------------------------------------------ state
     def reset(self, initial_speed: float | None = None, joint_angles: dict | None = None,
               trunk_velocity=None, trunk_position=None, trunk_rpy=None, place_on_ground: bool = False,
-              push: bool = True) -> None:
+              push: bool = True) -> np.ndarray:
         """Put the body in its initial state (MODEL_REFERENCE 2.6), or a variant of it.
 
         ``initial_speed``: target of the initial push [m/s] (v_init); ``joint_angles``: overrides
         of internal angles by joint name [rad]; ``trunk_velocity``, ``trunk_position`` [m] and
         ``trunk_rpy`` (roll, pitch, yaw [rad], pitch > 0 leans forward) override the trunk state;
         ``place_on_ground`` shifts the body vertically so that its lowest contact sphere just
-        touches the ground; ``push=False`` disables the initial push.
+        touches the ground; ``push=False`` disables the initial push. Returns the afferent sample
+        of the initial state (what the nervous system would sense at rest before t = 0).
         """
         p = self.params
         m, d = self.model, self.data
@@ -323,6 +336,7 @@ class Plant:
             d.qpos[zadr] -= lowest
             mujoco.mj_forward(m, d)
         self._run_kernel(0)
+        return self.sample
 
     def _run_kernel(self, mode: int) -> None:
         # the push acts for t <= duration_s: during the steps that start before duration_s
@@ -379,6 +393,11 @@ class Plant:
     def body_points(self) -> dict:
         return {f"{pt}_{leg}": self.body_point(f"{pt}_{leg}") for leg in self.params.legs
                 for pt in mjcf.BODY_POINTS} | {"trunk_ref": self.body_point("trunk_ref")}
+
+    def trunk_velocity(self) -> np.ndarray:
+        """Velocity of the trunk reference point [m/s] (world) at the current time."""
+        a = self.SA[SA_TRUNK_VEL]
+        return self._sd[a:a + 3].copy()
 
     def kinetic_energy(self) -> float:
         mujoco.mj_energyVel(self.model, self.data)

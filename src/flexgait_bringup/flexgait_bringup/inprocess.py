@@ -1,0 +1,142 @@
+"""The in-process runner: plant, spinal cord and supraspinal planner composed in one process
+with the same cores and the same delay lines as the ROS node graph (docs/TIMING.md).
+
+Tick k (t_k = k * tick_s), in this order; every pathway between the cores has a delay of at
+least one tick, so the order inside a tick does not change any result:
+  1. the planner computes the descending command of t_k (ascending inputs delayed);
+  2. the spinal cord computes the stimulation of t_k (afferent and descending inputs delayed);
+  3. the plant applies the stimulation generated at t_k - efferent delay, steps t_k -> t_k+1 and
+     returns the completed afferent sample of t_k, which goes to both nervous layers.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from flexgait_sim.delays import DelayLine, Pathways
+from flexgait_sim.gait_measures import GaitMeasures
+from flexgait_sim.params import ModelParams, load_model
+from flexgait_sim.plant import Plant
+from flexgait_spinal.cord import SpinalCord
+from flexgait_supraspinal.control_parameters import ControlParameters
+from flexgait_supraspinal.planner import Supraspinal
+
+from .parameter_set import ParameterSet
+
+
+@dataclass
+class ScheduledCommand:
+    """A control-parameter set to apply at simulated time ``t_s`` (applied at the first tick >= t_s)."""
+
+    t_s: float
+    control: ControlParameters
+    label: str = ""
+
+
+@dataclass
+class RunResult:
+    duration_s: float               # simulated time reached
+    fell: bool
+    fall_time_s: float
+    fall_reason: str | None
+    distance_m: float
+    measures: GaitMeasures
+    wall_s: float
+    ticks: int
+    applied: list = field(default_factory=list)   # (tick, label) of applied commands
+
+    @property
+    def realtime_factor(self) -> float:
+        return self.duration_s / self.wall_s if self.wall_s > 0 else float("inf")
+
+    def summary(self, window_s: float = 10.0) -> dict:
+        m = self.measures
+        t0 = max(0.0, self.duration_s - window_s)
+        w = m.window_stats(t0, self.duration_s)
+        return {"fell": self.fell, "fall_time_s": self.fall_time_s if self.fell else None,
+                "fall_reason": self.fall_reason, "duration_s": self.duration_s, "distance_m": self.distance_m,
+                "cadence_steps_per_min": w["cadence_steps_per_min"], "step_length_m": w["step_length_m"],
+                "speed_m_s": w["speed_m_s"], "steps": len(m.steps),
+                "original_measures": {"mean_speed_m_s": m.mean_speed_m_s, "mean_step_length_m": m.mean_step_length_m,
+                                      "cadence_steps_per_min": m.cadence_steps_per_min, "d_steady": m.d_steady},
+                "wall_s": self.wall_s, "realtime_factor": self.realtime_factor}
+
+
+class InProcessRunner:
+    """One simulation: plant + spinal cord + planner, ticked together."""
+
+    def __init__(self, parameters: ParameterSet | None = None, model: ModelParams | str | None = None, *,
+                 pathways: Pathways | None = None, spinal_form: str = "original", sagittal: bool = False):
+        self.parameters = parameters or ParameterSet.reference()
+        self.model = model if isinstance(model, ModelParams) else load_model(model or "human_3d", sagittal=sagittal)
+        self.pathways = pathways or Pathways.load()
+        ps = self.parameters
+        self.plant = Plant(self.model)
+        self.spinal = SpinalCord(self.model, ps.spinal, self.pathways, form=spinal_form)
+        self.planner = Supraspinal(self.model, ps.planner, ps.control, self.pathways, spinal=ps.spinal,
+                                   spinal_form=spinal_form)
+        self.tick_s = self.pathways.tick_s
+        if abs(self.plant.dt - self.tick_s) > 1e-12:
+            raise ValueError(f"the plant's time step {self.plant.dt} s must equal the control tick {self.tick_s} s")
+        n = self.plant.layout.n_muscles
+        self.initial_stimulation = float(self.plant.muscles.initial_activation)
+        self.efferent = DelayLine(n, self.pathways.efferent_ticks, initial=self.initial_stimulation)
+        self.tick = 0
+
+    def set_parameters(self, ps: ParameterSet) -> None:
+        self.parameters = ps
+        self.spinal.set_parameters(ps.spinal)
+        self.planner.planner = ps.planner
+        self.planner._configure_constants()
+        self.planner.control = ps.control
+
+    def reset(self) -> None:
+        ps = self.parameters
+        s0 = self.plant.reset(initial_speed=ps.control.initial_speed_m_s).copy()
+        self.planner.control = ps.control
+        cmd0 = self.planner.reset(s0)
+        self.spinal.reset(s0, cmd0)
+        self.efferent.reset()
+        self.tick = 0
+        self.measures = GaitMeasures(tick_s=self.tick_s)
+
+    def run(self, duration_s: float, schedule: list[ScheduledCommand] | None = None, *, stop_on_fall: bool = True,
+            on_tick=None) -> RunResult:
+        """Simulate ``duration_s`` from the reset state; ``on_tick(runner, sample)`` sees every tick."""
+        self.reset()
+        plant, spinal, planner, eff, meas = self.plant, self.spinal, self.planner, self.efferent, self.measures
+        al = plant.afferent_layout
+        ci = al.contact.start
+        n = int(round(duration_s / self.tick_s))
+        pending = sorted(schedule or [], key=lambda c: c.t_s)
+        applied = []
+        fall_t = float("nan")
+        t0 = time.perf_counter()
+        k = 0
+        for k in range(n):
+            while pending and pending[0].t_s <= k * self.tick_s + 1e-9:
+                c = pending.pop(0)
+                planner.set_control(c.control)
+                applied.append((k, c.label))
+            desc = planner.step(k)
+            spinal.push_descending(k, desc)
+            stim = spinal.step(k)
+            eff.push(k, stim)
+            sample = plant.tick(eff.read(k))
+            spinal.push_afferent(k, sample)
+            planner.push_afferent(k, sample)
+            meas.update(k * self.tick_s, sample[ci] > 0.5, sample[ci + 1] > 0.5, plant)
+            if on_tick is not None:
+                on_tick(self, sample)
+            if plant.fallen:
+                fall_t = plant.time
+                if stop_on_fall:
+                    break
+        wall = time.perf_counter() - t0
+        self.tick = k + 1
+        return RunResult(duration_s=self.tick * self.tick_s, fell=bool(plant.fallen), fall_time_s=fall_t,
+                         fall_reason=plant.fallen, distance_m=meas.distance_m, measures=meas, wall_s=wall,
+                         ticks=self.tick, applied=applied)

@@ -1,0 +1,189 @@
+"""Gait measures: step detection, step length, cadence, speed and steadiness (MODEL_REFERENCE 6.1-6.2).
+
+One module, used by the optimizer's evaluation, the node graph's metrics and the experiments.
+Fed once per control tick with ground-truth body points and the foot-contact flags (these are
+laboratory measurements of the plant, not signals of the nervous system).
+
+Original-model measures ("CMA Data" in the Simulink model):
+  * step length: |x_heel,L - x_heel,R| along the heading, held at each onset of double support;
+  * mean step length and mean speed: moving averages over the last 10 s (1001 samples every
+    10 ms, the current included) of the held step length and of the forward trunk velocity,
+    pre-filled with 1.0 m and 1.2 m/s;
+  * cadence = 60 * mean speed / mean step length [steps/min];
+  * a steadiness measure d_steady from body-point snapshots one stride apart (section 6.2).
+Per-step records (for tables and GaitMetrics) come from the heel strikes (contact onsets).
+"""
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+
+import numpy as np
+
+SAMPLE_PERIOD_S = 0.01
+WINDOW_SAMPLES = 1001             # 10 s at 10 ms, the current sample included
+PREFILL_STEP_LENGTH_M = 1.0
+PREFILL_SPEED_M_S = 1.2
+STEADY_POINTS = ("ball_r", "ankle_r", "hip_r", "trunk_ref", "hip_l", "ball_l", "ankle_l")
+
+
+def heading_axes(hip_l, hip_r):
+    """Forward and left unit vectors of the heading frame from the hip positions (world z up)."""
+    right = np.array([hip_r[0] - hip_l[0], hip_r[1] - hip_l[1], 0.0])
+    n = math.hypot(right[0], right[1]) or 1.0
+    right /= n
+    fwd = np.array([-right[1], right[0], 0.0])   # up x right
+    return fwd, -right
+
+
+@dataclass
+class StepRecord:
+    t_s: float
+    leg: int                      # 0 left, 1 right: the leg that struck
+    index: int
+    step_length_m: float          # heel-to-heel along the heading at this heel strike
+    step_time_s: float            # since the previous heel strike (of the other leg)
+    speed_m_s: float              # mean forward trunk speed since the previous heel strike
+    x_m: float                    # trunk forward position at the strike
+
+
+@dataclass
+class GaitMeasures:
+    """Accumulates the measures tick by tick (call :meth:`update` every control tick)."""
+
+    tick_s: float = 0.001
+    prefill: bool = True
+    steps: list = field(default_factory=list)
+
+    def __post_init__(self):
+        fill_s = PREFILL_STEP_LENGTH_M if self.prefill else float("nan")
+        fill_v = PREFILL_SPEED_M_S if self.prefill else float("nan")
+        self._sl = deque([fill_s] * WINDOW_SAMPLES, maxlen=WINDOW_SAMPLES)
+        self._v = deque([fill_v] * WINDOW_SAMPLES, maxlen=WINDOW_SAMPLES)
+        self._every = max(1, int(round(SAMPLE_PERIOD_S / self.tick_s)))
+        self._tick = 0
+        self._held_sl = 0.0
+        self._prev_contact = (True, True)
+        self._prev_double = True
+        self._last_strike_t = None
+        self._last_strike_x = None
+        self._n_l = 0
+        self._n_r = 0
+        self._snap_parity = None
+        self._snap_odd = None
+        self._snap_even = None
+        self.ss_dist: list[float] = []
+        self.ss_dist_logged: list[tuple[float, list[float]]] = []
+        self.x0 = None
+        self.x = 0.0
+        self.t = 0.0
+
+    @property
+    def n_steps(self) -> int:
+        return self._n_l + self._n_r
+
+    def update(self, t_s: float, contact_l: bool, contact_r: bool, body) -> None:
+        """One control tick. ``body`` gives the ground truth on demand (read only at gait events
+        and every 10 ms, so a tick without either costs next to nothing): ``body.body_points()``
+        maps point names (heel_l, heel_r, hip_l, hip_r, ankle_*, ball_*, trunk_ref) to world
+        positions [m], ``body.trunk_velocity()`` is the trunk velocity [m/s]."""
+        self.t = t_s
+        double = contact_l and contact_r
+        strike_l = contact_l and not self._prev_contact[0]
+        strike_r = contact_r and not self._prev_contact[1]
+        sample = self._tick % self._every == 0
+        onset = double and not self._prev_double
+        self._prev_double = double
+        self._prev_contact = (contact_l, contact_r)
+        self._tick += 1
+        if not (sample or onset or strike_l or strike_r or self.x0 is None):
+            return
+        points = body.body_points()
+        fwd, _ = heading_axes(points["hip_l"], points["hip_r"])
+        trunk = points["trunk_ref"]
+        if self.x0 is None:
+            self.x0 = float(trunk[0])
+        self.x = float(trunk[0])
+        if onset:
+            self._held_sl = abs(float((np.asarray(points["heel_l"]) - np.asarray(points["heel_r"])) @ fwd))
+        if strike_l:
+            self._heel_strike(t_s, 0, points, fwd)
+        if strike_r:
+            self._heel_strike(t_s, 1, points, fwd)
+        if sample:
+            self._sl.append(self._held_sl)
+            self._v.append(float(np.asarray(body.trunk_velocity()) @ fwd))
+
+    def _heel_strike(self, t_s, leg, points, fwd) -> None:
+        # the original's asymmetric alternating step counter (MODEL_REFERENCE 6.1)
+        if leg == 0:
+            self._n_l = min(max(self._n_l, 0), self._n_r) + 1
+        else:
+            self._n_r = (self._n_l - 1 if self._n_r > self._n_l - 1 else max(self._n_r, 0)) + 1
+        sl = abs(float((np.asarray(points["heel_l"]) - np.asarray(points["heel_r"])) @ fwd))
+        x = float(points["trunk_ref"][0])
+        st = t_s - self._last_strike_t if self._last_strike_t is not None else float("nan")
+        sp = (x - self._last_strike_x) / st if self._last_strike_t is not None and st > 0 else float("nan")
+        self.steps.append(StepRecord(t_s=t_s, leg=leg, index=len(self.steps) + 1, step_length_m=sl,
+                                     step_time_s=st, speed_m_s=sp, x_m=x))
+        self._last_strike_t, self._last_strike_x = t_s, x
+        self._steadiness_snapshot(points, leg)
+
+    def _steadiness_snapshot(self, points, leg) -> None:
+        # snapshots of the vectors right ball -> the other 6 points, latched when
+        # rem(floor(nStep/2), 2) toggles (section 6.2); consecutive ones are one stride apart
+        parity = (self.n_steps // 2) % 2
+        if self._snap_parity is None:
+            self._snap_parity = parity
+            return
+        if parity == self._snap_parity:
+            return
+        self._snap_parity = parity
+        base = np.asarray(points["ball_r"])
+        snap = np.concatenate([np.asarray(points[n]) - base for n in STEADY_POINTS[1:]])
+        if parity == 1:
+            self._snap_odd = snap
+        else:
+            self._snap_even = snap
+        if self._snap_odd is not None and self._snap_even is not None:
+            self.ss_dist.append(float(np.abs(self._snap_odd - self._snap_even).sum()))
+        if leg == 0 and self.ss_dist:
+            self.ss_dist_logged.append((self.t, self.ss_dist[-3:]))
+
+    # ---------------------------------------------------------------- results
+    @property
+    def mean_step_length_m(self) -> float:
+        return float(np.mean(self._sl))
+
+    @property
+    def mean_speed_m_s(self) -> float:
+        return float(np.mean(self._v))
+
+    @property
+    def cadence_steps_per_min(self) -> float:
+        s = self.mean_step_length_m
+        return 60.0 * self.mean_speed_m_s / s if s > 0 else float("nan")
+
+    @property
+    def d_steady(self) -> float:
+        """Sum of the last three stride-to-stride snapshot distances [m] (inf if fewer than 3)."""
+        if len(self.ss_dist) < 3:
+            return float("inf")
+        return float(sum(self.ss_dist[-3:]))
+
+    @property
+    def distance_m(self) -> float:
+        return 0.0 if self.x0 is None else self.x - self.x0
+
+    def window_stats(self, t_from: float, t_to: float | None = None) -> dict:
+        """Per-step means over heel strikes in [t_from, t_to]: cadence, step length, speed."""
+        t_to = self.t if t_to is None else t_to
+        sel = [s for s in self.steps if t_from <= s.t_s <= t_to and math.isfinite(s.step_time_s)]
+        if len(sel) < 2:
+            return {"steps": len(sel), "cadence_steps_per_min": float("nan"), "step_length_m": float("nan"),
+                    "speed_m_s": float("nan")}
+        times = np.array([s.step_time_s for s in sel])
+        return {"steps": len(sel), "cadence_steps_per_min": float(60.0 / times.mean()),
+                "step_length_m": float(np.mean([s.step_length_m for s in sel])),
+                "speed_m_s": float(np.mean([s.speed_m_s for s in sel]))}

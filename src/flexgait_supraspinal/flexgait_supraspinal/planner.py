@@ -1,0 +1,420 @@
+"""The supraspinal planner core (ROS-free): from ascending signals and the high-level control
+parameters to descending commands (paper sections 2.1-2.2; MODEL_REFERENCE section 5).
+
+    planner = Supraspinal(model_params)
+    command0 = planner.reset(initial_afferent)      # the command in force before any input
+    planner.push_afferent(tick, sample)             # ascending pathway, delayed on read
+    command = planner.step(tick)                    # descending vector (DescendingLayout) at tick
+    planner.set_control(control_parameters)         # takes effect at the next step
+
+Per step, with inputs delayed by the ascending pathway:
+  * the gait state machine (fsm.py) decides which leg swings and whether early or late;
+  * swing leg: targets from the control parameters plus balance feedback (paper eq. 4),
+    100 ms filtered for hip pitch and roll; a minimal-jerk plan per DoF (minjerk.py) gives the
+    desired accelerations; swing inverse dynamics on the internal model (internal_model.py);
+  * stance leg: a constant forward trunk acceleration a_x through the stance chain's Jacobian and
+    mass matrix (eqs. 1-3, 5), 10 ms filtered with its state limited to +-150 N m;
+  * torques -> muscle forces (force sharing, eq. 6) -> desired stimulation (Hill inversion,
+    eq. 7) -> stretch-reflex thresholds lambda (eq. 8, flexgait_spinal.stretch_reflex);
+  * the stance hip reference theta0 and each leg's phase go down with lambda and d lambda/dt.
+The heavy part (internal models, force sharing, inversion) runs every ``planner_period_s``
+and at every phase switch; the state machine runs every tick. Between heavy ticks the command
+is held.
+"""
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numba as nb
+import numpy as np
+
+from flexgait_sim.delays import DelayLine, Pathways
+from flexgait_sim.layout import LEFT, RIGHT, Layout
+from flexgait_sim.muscles import C_ECC, C_K, C_N, C_RES, C_W, MuscleSet, force_length, force_velocity
+from flexgait_sim.params import ModelParams, load_model
+from flexgait_sim.signals import AfferentLayout, DescendingLayout
+from flexgait_spinal.parameters import SpinalParameters
+from flexgait_spinal.stretch_reflex import threshold_from_stimulation
+
+from .control_parameters import ControlParameters
+from .force_sharing import ForceSharing, _leg_forces_network
+from .fsm import GaitStateMachine
+from .internal_model import StanceChain, SwingModel
+from .minjerk import minjerk_step
+from .planner_parameters import PlannerParameters
+
+# DoF order of the swing plan: hip pitch, hip roll, knee, ankle (= the leg's joint order)
+HIP, ROLL, KNEE, ANKLE = 0, 1, 2, 3
+
+
+def lpf_alpha(dt: float, T: float) -> float:
+    """Exact discretization of y' = (u - y)/T over a step dt with u held: y += alpha (u - y)."""
+    return 1.0 - math.exp(-dt / T)
+
+
+@nb.njit(cache=True)
+def _pose_leg(qpos, trunk_pos, trunk_quat, phi, qadr, sign, offset):
+    """Write a swing model's trunk pose and one leg's hinge angles (from internal angles)."""
+    for k in range(3):
+        qpos[k] = trunk_pos[k]
+    for k in range(4):
+        qpos[3 + k] = trunk_quat[k]
+    for j in range(4):
+        qpos[qadr[j]] = (phi[j] - offset[j]) * sign[j]
+
+
+@nb.njit(cache=True)
+def _swing_plan(a, O, sw, jsw, jst, early, first, st_ankle, st_foot_xmat, phi_f, phidot_f, Rhf, targ_f, coef, acc,
+                par, qdd, bal, sw_qpos, sw_qvel, sw_qacc, sw_qadr, sw_dadr, sw_sign, sw_offset, ch_qpos, ch_adr,
+                st_sign, st_offset):
+    """Heading frame, balance signals, swing targets (paper eq. 4), their filters, the minimal-jerk
+    plans and the inputs of the two internal models, for one heavy planner tick.
+
+    par = [dt, k_sensor, k_heading, k_target, cd, cv, cd_lat, cv_lat, target_lat, swh, swk, swa,
+           T_hk, T_ar, zero_acc, freeze, textbook, acc_limit]
+    bal (out) = [d, v, d_lat, v_lat, phi_sag, phi_lat, foot_pitch]
+    """
+    dt = par[0]
+    o_phi, o_phidot, o_phiddot = O[3], O[4], O[5]
+    o_tp, o_tq, o_tv = O[8], O[9], O[10]
+    # 10 ms sensor filters of the inverse models (both legs)
+    for j in range(8):
+        if first:
+            phi_f[j] = a[o_phi + j]
+            phidot_f[j] = a[o_phidot + j]
+        else:
+            phi_f[j] += par[1] * (a[o_phi + j] - phi_f[j])
+            phidot_f[j] += par[1] * (a[o_phidot + j] - phidot_f[j])
+    w, x, y, z = a[o_tq], a[o_tq + 1], a[o_tq + 2], a[o_tq + 3]
+    # trunk axes: y (hips, pointing left) and z (hip midpoint -> trunk reference)
+    ry0, ry1, ry2 = 2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)
+    rz0, rz1, rz2 = 2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)
+    n0, n1, n2 = -ry0, -ry1, -ry2                 # left hip -> right hip
+    nh = math.sqrt(n0 * n0 + n1 * n1)
+    if nh == 0.0:
+        nh = 1.0
+    r0, r1 = n0 / nh, n1 / nh                    # right (horizontal)
+    f0, f1 = -r1, r0                             # forward = up x right
+    # heading axes (forward, left, up) as columns, filtered element-wise
+    Rh = np.empty((3, 3))
+    Rh[0, 0], Rh[1, 0], Rh[2, 0] = f0, f1, 0.0
+    Rh[0, 1], Rh[1, 1], Rh[2, 1] = -r0, -r1, 0.0
+    Rh[0, 2], Rh[1, 2], Rh[2, 2] = 0.0, 0.0, 1.0
+    for i in range(3):
+        for j in range(3):
+            if first:
+                Rhf[i, j] = Rh[i, j]
+            else:
+                Rhf[i, j] += par[2] * (Rh[i, j] - Rhf[i, j])
+    phi_sag = -math.atan2(rz0 * f0 + rz1 * f1, rz2)     # < 0 leaning forward
+    phi_lat = math.atan2(-n2, nh)                        # > 0 right hip lower
+    dx, dy = st_ankle[0] - a[o_tp], st_ankle[1] - a[o_tp + 1]
+    d = dx * f0 + dy * f1
+    v = a[o_tv] * f0 + a[o_tv + 1] * f1
+    d_lat = dx * r0 + dy * r1
+    v_lat = a[o_tv] * r0 + a[o_tv + 1] * r1
+    cd, cv, cdl, cvl, tlat = par[4], par[5], par[6], par[7], par[8]
+    hip_in = math.pi - (par[9] + cv * v + cd * d) + phi_sag
+    lat = cvl * v_lat + cdl * d_lat + phi_lat
+    roll_in = (-tlat + lat) if sw == 1 else (tlat + lat)
+    if first:
+        targ_f[0] = hip_in
+        targ_f[1] = roll_in
+    else:
+        targ_f[0] += par[3] * (hip_in - targ_f[0])
+        targ_f[1] += par[3] * (roll_in - targ_f[1])
+    goal = np.empty(4)
+    goal[0] = targ_f[0]
+    goal[1] = targ_f[1] if sw == 1 else -targ_f[1]
+    goal[2] = par[10]
+    goal[3] = par[11]
+    # minimal-jerk plans per DoF: hip pitch and knee over the sub-phase, roll and ankle over the swing
+    textbook = par[16] > 0.5
+    for k in range(4):
+        T_rem = par[12] if (k == 0 or k == 2) else par[13]
+        if T_rem < 1e-6:
+            T_rem = 1e-6
+        j = jsw[k]
+        qdd[k] = minjerk_step(a[o_phi + j], a[o_phidot + j], a[o_phiddot + j], goal[k], T_rem, coef[k], acc[k:k + 1],
+                              dt, par[15], textbook)
+        if qdd[k] > par[17]:
+            qdd[k] = par[17]
+        elif qdd[k] < -par[17]:
+            qdd[k] = -par[17]
+        if par[14] > 0.5:
+            qdd[k] = 0.0
+    # swing inverse dynamics inputs: trunk pose, filtered leg signals, trunk at rest
+    for k in range(3):
+        sw_qpos[k] = a[o_tp + k]
+    for k in range(4):
+        sw_qpos[3 + k] = a[o_tq + k]
+    for i in range(sw_qvel.shape[0]):
+        sw_qvel[i] = 0.0
+        sw_qacc[i] = 0.0
+    for k in range(4):
+        j = jsw[k]
+        sw_qpos[sw_qadr[k]] = (phi_f[j] - sw_offset[k]) * sw_sign[k]
+        sw_qvel[sw_dadr[k]] = phidot_f[j] * sw_sign[k]
+        sw_qacc[sw_dadr[k]] = qdd[k] * sw_sign[k]
+    # stance foot pitch in the filtered heading frame: foot x axis expressed in it
+    fx0, fx1, fx2 = st_foot_xmat[0], st_foot_xmat[3], st_foot_xmat[6]
+    hx = Rhf[0, 0] * fx0 + Rhf[1, 0] * fx1 + Rhf[2, 0] * fx2
+    hz = Rhf[0, 2] * fx0 + Rhf[1, 2] * fx1 + Rhf[2, 2] * fx2
+    foot_pitch = math.atan2(-hz, hx)
+    ch_qpos[0] = foot_pitch
+    for k in range(4):
+        ch_qpos[ch_adr[k]] = (phi_f[jst[k]] - st_offset[k]) * st_sign[k]
+    bal[0], bal[1], bal[2], bal[3], bal[4], bal[5], bal[6] = d, v, d_lat, v_lat, phi_sag, phi_lat, foot_pitch
+
+
+@nb.njit(cache=True)
+def _propulsion_torques(jacp, jacr, M, a_x, leg_dof, st_sign, out):
+    """Paper eq. 3 and 5: q_dd = pinv(A) [a_x, 0, 0, 0] with A = [J_vx; J_wy; M_ball; M_hipabd]
+    (full row rank: pinv(A) = A^T (A A^T)^-1), tau = M q_dd; internal torques of the leg joints."""
+    n = M.shape[0]
+    A = np.empty((4, n))
+    for c in range(n):
+        A[0, c] = jacp[0, c]
+        A[1, c] = jacr[1, c]
+        A[2, c] = M[0, c]
+        A[3, c] = M[3, c]
+    b = np.zeros(4)
+    b[0] = a_x
+    lam = np.linalg.solve(A @ A.T, b)
+    qdd = A.T @ lam
+    tau = M @ qdd
+    for k in range(4):
+        out[k] = tau[leg_dof[k]] * st_sign[k]
+    return tau[0]
+
+
+@nb.njit(cache=True)
+def _thresholds(a, O, forces, MP, C, floor, K_l, h, lam_prev, first, dt, cmd, S_out):
+    """Eq. 7 and 8 for every muscle: S = F/(F_max max(f_l, floor) max(f_v, floor)),
+    lambda = l_ce - (S + h)/K_l, and its rate; writes cmd's threshold and rate blocks."""
+    nm = MP.shape[0]
+    for i in range(nm):
+        l = a[O[0] + i]
+        v = a[O[1] + i]
+        fl = force_length(l / MP[i, 1], C[C_W], C[C_RES])
+        fv = force_velocity(v / MP[i, 2], C[C_N], C[C_K], C[C_ECC])
+        S = (forces[i] / MP[i, 0]) / (max(fl, floor) * max(fv, floor))
+        S_out[i] = S
+        lam = threshold_from_stimulation(S, l, K_l, h)
+        cmd[nm + i] = v if first else (lam - lam_prev[i]) / dt
+        cmd[i] = lam
+        lam_prev[i] = lam
+
+
+class Supraspinal:
+    """State machine, swing and stance planning and the inverse models for both legs."""
+
+    def __init__(self, model_params: ModelParams | str | None = None, planner: PlannerParameters | None = None,
+                 control: ControlParameters | None = None, pathways: Pathways | None = None,
+                 spinal: SpinalParameters | None = None, force_sharing: ForceSharing | None = None,
+                 spinal_form: str = "original"):
+        p = model_params if isinstance(model_params, ModelParams) else load_model(model_params or "human_3d")
+        self.params = p
+        self.layout = Layout.from_params(p)
+        self.al = AfferentLayout(self.layout)
+        self.dl = DescendingLayout(self.layout)
+        self.pathways = pathways or Pathways.load()
+        self.tick_s = self.pathways.tick_s
+        self.planner = planner or PlannerParameters.load()
+        self.control = control or ControlParameters.reference_default()
+        spinal = spinal or SpinalParameters.load()
+        # the inversion must match the spinal cord's stretch reflex: the original form has no h
+        self.K_l = float(spinal.constants.K_l_per_m)
+        self.h = float(spinal.constants.h) if spinal_form == "paper" else 0.0
+        self.muscles = MuscleSet(p)
+        self.force_sharing = force_sharing or ForceSharing(
+            p, network="default" if self.planner.constants["force_sharing"] == "network" else None)
+        self.swing_models = (SwingModel(p, "l"), SwingModel(p, "r"))
+        self.stance_chains = (StanceChain(p, "l"), StanceChain(p, "r"))
+        self.ascending = DelayLine(self.al.size, self.pathways.ascending_ticks)
+        self.fsm = GaitStateMachine()
+        self._configure_constants()
+        self.command = self.dl.empty()
+        self._pending_control: ControlParameters | None = None
+        self.control_applied_tick = 0
+
+    def _configure_constants(self) -> None:
+        c = self.planner.constants
+        self.period_ticks = max(1, int(round(float(c["planner_period_s"]) / self.tick_s)))
+        self.dt_plan = self.period_ticks * self.tick_s
+        self.freeze = float(c["minjerk_freeze_s"])
+        self.acc_limit = float(c["acceleration_limit_rad_s2"])
+        self.early_fraction = float(c["early_fraction"])
+        self.textbook = c["minjerk_form"] == "textbook"
+        self.method = c["force_sharing"]
+        self.t_target = float(c["target_filter_s"])
+        self.t_sensor = float(c["sensor_filter_s"])
+        self.t_heading = float(c["heading_filter_s"])
+        self.t_prop = float(c["propulsion_filter_s"])
+        self.prop_limit = float(c["propulsion_torque_limit_n_m"])
+        self.hill_floor = float(c["hill_floor"])
+        self.target_lat = float(c["target_lat_rad"])
+        self.textbook_flag = 1.0 if self.textbook else 0.0
+        g = self.planner
+        self._gains_early = np.array([g.gain("cd_early"), g.gain("cv_early"), g.gain("cd_lat_early"), g.gain("cv_lat_early")])
+        self._gains_late = np.array([g.gain("cd_late"), g.gain("cv_late"), g.gain("cd_lat_late"), g.gain("cv_lat_late")])
+        self._leg_joint_idx = [np.arange(4 * leg, 4 * leg + 4) for leg in (LEFT, RIGHT)]
+
+    # ------------------------------------------------------------------ state
+    def reset(self, initial_afferent: np.ndarray) -> np.ndarray:
+        """Start at t = 0 (state S0) with the body's initial sample; returns the first command."""
+        self.ascending.reset()
+        self.ascending.initial = np.asarray(initial_afferent, float).copy()
+        self.fsm.reset(0.0)
+        a = self.ascending.initial
+        self._phi_f = np.zeros(self.layout.n_joints)     # 10 ms filtered joint angles and rates
+        self._phidot_f = np.zeros(self.layout.n_joints)
+        self._R_heading_f = np.eye(3)         # element-wise filtered heading matrix
+        self._targ_f = np.zeros(2)            # 100 ms filtered hip-pitch and roll targets
+        self._coef = np.zeros((4, 6))         # minimal-jerk coefficients (held when frozen)
+        self._acc = np.zeros(4)               # jerk integrators = desired accelerations
+        self._prop = np.zeros((2, 4))         # filtered stance torques per leg
+        self._tau_st = np.zeros(4)
+        self._lambda_prev = np.zeros(self.layout.n_muscles)
+        self._lambda_first = True
+        self._last_heavy_tick = None
+        self._bal = np.zeros(7)
+        self._par = np.zeros(18)
+        self.tau = np.zeros((2, 4))           # torques handed to force sharing, per leg
+        self.forces = np.zeros(self.layout.n_muscles)
+        self.stimulation_desired = np.zeros(self.layout.n_muscles)
+        self.qdd_des = np.zeros(4)
+        self._pending_control = None
+        self.control_applied_tick = 0
+        self.command = self._plan(0, a, switched=True, first=True)
+        self._last_heavy_tick = None     # the first step recomputes tick 0 with the real inputs
+        self._lambda_first = True
+        return self.command.copy()
+
+    def set_control(self, control: ControlParameters) -> None:
+        """Switch to a new control-parameter set at the next step, whatever the gait phase."""
+        self._pending_control = control
+
+    def push_afferent(self, tick: int, sample) -> None:
+        self.ascending.push(tick, sample)
+
+    def push_afferent_batch(self, first_tick: int, samples) -> None:
+        self.ascending.push_batch(first_tick, samples)
+
+    def ready_until(self) -> int:
+        return self.ascending.readable_until()
+
+    # ------------------------------------------------------------------ one tick
+    def step(self, tick: int) -> np.ndarray:
+        """The descending command generated at ``tick`` (a view of the planner's buffer)."""
+        if self._pending_control is not None:
+            self.control = self._pending_control
+            self._pending_control = None
+            self.control_applied_tick = tick
+        a = self.ascending.read(tick)
+        t = tick * self.tick_s
+        cf, cr = a[self.al.contact]
+        switched = self.fsm.update(t, cf > 0.5, cr > 0.5, self.control.swing_duration_s)
+        heavy = switched or (tick % self.period_ticks == 0)
+        if heavy:
+            self.command = self._plan(tick, a, switched=switched)
+        else:
+            ph = self.fsm.leg_phases()
+            self.command[self.dl.phase] = ph
+        return self.command
+
+    # ------------------------------------------------------------------ the heavy part
+    def _plan(self, tick: int, a: np.ndarray, *, switched: bool, first: bool = False) -> np.ndarray:
+        al, dl, cp = self.al, self.dl, self.control
+        t = tick * self.tick_s
+        dt = self.tick_s if self._last_heavy_tick is None else (tick - self._last_heavy_tick) * self.tick_s
+        self._last_heavy_tick = tick
+        fsm = self.fsm
+        sw, st = fsm.swing_leg, fsm.stance_leg
+        if switched:
+            # jerk integrators restart at each early/late switch (hip, knee) and each new swing
+            self._acc[HIP] = 0.0
+            self._acc[KNEE] = 0.0
+            if fsm.early:
+                self._acc[ROLL] = 0.0
+                self._acc[ANKLE] = 0.0
+        # ---- stance leg's internal-model kinematics: stance ankle (CoP stand-in) and foot
+        sm_st, sm_sw = self.swing_models[st], self.swing_models[sw]
+        jst, jsw = self._leg_joint_idx[st], self._leg_joint_idx[sw]
+        O = al.offsets
+        _pose_leg(sm_st.data.qpos, a[al.trunk_pos], a[al.trunk_quat], a[al.phi][jst], sm_st.qadr, sm_st.sign,
+                  sm_st.offset)
+        mujoco.mj_kinematics(sm_st.model, sm_st.data)
+        # ---- balance, targets, minimal-jerk plans, inputs of the swing and stance models
+        g = self.planner
+        tag = "early" if fsm.early else "late"
+        targets = cp.swing_targets(tag)
+        T_sw = cp.swing_duration_s
+        t_state = fsm.time_in_state(t)
+        par = self._par
+        par[0] = dt
+        par[1] = lpf_alpha(dt, self.t_sensor)
+        par[2] = lpf_alpha(dt, self.t_heading)
+        par[3] = lpf_alpha(dt, self.t_target)
+        par[4:8] = self._gains_early if fsm.early else self._gains_late
+        par[8] = self.target_lat
+        par[9], par[10], par[11] = targets.thigh_flexion_world_rad, targets.knee_internal_rad, targets.ankle_rad
+        par[12] = (self.early_fraction if fsm.early else 1.0 - self.early_fraction) * T_sw - t_state
+        par[13] = T_sw - (t - fsm.swing_started_s)
+        par[14] = 1.0 if fsm.late_time(t) >= (1.0 - self.early_fraction) * T_sw - 1e-9 else 0.0
+        par[15], par[16], par[17] = self.freeze, self.textbook_flag, self.acc_limit
+        chain = self.stance_chains[st]
+        _swing_plan(a, O, sw, jsw, jst, fsm.early, first, sm_st.data.site_xpos[sm_st.site["ankle"]],
+                    sm_st.data.xmat[sm_st.foot_body], self._phi_f, self._phidot_f, self._R_heading_f, self._targ_f,
+                    self._coef, self._acc, par, self.qdd_des, self._bal, sm_sw.data.qpos, sm_sw.data.qvel,
+                    sm_sw.data.qacc, sm_sw.qadr, sm_sw.dadr, sm_sw.sign, sm_sw.offset, chain.data.qpos,
+                    chain.leg_dof, chain.sign, chain.offset)
+        # ---- swing inverse dynamics (5.4) and the stance chain (5.5) on MuJoCo
+        mujoco.mj_inverse(sm_sw.model, sm_sw.data)
+        tau_sw = sm_sw.data.qfrc_inverse[sm_sw.dadr] * sm_sw.sign
+        mujoco.mj_fwdPosition(chain.model, chain.data)
+        mujoco.mj_jacSite(chain.model, chain.data, chain.jacp, chain.jacr, chain.com_site)
+        mujoco.mj_fullM(chain.model, chain.data, chain.M)
+        _propulsion_torques(chain.jacp, chain.jacr, chain.M, cp.propulsion_m_s2, chain.leg_dof, chain.sign,
+                            self._tau_st)
+        kp = lpf_alpha(dt, self.t_prop)
+        prop = self._prop
+        prop[st] += kp * (self._tau_st - prop[st])
+        prop[sw] += kp * (0.0 - prop[sw])            # the stance gate: the swing leg's filter decays
+        np.clip(prop, -self.prop_limit, self.prop_limit, out=prop)   # a limited integrator, no wind-up
+        self.tau[st] = prop[st]
+        self.tau[sw] = tau_sw
+        # ---- torques -> forces -> stimulation -> thresholds (eqs. 6-8)
+        lay = self.layout
+        for leg in (LEFT, RIGHT):
+            sl = lay.leg_muscles(leg)
+            self._leg_forces(self.tau[leg], a[al.phi][self._leg_joint_idx[leg]], self.forces[sl])
+        cmd = self.command
+        ms = self.muscles
+        _thresholds(a, O, self.forces, ms.MP, ms.C, self.hill_floor, self.K_l, self.h, self._lambda_prev,
+                    self._lambda_first, dt, cmd, self.stimulation_desired)
+        self._lambda_first = False
+        cmd[dl.hip_ref] = cp.stance_hip_reference_rad
+        cmd[dl.phase] = fsm.leg_phases()
+        return cmd
+
+    @property
+    def balance(self) -> dict:
+        """Balance signals of the last heavy tick (d, v, d_lat, v_lat [m, m/s], phi_sag, phi_lat, foot pitch [rad])."""
+        return dict(zip(("d", "v", "d_lat", "v_lat", "phi_sag", "phi_lat", "foot_pitch"), self._bal.tolist()))
+
+    def _leg_forces(self, tau4, phi4, out) -> None:
+        fs = self.force_sharing
+        if self.method == "exact":
+            out[:] = fs.leg_forces(tau4, phi4, method="exact")
+            return
+        net = fs.network
+        if _leg_forces_network(tau4, phi4, fs._jidx, fs.sagittal_index, fs.frontal_index, fs.frontal_arms_m,
+                               fs._fr_sum_pos, fs._fr_sum_neg, net.tau_scale_nm, net.angle_lo_rad, net.angle_hi_rad,
+                               net.homogeneous, net.W1, net.b1, net.W2, net.b2, fs.f_max_sagittal, fs._tau3,
+                               fs._sag, out):
+            raise ValueError(f"force sharing: non-finite torques or angles (tau={tau4.tolist()}, phi={phi4.tolist()})")
+
+    def initial_command(self) -> np.ndarray:
+        return self.command.copy()
