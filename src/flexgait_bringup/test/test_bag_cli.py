@@ -19,15 +19,18 @@ from flexgait_bringup.recording.player import play
 
 @pytest.fixture()
 def small_bag(tmp_path):
-    """/chatter: String 'm<i>' at i * 10 ms, i < 100; /status: latched String at 0."""
+    """/bagtest/chatter: String 'm<i>' at i * 10 ms, i < 100; /bagtest/status: latched String at 0.
+
+    Topic names of their own: another test run that drew the same ROS domain must not feed them.
+    """
     from std_msgs.msg import String
 
     with BagWriter(tmp_path, run_id="small", manifest={"seed": 42, "code_version": "v-test"}) as w:
-        w.add_topic("/status", "std_msgs/msg/String", latched=True)
-        w.add_topic("/chatter", "std_msgs/msg/String")
-        w.write("/status", 0, String(data="ready"))
+        w.add_topic("/bagtest/status", "std_msgs/msg/String", latched=True)
+        w.add_topic("/bagtest/chatter", "std_msgs/msg/String")
+        w.write("/bagtest/status", 0, String(data="ready"))
         for i in range(100):
-            w.write("/chatter", i * 10_000_000, String(data=f"m{i}"))
+            w.write("/bagtest/chatter", i * 10_000_000, String(data=f"m{i}"))
     return w.path
 
 
@@ -46,15 +49,15 @@ def test_info_names_topics_counts_and_run(small_bag, capsys):
     # 100 chatter + 1 status; last message at 99 * 10 ms
     assert "Messages:          101" in out
     assert "Duration:          0.990000000 s" in out
-    assert "Topic: /chatter | Type: std_msgs/msg/String | Count: 100" in out
-    assert "Topic: /status | Type: std_msgs/msg/String | Count: 1 | Serialization Format: cdr | latched" in out
+    assert "Topic: /bagtest/chatter | Type: std_msgs/msg/String | Count: 100" in out
+    assert "Topic: /bagtest/status | Type: std_msgs/msg/String | Count: 1 | Serialization Format: cdr | latched" in out
     assert "Run id:            small" in out and "Seed:              42" in out and "v-test" in out
 
 
 def test_info_json_and_errors(small_bag, tmp_path, capsys):
     assert cli.main(["bag", "info", "--json", str(small_bag)]) == 0
     d = json.loads(capsys.readouterr().out)
-    assert d["message_count"] == 101 and d["complete"] and d["topics"]["/status"]["latched"]
+    assert d["message_count"] == 101 and d["complete"] and d["topics"]["/bagtest/status"]["latched"]
     bad = tmp_path / "bad.mcap"
     bad.write_bytes(b"\x89MCAP0\r\n" + b"garbage: not a header record")  # magic, then no Header
     assert cli.main(["bag", "info", str(bad)]) == 2
@@ -140,20 +143,20 @@ def test_play_schedule_rate_offset_loop_and_clock(small_bag):
     events = []
     stats = play(r, lambda t, d: events.append((clock.t, t, d)), lambda ns: events.append((clock.t, "/clock", ns)),
                  rate=2.0, clock_hz=50.0, now=clock.now, sleep=clock.sleep, read_ahead=False)
-    pubs = [(t, topic) for t, topic, _ in events if topic == "/chatter"]
+    pubs = [(t, topic) for t, topic, _ in events if topic == "/bagtest/chatter"]
     # at rate 2 the 10 ms recorded spacing becomes 5 ms: message i at 100 s + i * 5 ms
-    assert [topic for _, topic in pubs] == ["/chatter"] * 100
+    assert [topic for _, topic in pubs] == ["/bagtest/chatter"] * 100
     assert all(abs(t - (100.0 + i * 0.005)) < 1e-9 for i, (t, _) in enumerate(pubs))
     # /clock at most 50 per bag second: every 20 ms of bag time = every 2nd message, 0 .. 980 ms
     clocks = [ns for _, topic, ns in events if topic == "/clock"]
     assert clocks == [i * 20_000_000 for i in range(50)]
     assert stats.published == 101 and stats.loops == 1 and not stats.stopped
 
-    # start 0.5 s in: the latched /status (at 0) comes first, then chatter from message 50 on
+    # start 0.5 s in: the latched status (at 0) comes first, then chatter from message 50 on
     events.clear()
     play(r, lambda t, d: events.append((clock.t, t, d)), None, start_offset_s=0.5, now=clock.now,
          sleep=clock.sleep, read_ahead=False)
-    assert [topic for _, topic, _ in events[:2]] == ["/status", "/chatter"]
+    assert [topic for _, topic, _ in events[:2]] == ["/bagtest/status", "/bagtest/chatter"]
     assert len(events) == 1 + 50
 
     # --loop: two passes when the stop request comes during the second
@@ -180,14 +183,15 @@ def test_play_republishes_in_order_with_the_recorded_spacing(small_bag):
     from rosgraph_msgs.msg import Clock
     from std_msgs.msg import String
 
-    recorded = {d: log for _, log, d, _ in BagReader(small_bag).raw_messages(["/chatter"])}
+    recorded = {d: log for _, log, d, _ in BagReader(small_bag).raw_messages(["/bagtest/chatter"])}
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     node = rclpy.create_node("bag_play_test", context=ctx)
     ex = SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
     chatter, clocks, status = [], [], []
-    node.create_subscription(String, "/chatter", lambda raw: chatter.append((time.monotonic(), raw)), 1000, raw=True)
+    node.create_subscription(String, "/bagtest/chatter", lambda raw: chatter.append((time.monotonic(), raw)),
+                             1000, raw=True)
     node.create_subscription(Clock, "/clock", lambda m: clocks.append(m.clock.sec * 10 ** 9 + m.clock.nanosec), 1000)
     late = None
     proc = subprocess.Popen([sys.executable, "-m", "flexgait_bringup.cli", "bag", "play", str(small_bag),
@@ -200,7 +204,7 @@ def test_play_republishes_in_order_with_the_recorded_spacing(small_bag):
             ex.spin_once(timeout_sec=0.01)
             if late is None and len(chatter) >= 20:
                 # a late joiner: transient-local durability still hands it the latched /status
-                late = node.create_subscription(String, "/status", lambda m: status.append(m.data),
+                late = node.create_subscription(String, "/bagtest/status", lambda m: status.append(m.data),
                                                 QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
             if exited is None and proc.poll() is not None:
                 exited = time.monotonic()

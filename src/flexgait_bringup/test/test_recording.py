@@ -13,7 +13,6 @@ import subprocess
 import sys
 import textwrap
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -157,6 +156,17 @@ def test_bad_type_names_are_rejected_clearly():
     with pytest.raises(definitions.InterfaceError, match="not installed"):
         definitions.message_definition("no_such_pkg/msg/Thing")
     assert definitions.normalize_type("std_msgs/String") == "std_msgs/msg/String"
+
+
+def test_a_msg_file_edited_since_the_build_is_refused():
+    # std_msgs/String is built with one field `string data`; a .msg text with one more field
+    # describes data the built class does not produce
+    definitions.check_against_class("std_msgs/msg/String", "string data\n")
+    definitions.check_against_class("std_msgs/msg/String", "# comment\nint32 LIMIT = 3\nstring data  # x\n")
+    with pytest.raises(definitions.InterfaceError, match=r"fields differ: extra.*rebuild"):
+        definitions.check_against_class("std_msgs/msg/String", "string data\nint32 extra\n")
+    with pytest.raises(definitions.InterfaceError, match="fields differ: data"):
+        definitions.check_against_class("std_msgs/msg/String", "float64 data\n")
 
 
 def test_cdr_length_of_an_empty_joint_state():

@@ -44,7 +44,7 @@ def _element(type_str: str):
     if type_str in _SIZES:
         n = _SIZES[type_str]
         return lambda buf, pos: _align(pos, n) + n
-    if type_str == "string" or type_str.startswith("string<="):
+    if type_str == "string" or type_str.startswith("string<"):  # rclpy spells bounded ones string<N>
         def skip_string(buf, pos):
             pos = _align(pos, 4)
             return pos + 4 + _U32.unpack_from(buf, pos)[0]

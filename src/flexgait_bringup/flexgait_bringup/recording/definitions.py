@@ -79,6 +79,66 @@ def field_types(text: str, pkg: str) -> list[str]:
     return out
 
 
+# .msg primitive names -> the names rclpy's get_fields_and_field_types() uses
+_PY_NAMES = {"float64": "double", "float32": "float", "bool": "boolean", "byte": "octet", "char": "uint8"}
+
+
+def _shape(type_str: str, pkg: str, from_msg: bool) -> tuple:
+    """(container, element, size) of a field type written in .msg or in rclpy's notation."""
+    if from_msg:
+        container, size = "scalar", None
+        if type_str.endswith("]"):
+            type_str, dims = type_str[:-1].split("[", 1)
+            container, size = ("array", int(dims)) if dims.isdigit() else ("sequence", None)
+        elem = type_str.split("<=", 1)[0]
+        elem = _PY_NAMES.get(elem, elem)
+    else:
+        if type_str.startswith("sequence<"):
+            container, size, elem = "sequence", None, type_str[len("sequence<"):-1].split(",")[0].strip()
+        elif type_str.endswith("]"):
+            elem, dims = type_str[:-1].split("[", 1)
+            container, size = "array", int(dims)
+        else:
+            container, size, elem = "scalar", None, type_str
+        elem = elem.split("<", 1)[0]
+    if elem not in PRIMITIVES and elem not in _PY_NAMES.values() and elem not in ("octet", "wstring"):
+        elem = normalize_type(elem if "/" in elem else f"{pkg}/{elem}")
+    return container, elem, size
+
+
+def msg_fields(text: str, pkg: str) -> list[tuple[str, tuple]]:
+    """(name, shape) of the fields of a .msg text, constants left out."""
+    out = []
+    for raw in text.splitlines():
+        line = raw.split("#", 1)[0].strip()
+        parts = line.split()
+        if len(parts) < 2 or "=" in line.split(None, 1)[1].split()[0] or (len(parts) > 2 and parts[2].startswith("=")):
+            continue  # blank, comment, or a constant (NAME=value / NAME = value)
+        out.append((parts[1], _shape(parts[0], pkg, from_msg=True)))
+    return out
+
+
+def check_against_class(type_name: str, text: str) -> None:
+    """Raise InterfaceError when a .msg text does not describe the built Python class.
+
+    The installed .msg may be a symlink to a source file edited since the last build; the bag
+    would then describe fields that the recorded CDR (made by the built class) does not hold.
+    """
+    pkg = type_name.split("/")[0]
+    cls = message_class(type_name)
+    built = [(name, _shape(t, pkg, from_msg=False)) for name, t in cls.get_fields_and_field_types().items()]
+    declared = msg_fields(text, pkg)
+    if [(n, (c, e.replace("/msg/", "/"), s)) for n, (c, e, s) in declared] != \
+            [(n, (c, e.replace("/msg/", "/"), s)) for n, (c, e, s) in built]:
+        names_d, names_b = [n for n, _ in declared], [n for n, _ in built]
+        diff = sorted(set(names_d) ^ set(names_b)) or [n for (n, a), (_, b) in zip(declared, built) if a != b]
+        path = _msg_file(type_name, ".msg")
+        where = f"{path} (-> {path.resolve()})" if path.is_symlink() else str(path)
+        raise InterfaceError(
+            f"{where} does not match the built {type_name} (fields differ: "
+            f"{', '.join(diff) or 'order'}); rebuild the interfaces (ros2_ws/setup.sh) before recording")
+
+
 @functools.lru_cache(maxsize=None)
 def message_definition(type_name: str) -> str:
     """The full definition rosbag2 stores as a ``ros2msg`` schema.
@@ -88,6 +148,7 @@ def message_definition(type_name: str) -> str:
     """
     top = normalize_type(type_name)
     parts = [msg_text(top).rstrip("\n")]
+    check_against_class(top, parts[0])
     seen = {top}
     queue = field_types(parts[0], top.split("/")[0])
     while queue:
@@ -96,6 +157,7 @@ def message_definition(type_name: str) -> str:
             continue
         seen.add(dep)
         text = msg_text(dep).rstrip("\n")
+        check_against_class(dep, text)
         parts.append(f"{SEPARATOR}\nMSG: {dep}\n{text}")
         queue.extend(d for d in field_types(text, dep.split("/")[0]) if d not in seen)
     return "\n".join(parts) + "\n"
