@@ -181,6 +181,20 @@ def test_cdr_length_of_an_empty_joint_state():
     assert len(raw) >= 36
 
 
+def test_cdr_length_with_bounded_strings_and_sequences():
+    from rclpy.serialization import serialize_message
+    from rmw_dds_common.msg import NodeEntitiesInfo
+    from shape_msgs.msg import SolidPrimitive
+
+    # SolidPrimitive: type uint8 (1) -> 1; dimensions float64[<=3], empty: aligned count -> 8;
+    # polygon.points, empty: count -> 12; plus the 4-byte header = 16
+    assert cdr_length(serialize_message(SolidPrimitive()), "shape_msgs/msg/SolidPrimitive") == 16
+    # string<=256 'a': 4 + 2 -> 6; 'b': aligned to 8, 4 + 2 -> 14; two empty sequences: aligned
+    # to 16, 4 + 4 -> 24; plus the header = 28
+    raw = serialize_message(NodeEntitiesInfo(node_namespace="a", node_name="b"))
+    assert cdr_length(raw, "rmw_dds_common/msg/NodeEntitiesInfo") == 28
+
+
 def test_time_to_ns():
     from builtin_interfaces.msg import Time
     from std_msgs.msg import Header
@@ -306,6 +320,23 @@ def test_out_of_order_writes_come_back_in_log_time_order(tmp_path):
             w.write("/t", log, b"\x00\x01\x00\x00\x01\x00\x00\x00\x00")  # CDR of String(data='')
     got = [log for _, log, _, _ in BagReader(w.path).raw_messages()]
     assert got == sorted(logs)
+
+
+def test_a_quiet_chunk_is_written_after_chunk_wall_s(tmp_path):
+    from std_msgs.msg import String
+
+    with BagWriter(tmp_path, run_id="quiet", chunk_wall_s=0.2) as w:
+        w.add_topic("/event", "std_msgs/msg/String")
+        w.write("/event", 0, String(data="once"))
+        assert w.messages_on_disk == 0          # still in the open chunk
+        # the writer's own timer writes a chunk open for 0.2 s; it wakes every 0.05 s, so well
+        # within 2 s on a busy machine
+        deadline = time.monotonic() + 2.0
+        while w.messages_on_disk == 0 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert w.messages_on_disk == 1
+        # readable now, before close: the scan finds the chunk
+        assert [m.data for _, _, m in BagReader(w.path).messages()] == ["once"]
 
 
 def test_uncompressed_and_lz4_bags_read_back(tmp_path):

@@ -185,6 +185,7 @@ class BagWriter:
             raise BagError(f"cannot create bag directory {self.path}: {exc.strerror}") from None
 
         self._lock = threading.RLock()
+        self._stop_flusher = threading.Event()
         self._fd = None
         self._closed = False
         self._finalized = False
@@ -217,6 +218,12 @@ class BagWriter:
         self._st = _Committed(len(head), 0, 0, {}, 0, _MAX_TIME_NS, 0, _OpenChunk())
         self._write_metadata_yaml()
         _open_writers.add(self)
+        # a chunk that stops growing (quiet topics, a paused run) is written after chunk_wall_s
+        # anyway, so that a kill loses at most about that much wall time of data
+        self._stop_flusher = threading.Event()
+        self._flusher = threading.Thread(target=self._flush_when_idle, name=f"bag-flush-{self.run_id}",
+                                         daemon=True)
+        self._flusher.start()
 
     # ------------------------------------------------------------------ topics and messages
     def add_topic(self, topic: str, type_name: str, *, latched: bool = False,
@@ -287,6 +294,18 @@ class BagWriter:
                   or time.monotonic() - oc.opened >= self._chunk_wall_s):
                 self._write_chunk()
 
+    def _flush_when_idle(self) -> None:
+        while not self._stop_flusher.wait(self._chunk_wall_s / 4):
+            with self._lock:
+                if self._closed:
+                    return
+                oc = self._st.pending
+                if oc.msgs and time.monotonic() - oc.opened >= self._chunk_wall_s:
+                    try:
+                        self._write_chunk()
+                    except BagError:
+                        return  # the next write() or close() reports it to the caller
+
     def flush(self) -> None:
         """Write the open chunk now (a recorder calls this on a wall timer when traffic stops)."""
         with self._lock:
@@ -339,6 +358,7 @@ class BagWriter:
                 os.close(self._fd)
                 self._fd = None
             self._closed = True
+            self._stop_flusher.set()
             self._write_metadata_yaml()
             _write_json_atomic(self.path / "manifest.json", self._manifest)
             _open_writers.discard(self)
