@@ -132,6 +132,7 @@ class BagReader:
 
     @property
     def size_bytes(self) -> int:
+        """Size of the MCAP file [B]."""
         return self._size
 
     @property
@@ -191,6 +192,7 @@ class BagReader:
                                f"deserialize as {tname}: {exc}") from None
 
     def close(self) -> None:
+        """Close the file (also done by the ``with`` block)."""
         self._file.close()
 
     def __enter__(self) -> "BagReader":

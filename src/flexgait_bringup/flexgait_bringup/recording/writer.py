@@ -220,7 +220,6 @@ class BagWriter:
         _open_writers.add(self)
         # a chunk that stops growing (quiet topics, a paused run) is written after chunk_wall_s
         # anyway, so that a kill loses at most about that much wall time of data
-        self._stop_flusher = threading.Event()
         self._flusher = threading.Thread(target=self._flush_when_idle, name=f"bag-flush-{self.run_id}",
                                          daemon=True)
         self._flusher.start()
@@ -307,7 +306,7 @@ class BagWriter:
                         return  # the next write() or close() reports it to the caller
 
     def flush(self) -> None:
-        """Write the open chunk now (a recorder calls this on a wall timer when traffic stops)."""
+        """Write the open chunk now (the writer's timer does it anyway after ``chunk_wall_s``)."""
         with self._lock:
             if not self._closed:
                 self._write_chunk()
@@ -398,6 +397,7 @@ class BagWriter:
 
     @property
     def closed(self) -> bool:
+        """True once ``close()`` has finished."""
         return self._closed
 
     @property
