@@ -120,4 +120,14 @@ if ! stamp_ok colcon "$COLCON_HASH" || [[ ! -f "$WS_DIR/install/setup.bash" ]]; 
 else
   say "workspace build up to date"
 fi
+# ---------------------------------------------------------------- 7. compiled model kernels
+# numba caches each kernel on first use; compiling them here once keeps node start-up and test
+# runs fast (the cache folder is keyed by the kernels' sources, see flexgait_sim/_numba_cache.py)
+(
+  cd "$ROOT_DIR"
+  # shellcheck disable=SC1091
+  source "$WS_DIR/env.sh" >/dev/null
+  python -c "import flexgait_sim, os, sys; sys.exit(0 if os.path.isdir(os.environ['NUMBA_CACHE_DIR']) and os.listdir(os.environ['NUMBA_CACHE_DIR']) else 1)" \
+    || python -m flexgait_bringup.warmup
+) || die "compiling the model kernels failed"
 say "done: now run 'source ros2_ws/env.sh'"

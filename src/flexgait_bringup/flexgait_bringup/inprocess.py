@@ -93,7 +93,8 @@ class InProcessRunner:
         self.planner._configure_constants()
         self.planner.control = ps.control
 
-    def reset(self) -> None:
+    def reset(self) -> tuple[np.ndarray, np.ndarray]:
+        """Initial state at t = 0; returns the initial afferent sample and descending command."""
         ps = self.parameters
         s0 = self.plant.reset(initial_speed=ps.control.initial_speed_m_s).copy()
         self.planner.control = ps.control
@@ -102,11 +103,18 @@ class InProcessRunner:
         self.efferent.reset()
         self.tick = 0
         self.measures = GaitMeasures(tick_s=self.tick_s)
+        return s0, cmd0
 
     def run(self, duration_s: float, schedule: list[ScheduledCommand] | None = None, *, stop_on_fall: bool = True,
-            on_tick=None) -> RunResult:
-        """Simulate ``duration_s`` from the reset state; ``on_tick(runner, sample)`` sees every tick."""
-        self.reset()
+            on_tick=None, recorder=None, on_switch=None) -> RunResult:
+        """Simulate ``duration_s`` from the reset state.
+
+        ``on_tick(runner, sample)`` sees every tick; ``recorder`` (InProcessRecorder) records the
+        run's topics; ``on_switch(tick, command)`` is told when a scheduled command takes effect.
+        """
+        s0, cmd0 = self.reset()
+        if recorder is not None:
+            recorder.start(s0, cmd0)
         plant, spinal, planner, eff, meas = self.plant, self.spinal, self.planner, self.efferent, self.measures
         al = plant.afferent_layout
         ci = al.contact.start
@@ -121,11 +129,17 @@ class InProcessRunner:
                 c = pending.pop(0)
                 planner.set_control(c.control)
                 applied.append((k, c.label))
+                if on_switch is not None:
+                    on_switch(k, c)
             desc = planner.step(k)
             spinal.push_descending(k, desc)
             stim = spinal.step(k)
             eff.push(k, stim)
+            if recorder is not None:
+                recorder.before_tick(k)
             sample = plant.tick(eff.read(k))
+            if recorder is not None:
+                recorder.on_tick(k, sample, stim, desc)
             spinal.push_afferent(k, sample)
             planner.push_afferent(k, sample)
             meas.update(k * self.tick_s, sample[ci] > 0.5, sample[ci + 1] > 0.5, plant)
@@ -137,6 +151,8 @@ class InProcessRunner:
                     break
         wall = time.perf_counter() - t0
         self.tick = k + 1
+        if recorder is not None:
+            recorder.flush(self.tick)
         return RunResult(duration_s=self.tick * self.tick_s, fell=bool(plant.fallen), fall_time_s=fall_t,
                          fall_reason=plant.fallen, distance_m=meas.distance_m, measures=meas, wall_s=wall,
                          ticks=self.tick, applied=applied)

@@ -12,4 +12,5 @@ float64 cadence_steps_per_min   # target cadence [steps/min] (MODE_TARGET)
 float64 step_length_m           # target step length [m] (MODE_TARGET)
 bool allow_extrapolation        # MODE_TARGET: accept targets outside the library's covered region
 ControlParameters parameters    # MODE_PARAMETERS: the set to apply (initial_speed_m_s is ignored after t = 0)
+float64 apply_at_s              # simulated time at which to apply it; 0 (or a past time) = at the planner's next tick
 string source                   # free text: who sent it (e.g. "cli", "schedule")

@@ -5,7 +5,8 @@ Expected delays, derived from the original model (MODEL_REFERENCE 4.2, 4.5): one
 motor-neuron delays of 2.5 ms (hip), 5 ms (knee), 10 ms (ankle) and 15 + 2.5 ms (trunk roll to
 the lateral reflex). Here every loop also takes the efferent link (pathway table), and a loop is
 rounded up to whole ticks, so the afferent delay is ceil(loop / tick) - efferent ticks; the
-descending delay is delays.mid = 5 ms (the table's choice for the supraspinal -> spinal link).
+descending delay is one tick (1 ms): the original has none, one tick is the least a link between
+nodes can take (the table's choice for the supraspinal -> spinal link).
 """
 import math
 
@@ -40,7 +41,7 @@ def first_change(series):
 def test_expected_delays_are_the_briefs(make_cord):
     cord = make_cord()
     assert [expected_ticks(cord, g) for g in ("hip", "knee", "ankle", "trunk")] == [2, 4, 9, 17]
-    assert cord.descending_delay_ticks == round(0.005 / cord.tick_s)
+    assert cord.descending_delay_ticks == round(0.001 / cord.tick_s)
 
 
 def _pathway_cases(r, cord):
@@ -166,16 +167,20 @@ def test_ready_until(make_cord, rig):
     cord = make_cord()
     r = rig(cord)
     cord.reset(r.afferent(), r.command())
-    # nothing pushed: the shortest afferent delay (2) lets ticks 0, 1 read the initial sample
-    assert cord.ready_until() == 1
+    # a tick t can be computed once every input of tick t - delay is there; with nothing pushed
+    # the initial samples serve ticks up to (shortest delay - 1) of each line
+    a_min, D = int(cord.afferent_delay_ticks.min()), cord.descending_delay_ticks
+    assert a_min == 2                        # the hip pathway
+    assert cord.ready_until() == min(a_min - 1, D - 1)
     cord.push_afferent(0, np.array([r.afferent()] * 10))
-    assert cord.ready_until() == 4            # now the descending line (delay 5) limits it
+    assert cord.ready_until() == min(9 + a_min, D - 1)       # now the descending line limits it
     cord.push_descending(0, np.array([r.command()] * 10))
-    assert cord.ready_until() == 9 + 2        # afferent samples up to 9, shortest delay 2
-    for t in range(12):
+    last = min(9 + a_min, 9 + D)
+    assert cord.ready_until() == last
+    for t in range(last + 1):
         cord.step(t)
     with pytest.raises(DelayError, match="not available"):
-        cord.step(12)
+        cord.step(last + 1)
 
 
 def test_feeding_errors(make_cord, rig):
@@ -208,13 +213,14 @@ def test_bad_phase_and_nonfinite_inputs_are_named(make_cord, rig):
     cord.reset(r.afferent(), r.command())
     bad = r.command((0, 1))
     bad[cord.descending_layout.phase.start] = 0.5
-    # generated at tick 5, read at 5 + 5
+    # generated at tick 5, read at 5 + D (the descending delay)
+    D = cord.descending_delay_ticks
     cord.push_descending(0, np.array([r.command()] * 5 + [bad]))
     cord.push_afferent(0, np.array([r.afferent()] * 10))
-    for t in range(10):
+    for t in range(5 + D):
         cord.step(t)
-    with pytest.raises(ValueError, match="read at tick 10: leg phase must be 0 .*got \\[0.5, 1.0\\]"):
-        cord.step(10)
+    with pytest.raises(ValueError, match=f"read at tick {5 + D}: leg phase must be 0 .*got \\[0.5, 1.0\\]"):
+        cord.step(5 + D)
     cord = make_cord()
     cord.reset(r.afferent(), r.command((1, 0)))
     a = r.afferent()

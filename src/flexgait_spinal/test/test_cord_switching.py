@@ -92,8 +92,10 @@ def test_original_form_filters_restart_at_stance_entry(make_cord, rig):
     assert h[k - 1] == th_a
     assert h[k] == pytest.approx(th_a + a_coef * (th_b - th_a), rel=1e-14)
     assert h[k + 1] == pytest.approx(th_a + (1 - (1 - a_coef) ** 2) * (th_b - th_a), rel=1e-14)
-    # swing from 105 to 154 (phase delayed 5 ticks); the hip moved to th_c meanwhile
-    assert (sigs[105:155, 1, 0] == 0).all()
+    # swing from 100 + D to 149 + D (the phase arrives D = descending-delay ticks late); the hip
+    # moved to th_c meanwhile
+    D = cord.descending_delay_ticks
+    assert (sigs[100 + D:150 + D, 1, 0] == 0).all()
     entry = 150 + cord.descending_delay_ticks
     assert sigs[entry, 1, 0] == 1
     assert h[entry] == th_c                         # restarted from its input, not filtered from th_b

@@ -38,7 +38,7 @@ from flexgait_spinal.parameters import SpinalParameters
 from flexgait_spinal.stretch_reflex import threshold_from_stimulation
 
 from .control_parameters import ControlParameters
-from .force_sharing import ForceSharing, _leg_forces_network
+from .force_sharing import ForceSharing
 from .fsm import GaitStateMachine
 from .internal_model import StanceChain, SwingModel
 from .minjerk import minjerk_step
@@ -405,16 +405,7 @@ class Supraspinal:
         return dict(zip(("d", "v", "d_lat", "v_lat", "phi_sag", "phi_lat", "foot_pitch"), self._bal.tolist()))
 
     def _leg_forces(self, tau4, phi4, out) -> None:
-        fs = self.force_sharing
-        if self.method == "exact":
-            out[:] = fs.leg_forces(tau4, phi4, method="exact")
-            return
-        net = fs.network
-        if _leg_forces_network(tau4, phi4, fs._jidx, fs.sagittal_index, fs.frontal_index, fs.frontal_arms_m,
-                               fs._fr_sum_pos, fs._fr_sum_neg, net.tau_scale_nm, net.angle_lo_rad, net.angle_hi_rad,
-                               net.homogeneous, net.W1, net.b1, net.W2, net.b2, fs.f_max_sagittal, fs._tau3,
-                               fs._sag, out):
-            raise ValueError(f"force sharing: non-finite torques or angles (tau={tau4.tolist()}, phi={phi4.tolist()})")
+        self.force_sharing.leg_forces(tau4, phi4, method=self.method, out=out)
 
     def initial_command(self) -> np.ndarray:
         return self.command.copy()

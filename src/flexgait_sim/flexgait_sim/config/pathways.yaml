@@ -55,15 +55,15 @@ pathways:
     to: supraspinal
     topic: /afferent
     message: flexgait_msgs/AfferentSignals
-    delay_s: 0.010
-    source: "delays.long (10 ms): the original's 10 ms sensor filters of the inverse models and propulsion"
+    delay_s: 0.001
+    source: "the original model has no transport delay here (MODEL_REFERENCE 5.2, 13.6: balance, minimal-jerk replanning and inverse models read current signals; its 10 ms filters, kept in the planner, stand in); one tick is the least a link can take. With delays.long (10 ms) here and 5 ms descending the published parameters walk 3.0 s instead of 6.6 s (docs/DELAYS.md)"
   descending:
     from: supraspinal
     to: spinal_cord
     topic: /descending
     message: flexgait_msgs/DescendingCommand
-    delay_s: 0.005
-    source: "delays.mid (5 ms); the original has no descending delay"
+    delay_s: 0.001
+    source: "the original model has no descending delay; one tick is the least a link can take"
   gait_command:
     from: operator
     to: supraspinal

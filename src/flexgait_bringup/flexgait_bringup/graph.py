@@ -1,0 +1,246 @@
+"""The graph launcher: the node set as separate processes, what `ros2 launch` would do here.
+
+    with GraphLauncher(work_dir, parameters, duration_s=30, pace="fast", bag_dir=bags, run_id=rid) as g:
+        g.start()                       # recorder, plant, spinal_cord, supraspinal
+        g.send_schedule(schedule)       # GaitCommand messages with apply_at_s
+        result = g.wait()               # until the plant's run is over, a node dies, or Ctrl-C
+
+Each node's stdout/stderr go to <work_dir>/logs/<node>.log (the walk command moves them into the
+bag directory afterwards); the recorder writes <bag_dir>/<run_id>/. A node that dies (any exit while the
+run is on) is reported by name and the others are stopped; ``wait`` then returns with
+``ok=False``. Every process inherits the environment, so DDS stays where env.sh put it
+(ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, the run's ROS_DOMAIN_ID).
+"""
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+
+from .parameter_set import ParameterSet
+
+NODES = {  # name -> (package, executable)
+    "recorder": ("flexgait_bringup", "recorder"),
+    "plant": ("flexgait_sim", "plant"),
+    "spinal_cord": ("flexgait_spinal", "spinal_cord"),
+    "supraspinal": ("flexgait_supraspinal", "supraspinal"),
+}
+
+
+def executable(package: str, name: str) -> str:
+    """The installed node executable, found like `ros2 run` does (ament index, lib/<package>)."""
+    from ament_index_python.packages import PackageNotFoundError, get_package_prefix
+
+    try:
+        prefix = get_package_prefix(package)
+    except PackageNotFoundError:
+        raise FileNotFoundError(f"package '{package}' is not installed (source ros2_ws/env.sh after "
+                                f"ros2_ws/setup.sh)") from None
+    path = pathlib.Path(prefix) / "lib" / package / name
+    if not path.exists():
+        raise FileNotFoundError(f"no executable '{name}' in package '{package}' ({path})")
+    return str(path)
+
+
+def _params_yaml(node: str, params: dict) -> str:
+    """A ROS 2 parameters file for one node (what `--params-file` reads)."""
+    import yaml
+
+    clean = {}
+    for k, v in params.items():
+        if isinstance(v, (list, tuple)):
+            v = [float(x) if not isinstance(x, str) else x for x in v] or [""]
+        elif hasattr(v, "item"):
+            v = v.item()
+        clean[k] = v
+    return yaml.safe_dump({node: {"ros__parameters": clean}}, sort_keys=False)
+
+
+@dataclass
+class GraphResult:
+    ok: bool
+    message: str
+    summary: dict = field(default_factory=dict)
+    exit_codes: dict = field(default_factory=dict)
+    bag: pathlib.Path | None = None
+    wall_s: float = 0.0
+
+
+class GraphLauncher:
+    def __init__(self, run_dir: pathlib.Path, parameters: ParameterSet, *, duration_s: float = 30.0,
+                 pace: str = "fast", seed: int = 0, record: bool = True, bag_dir: pathlib.Path | None = None,
+                 run_id: str = "", manifest: dict | None = None, model: str = "human_3d", sagittal: bool = False,
+                 spinal_form: str = "original"):
+        self.run_dir = pathlib.Path(run_dir)
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        (self.run_dir / "logs").mkdir(exist_ok=True)
+        self.parameters = parameters
+        self.duration_s = duration_s
+        self.pace = pace
+        self.seed = seed
+        self.record = record
+        self.bag_dir = pathlib.Path(bag_dir) if bag_dir else self.run_dir.parent
+        self.run_id = run_id or self.run_dir.name
+        self.manifest = manifest or {}
+        self.model = model
+        self.sagittal = sagittal
+        self.spinal_form = spinal_form
+        self.procs: dict[str, subprocess.Popen] = {}
+        self.logs: dict[str, object] = {}
+        self.summary_path = self.run_dir / "plant_summary.json"
+        self._node = None
+
+    # ------------------------------------------------------------------ processes
+    def _node_params(self) -> dict[str, dict]:
+        ps = self.parameters
+        spinal_file = ps.spinal.save(self.run_dir / "spinal_parameters.yaml")
+        common = {"duration_s": float(self.duration_s), "model": self.model, "sagittal": self.sagittal,
+                  "recorded": bool(self.record)}
+        names = [n for n in NODES if n != "recorder" or self.record]
+        peers = [n for n in names if n != "recorder"]
+        manifest_path = self.run_dir / "manifest.json"
+        manifest_path.write_text(json.dumps(self.manifest, default=str))
+        return {
+            "recorder": {"bag_dir": str(self.bag_dir), "run_id": self.run_id, "manifest_path": str(manifest_path)},
+            "plant": {**common, "pace": self.pace, "initial_speed_m_s": ps.control.initial_speed_m_s,
+                      "seed": int(self.seed), "summary_path": str(self.summary_path),
+                      "peers": [p for p in peers if p != "plant"] + (["recorder"] if self.record else [])},
+            "spinal_cord": {**common, "parameters": str(spinal_file), "form": self.spinal_form,
+                            "peers": ["plant", "supraspinal"]},
+            "supraspinal": {**common, "gains": list(ps.planner.to_vector()),
+                            "planner_constants_json": json.dumps(ps.planner.constants),
+                            "spinal_parameters": str(spinal_file), "form": self.spinal_form,
+                            "control_json": ps.control.to_json(), "peers": ["plant", "spinal_cord"]},
+        }
+
+    def start(self) -> None:
+        params = self._node_params()
+        order = ["recorder", "supraspinal", "spinal_cord", "plant"] if self.record else \
+            ["supraspinal", "spinal_cord", "plant"]
+        for name in order:
+            pkg, exe = NODES[name]
+            log = open(self.run_dir / "logs" / f"{name}.log", "wb")
+            self.logs[name] = log
+            pfile = self.run_dir / f"{name}.params.yaml"
+            pfile.write_text(_params_yaml(name, params[name]))
+            cmd = [executable(pkg, exe), "--ros-args", "--params-file", str(pfile)]
+            self.procs[name] = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=os.environ.copy(),
+                                                start_new_session=True)
+
+    def send_schedule(self, commands: list) -> None:
+        """Publish GaitCommand messages (transient-local: a planner or recorder that starts later
+        still receives them)."""
+        if not commands:
+            return
+        import rclpy
+
+        from flexgait_msgs.msg import GaitCommand
+        from flexgait_sim.ros_io import COMMAND_QOS, TOPICS
+
+        if not rclpy.ok():
+            rclpy.init()
+        self._node = rclpy.create_node("flexgait_walk")
+        pub = self._node.create_publisher(GaitCommand, TOPICS["gait_command"], COMMAND_QOS)
+        for i, c in enumerate(commands, 1):
+            m = GaitCommand()
+            m.command_id = i
+            m.source = "schedule"
+            m.apply_at_s = float(c["t_s"])
+            if "parameters" in c:
+                m.mode = GaitCommand.MODE_PARAMETERS
+                c["parameters"].fill_msg(m.parameters)
+            else:
+                m.mode = GaitCommand.MODE_TARGET
+                m.cadence_steps_per_min = float(c["cadence"])
+                m.step_length_m = float(c["step_length"])
+                m.allow_extrapolation = bool(c.get("allow_extrapolation", False))
+            pub.publish(m)
+        self._pub = pub
+
+    def wait(self, timeout_s: float | None = None) -> GraphResult:
+        """Until the plant is done (exit 0), a node dies, the timeout, or Ctrl-C."""
+        t0 = time.monotonic()
+        message, ok = "", True
+        try:
+            while True:
+                if self._node is not None:
+                    import rclpy
+                    rclpy.spin_once(self._node, timeout_sec=0.05)
+                else:
+                    time.sleep(0.05)
+                plant = self.procs.get("plant")
+                if plant is not None and plant.poll() is not None:
+                    if plant.returncode != 0:
+                        ok, message = False, f"node 'plant' exited with code {plant.returncode}"
+                    break
+                dead = [n for n, p in self.procs.items() if n != "plant" and p.poll() is not None]
+                if dead:
+                    n = dead[0]
+                    ok = False
+                    message = f"node '{n}' died (exit code {self.procs[n].returncode})"
+                    break
+                if timeout_s is not None and time.monotonic() - t0 > timeout_s:
+                    ok, message = False, f"the run did not finish within {timeout_s:.0f} s of wall time"
+                    break
+        except KeyboardInterrupt:
+            ok, message = False, "interrupted (Ctrl-C)"
+        wall = time.monotonic() - t0
+        codes = self.stop()
+        summary = {}
+        if self.summary_path.exists():
+            summary = json.loads(self.summary_path.read_text())
+        if ok:
+            bad = {n: c for n, c in codes.items() if c not in (0, None)}
+            if bad:
+                ok, message = False, "node(s) exited with errors: " + ", ".join(f"{n} ({c})" for n, c in bad.items())
+        bag = (self.bag_dir / self.run_id) if self.record else None
+        return GraphResult(ok=ok, message=message or "run complete", summary=summary, exit_codes=codes, bag=bag,
+                           wall_s=wall)
+
+    def stop(self, grace_s: float = 5.0) -> dict:
+        """SIGINT every live node (each finalizes: the recorder closes its bag), SIGKILL after grace."""
+        for p in self.procs.values():
+            if p.poll() is None:
+                try:
+                    os.killpg(p.pid, signal.SIGINT)
+                except ProcessLookupError:
+                    pass
+        deadline = time.monotonic() + grace_s
+        for p in self.procs.values():
+            try:
+                p.wait(timeout=max(0.1, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+                p.wait()
+        for f in self.logs.values():
+            f.close()
+        if self._node is not None:
+            import rclpy
+            self._node.destroy_node()
+            self._node = None
+            if rclpy.ok():
+                rclpy.shutdown()
+        return {n: p.returncode for n, p in self.procs.items()}
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        if any(p.poll() is None for p in self.procs.values()):
+            self.stop()
+
+    def log_tail(self, name: str, n: int = 20) -> str:
+        path = self.run_dir / "logs" / f"{name}.log"
+        if not path.exists():
+            return ""
+        return "\n".join(path.read_text(errors="replace").splitlines()[-n:])
+
+
+def main_entry() -> int:  # pragma: no cover - convenience for `python -m flexgait_bringup.graph`
+    print("use `flexgait graph up` or `flexgait walk`", file=sys.stderr)
+    return 2

@@ -1,0 +1,75 @@
+"""Recording an in-process run: the same topics, message types and stamps as the node graph
+records (the plant's outputs through flexgait_sim.plant_messages, the spinal cord's and the
+planner's through the same codecs), written straight into a bag."""
+from __future__ import annotations
+
+import numpy as np
+
+from flexgait_sim.plant_messages import PlantMessages
+from flexgait_sim.ros_io import (LATCHED_TOPICS, TOPIC_TYPES, TOPICS, DescendingCodec, StimulationCodec,
+                                 stamp_of_tick)
+
+from .recording import BagWriter
+
+
+class InProcessRecorder:
+    """Pass ``recorder.on_tick`` to ``InProcessRunner.run`` (it also needs ``before``/``start``)."""
+
+    def __init__(self, writer: BagWriter, runner, *, batch_ticks: int = 10):
+        self.w = writer
+        self.r = runner
+        self.batch = batch_ticks
+        for topic, type_name in TOPIC_TYPES.items():
+            writer.add_topic(topic, type_name, latched=topic in LATCHED_TOPICS)
+        self.stim = StimulationCodec(runner.plant.layout, runner.tick_s)
+        self.desc = DescendingCodec(runner.planner.dl, runner.tick_s)
+        self.tns = self.stim.tns
+
+    def start(self, s0, cmd0) -> None:
+        r = self.r
+        self.msgs = PlantMessages(r.plant, r.measures, r.tick_s)
+        self._write(*self.msgs.initial(s0))
+        self._write(TOPICS["descending"] + "/initial", self.desc.to_msg(0, cmd0))
+        self._aff, self._stim, self._desc = [], [], []
+        self._first = 0
+        self._clock_ns = 0
+
+    def _write(self, topic, msg) -> None:
+        # log time as the graph's recorder takes it: the simulated stamp, or for messages
+        # without a header the latest /clock time
+        if topic == TOPICS["clock"]:
+            st = msg.clock
+        elif hasattr(msg, "header"):
+            st = msg.header.stamp
+        else:
+            self.w.write(topic, self._clock_ns, msg)
+            return
+        t = st.sec * 1_000_000_000 + st.nanosec
+        if topic == TOPICS["clock"]:
+            self._clock_ns = t
+        self.w.write(topic, t, msg)
+
+    def write_message(self, topic, msg, t_ns: int) -> None:
+        self.w.write(topic, t_ns, msg)
+
+    def before_tick(self, k: int) -> None:
+        self.msgs.before_tick(k)
+
+    def on_tick(self, k: int, sample, stim, desc) -> None:
+        self.msgs.after_tick(k, sample)
+        self._aff.append(sample.copy())
+        self._stim.append(stim.copy())
+        self._desc.append(desc.copy())
+        if len(self._aff) >= self.batch:
+            self.flush(k + 1)
+
+    def flush(self, next_tick: int) -> None:
+        if not self._aff:
+            return
+        first = self._first
+        for topic, msg in self.msgs.flush(first, np.array(self._aff), next_tick):
+            self._write(topic, msg)
+        self._write(TOPICS["efferent"], self.stim.to_msg(first, np.array(self._stim)))
+        self._write(TOPICS["descending"], self.desc.to_msg(first, np.array(self._desc)))
+        self._first = next_tick
+        self._aff, self._stim, self._desc = [], [], []

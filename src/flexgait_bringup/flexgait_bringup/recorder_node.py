@@ -1,0 +1,69 @@
+"""``recorder`` node: records every topic of the flexgait graph to a rosbag2 MCAP bag.
+
+Raw subscriptions (the CDR bytes as they arrive, nothing re-serialized). Log time = the
+message's simulated stamp (stamped topics) or the latest /clock (the others), so playback
+follows simulated time. On SIGINT/SIGTERM the bag is finalized; on SIGKILL everything up to
+the last written chunk stays readable (flexgait_bringup.recording).
+
+    ros2 run flexgait_bringup recorder --ros-args -p bag_dir:=bags -p run_id:=my-run
+"""
+from __future__ import annotations
+
+import json
+import pathlib
+
+from flexgait_sim.node_base import ModelNode, run_node
+from flexgait_sim.ros_io import LATCHED_TOPICS, SIM_STAMPED, TOPIC_TYPES, TOPICS, cdr_header_stamp_ns, qos_for
+
+from .recording import BagWriter
+from .recording.definitions import message_class
+
+
+class RecorderNode(ModelNode):
+    def __init__(self):
+        super().__init__("recorder")
+        self.declare_parameter("bag_dir", "bags")
+        self.declare_parameter("run_id", "")
+        self.declare_parameter("manifest_path", "")
+        g = lambda n: self.get_parameter(n).value  # noqa: E731
+        manifest = json.loads(pathlib.Path(g("manifest_path")).read_text()) if g("manifest_path") else {}
+        self.writer = BagWriter(g("bag_dir"), run_id=g("run_id") or None, manifest=manifest)
+        self.clock_ns = 0
+        self.count = 0
+        for topic, type_name in TOPIC_TYPES.items():
+            self.writer.add_topic(topic, type_name, latched=topic in LATCHED_TOPICS)
+            cls = message_class(type_name)
+            self.create_subscription(cls, topic, self._callback(topic), qos_for(topic), raw=True)
+        self.heartbeat.state = self.heartbeat.msg_type.STATE_RUNNING
+        self.get_logger().info(f"recording {len(TOPIC_TYPES)} topics to {self.writer.path}")
+
+    def _callback(self, topic: str):
+        stamped = topic in SIM_STAMPED
+        is_clock = topic == TOPICS["clock"]
+
+        def cb(data: bytes) -> None:
+            if stamped:
+                t = cdr_header_stamp_ns(data)
+                if is_clock:
+                    self.clock_ns = max(self.clock_ns, t)
+            else:
+                t = self.clock_ns
+            self.writer.write(topic, t, data)
+            self.count += 1
+
+        return cb
+
+    def advance(self) -> bool:
+        return False
+
+    def finish(self) -> None:
+        self.writer.close()
+        self.get_logger().info(f"bag closed: {self.writer.path} ({self.count} messages)")
+
+
+def main(args=None) -> int:
+    return run_node(RecorderNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,118 @@
+"""Reports of a walk: the run manifest, the per-stride table, the summary, the stride figure."""
+from __future__ import annotations
+
+import json
+import math
+import pathlib
+import subprocess
+
+
+def json_default(x):
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return str(x)
+
+
+def code_version() -> str:
+    try:
+        root = pathlib.Path(__file__).resolve()
+        out = subprocess.run(["git", "describe", "--always", "--dirty", "--tags"], cwd=root.parent, capture_output=True,
+                             text=True, timeout=5)
+        return out.stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def run_manifest(ps, model, args, run_id: str, schedule: list) -> dict:
+    """What reproduces the run: parameters, model file (its full text), seed, schedule, code version."""
+    return {
+        "run_id": run_id,
+        "runner": getattr(args, "runner", None),
+        "pace": getattr(args, "pace", None),
+        "duration_s": getattr(args, "duration", None),
+        "seed": getattr(args, "seed", 0),
+        "code_version": code_version(),
+        "model": {"name": model.name, "path": str(model.path), "digest": model.digest(),
+                  "sagittal": model.sagittal, "yaml": pathlib.Path(model.path).read_text()},
+        "parameter_set": {"name": ps.name, "provenance": ps.provenance,
+                          "spinal": dict(zip(ps.spinal.names, map(float, ps.spinal.to_vector()))),
+                          "gains": dict(zip(ps.planner.names, map(float, ps.planner.to_vector()))),
+                          "planner_constants": ps.planner.constants,
+                          "control": ps.control.to_dict()},
+        "schedule": [{"t_s": c["t_s"], "cadence": c.get("cadence"), "step_length": c.get("step_length"),
+                      "control": c["control"].to_dict()} for c in schedule],
+    }
+
+
+def append_manifest(bag, update: dict) -> None:
+    p = pathlib.Path(bag) / "manifest.json"
+    if not p.exists():
+        return
+    doc = json.loads(p.read_text())
+    doc.update(json.loads(json.dumps(update, default=json_default)))
+    tmp = p.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(doc, indent=1))
+    tmp.replace(p)
+
+
+def _finite(x) -> bool:
+    return x is not None and isinstance(x, (int, float)) and math.isfinite(x)
+
+
+def stride_table(steps: list[dict]) -> str:
+    rows = ["step   t [s]  leg  step length [m]  step time [s]  cadence [steps/min]  speed [m/s]"]
+    for s in steps:
+        st = s.get("step_time_s")
+        cad = 60.0 / st if _finite(st) and st > 0 else float("nan")
+        rows.append(f"{s['index']:4d} {s['t_s']:7.3f}  {'LR'[s['leg']]}    {s['step_length_m']:10.3f}   "
+                    f"{st if _finite(st) else float('nan'):10.3f}   {cad:14.1f}   {s.get('speed_m_s', float('nan')):10.3f}")
+    return "\n".join(rows)
+
+
+def summary_text(s: dict) -> str:
+    fell = s.get("fell")
+    head = (f"FELL at {s.get('fall_time_s'):.2f} s ({s.get('fall_reason')})" if fell
+            else "walked without falling" if fell is False else "run did not complete")
+
+    def f(key, unit, fmt="{:.3f}"):
+        v = s.get(key)
+        return (fmt.format(v) + unit) if _finite(v) else "n/a"
+
+    return (f"{head}; simulated {f('duration_s', ' s', '{:.2f}')}, distance {f('distance_m', ' m', '{:.2f}')}\n"
+            f"last 10 s: cadence {f('cadence_steps_per_min', ' steps/min', '{:.1f}')}, step length "
+            f"{f('step_length_m', ' m')}, speed {f('speed_m_s', ' m/s')}\n"
+            f"bag: {s.get('bag') or 'not recorded'}")
+
+
+def stride_plot(steps: list[dict], targets: list, path: pathlib.Path) -> pathlib.Path:
+    """Cadence and step length per step against time, with the commanded targets (PNG)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = [s["t_s"] for s in steps if _finite(s.get("step_time_s")) and s["step_time_s"] > 0]
+    cad = [60.0 / s["step_time_s"] for s in steps if _finite(s.get("step_time_s")) and s["step_time_s"] > 0]
+    sl = [s["step_length_m"] for s in steps if _finite(s.get("step_time_s")) and s["step_time_s"] > 0]
+    fig, ax = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    ax[0].plot(t, cad, "o", ms=3, color="tab:blue", label="per step")
+    ax[1].plot(t, sl, "o", ms=3, color="tab:blue", label="per step")
+    end = max(t) if t else 1.0
+    for i, (t0, c, s) in enumerate(targets):
+        t1 = targets[i + 1][0] if i + 1 < len(targets) else end
+        ax[0].plot([t0, t1], [c, c], "r-", lw=1.5, label="target" if i == 0 else None)
+        ax[1].plot([t0, t1], [s, s], "r-", lw=1.5, label="target" if i == 0 else None)
+    ax[0].set_ylabel("cadence [steps/min]")
+    ax[1].set_ylabel("step length [m]")
+    ax[1].set_xlabel("simulated time [s]")
+    for a in ax:
+        a.grid(alpha=0.3)
+        a.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    path = pathlib.Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

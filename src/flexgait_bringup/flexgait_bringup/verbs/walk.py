@@ -1,0 +1,171 @@
+"""``flexgait walk``: the main job. Start the node set (or the in-process runner), walk, apply the
+scheduled gait switches, record the run, and report per stride and in summary.
+
+    flexgait walk --duration 30 --switch 15 115 0.75
+    flexgait walk --runner inprocess --gait 110 0.8 --json
+"""
+from __future__ import annotations
+
+import datetime
+import json
+import math
+import os
+import pathlib
+import secrets
+import sys
+
+
+def add_arguments(p) -> None:
+    p.add_argument("--duration", type=float, default=30.0, help="simulated seconds (default 30)")
+    p.add_argument("--gait", nargs=2, type=float, metavar=("CADENCE", "STEP_LENGTH"),
+                   help="start at this target gait [steps/min, m] (interpolated from the gait library)")
+    p.add_argument("--switch", nargs=3, type=float, action="append", default=[], metavar=("T", "CADENCE", "STEP_LENGTH"),
+                   help="at simulated time T [s] switch to this target gait (repeatable)")
+    p.add_argument("--runner", choices=["graph", "inprocess"], default="graph",
+                   help="graph: the ROS 2 node set as separate processes (default); inprocess: one process")
+    p.add_argument("--pace", choices=["realtime", "fast"], default="fast", help="graph pacing (default fast)")
+    p.add_argument("--record", default=None, metavar="DIR", help="bag directory (default: bags/ of the repository)")
+    p.add_argument("--no-record", action="store_true", help="do not record a bag")
+    p.add_argument("--seed", type=int, default=0, help="recorded with the run (the model itself is deterministic)")
+    p.add_argument("--params", default=None, metavar="FILE",
+                   help="walking parameter set (default: the shipped self-selected set)")
+    p.add_argument("--run-id", default=None, help="name of the run (default: UTC time + random suffix)")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    p.add_argument("--video", action="store_true", help="render the run's video next to its bag")
+    p.add_argument("--timeout", type=float, default=None, help="wall-clock limit of a graph run [s]")
+    p.add_argument("--model", default="human_3d", help="model parameter file (name or path)")
+
+
+def _fail(msg: str) -> int:
+    print(f"flexgait walk: {msg}", file=sys.stderr)
+    return 2
+
+
+def default_parameter_set() -> str:
+    from ..parameter_set import shipped_path
+
+    return "self_selected" if shipped_path("self_selected").exists() else "reference"
+
+
+def main(args) -> int:
+    from flexgait_sim.params import ModelFileError, load_model
+    from flexgait_supraspinal.control_parameters import GaitRequestError
+    from flexgait_supraspinal.gait_commands import GaitRequest, resolve
+
+    from .. import report
+    from ..parameter_set import ParameterSet, ParameterSetError
+
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        return _fail(f"--duration: {args.duration} is not allowed (a positive number of seconds)")
+    try:
+        model = load_model(args.model)
+        ps = ParameterSet.load(args.params or default_parameter_set())
+    except (ModelFileError, ParameterSetError) as exc:
+        return _fail(str(exc))
+    targets = []          # (t_s, cadence, step_length) for reports
+    schedule = []
+    try:
+        if args.gait:
+            res = resolve(GaitRequest(cadence_steps_per_min=args.gait[0], step_length_m=args.gait[1]))
+            ps.control = res.control
+            targets.append((0.0, args.gait[0], args.gait[1]))
+        for t, c, s in sorted(args.switch):
+            if not (math.isfinite(t) and 0 <= t < args.duration):
+                return _fail(f"--switch: time {t} is not inside the run (0 to {args.duration} s)")
+            res = resolve(GaitRequest(cadence_steps_per_min=c, step_length_m=s),
+                          keep_initial_speed=ps.control.initial_speed_m_s)
+            schedule.append({"t_s": t, "cadence": c, "step_length": s, "control": res.control})
+            targets.append((t, c, s))
+    except GaitRequestError as exc:
+        return _fail(f"gait target refused ({exc.field}): {exc.reason}")
+    root = pathlib.Path(os.environ.get("FLEXGAIT_ROOT", pathlib.Path.cwd()))
+    bag_dir = pathlib.Path(args.record) if args.record else root / "bags"
+    run_id = args.run_id or (datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ") + "-"
+                             + secrets.token_hex(2))
+    manifest = report.run_manifest(ps, model, args, run_id, schedule)
+    if args.runner == "graph":
+        result = _run_graph(args, ps, model, bag_dir, run_id, manifest, schedule)
+    else:
+        result = _run_inprocess(args, ps, model, bag_dir, run_id, manifest, schedule)
+    if result is None:
+        return 1
+    summary, bag, ok, message = result
+    summary["bag"] = str(bag) if bag else None
+    summary["runner"] = args.runner
+    if bag:
+        try:
+            png = report.stride_plot(summary.get("steps", []), targets, pathlib.Path(bag) / "strides.png")
+            summary["stride_plot"] = str(png)
+        except Exception as exc:  # a figure must not lose the run's result
+            print(f"flexgait walk: could not write the stride figure: {exc}", file=sys.stderr)
+        report.append_manifest(bag, {"result": {k: v for k, v in summary.items() if k != "steps"}})
+    if args.video and bag:
+        try:
+            from ..visual import render_bag
+
+            summary["video"] = str(render_bag(bag))
+        except Exception as exc:
+            print(f"flexgait walk: could not render the video: {exc}", file=sys.stderr)
+    if args.json:
+        print(json.dumps({k: v for k, v in summary.items() if k != "steps"}, default=report.json_default))
+    else:
+        print(report.stride_table(summary.get("steps", [])))
+        print(report.summary_text(summary))
+    if not ok:
+        print(f"flexgait walk: {message}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _run_graph(args, ps, model, bag_dir, run_id, manifest, schedule):
+    import shutil
+    import tempfile
+
+    from ..graph import GraphLauncher
+
+    work = pathlib.Path(tempfile.mkdtemp(prefix=f"flexgait-{run_id}-"))
+    launcher = GraphLauncher(work, ps, duration_s=args.duration, pace=args.pace, seed=args.seed,
+                             record=not args.no_record, bag_dir=bag_dir, run_id=run_id, manifest=manifest,
+                             model=str(model.path))
+    with launcher:
+        try:
+            launcher.start()
+        except FileNotFoundError as exc:
+            print(f"flexgait walk: {exc}", file=sys.stderr)
+            return None
+        launcher.send_schedule([{"t_s": c["t_s"], "parameters": c["control"]} for c in schedule])
+        res = launcher.wait(timeout_s=args.timeout)
+    bag = res.bag
+    if not res.ok:
+        for name in launcher.procs:
+            tail = launcher.log_tail(name, 8)
+            if tail:
+                print(f"--- {name} (last lines of its log) ---\n{tail}", file=sys.stderr)
+    dest = (bag / "logs") if bag and bag.exists() else (bag_dir / f"{run_id}-logs")
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    shutil.move(str(work / "logs"), str(dest))
+    summary = dict(res.summary)
+    summary.setdefault("fell", None)
+    summary["wall_s"] = res.wall_s
+    summary["exit_codes"] = res.exit_codes
+    return summary, (bag if bag and bag.exists() else None), res.ok, res.message
+
+
+def _run_inprocess(args, ps, model, bag_dir, run_id, manifest, schedule):
+    from ..inprocess import InProcessRunner, ScheduledCommand
+    from ..inprocess_record import InProcessRecorder
+    from ..recording import BagWriter
+
+    runner = InProcessRunner(ps, model)
+    sched = [ScheduledCommand(c["t_s"], c["control"], label=f"{c['cadence']:g} steps/min, {c['step_length']:g} m")
+             for c in schedule]
+    writer = None if args.no_record else BagWriter(bag_dir, run_id=run_id, manifest=manifest)
+    rec = InProcessRecorder(writer, runner) if writer else None
+    try:
+        res = runner.run(args.duration, sched, recorder=rec)
+    finally:
+        if writer:
+            writer.close()
+    s = res.summary()
+    s["steps"] = [vars(x) for x in res.measures.steps]
+    return s, (writer.path if writer else None), True, "run complete"

@@ -1,0 +1,120 @@
+"""The common shell of the three model nodes: parameters, the pump loop, pacing, shutdown.
+
+A model node holds one core and its input delay lines. Its loop alternates between taking
+every message that has arrived (pushing samples into the delay lines) and computing as many
+ticks as those inputs allow, publishing the results in one batch. Nothing waits on a
+lock-step: the conduction delays are the lookahead (docs/TIMING.md). This module imports rclpy.
+"""
+from __future__ import annotations
+
+import json
+import signal
+import sys
+import time
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+
+from .ros_io import HeartbeatMonitor
+
+
+class ModelNode(Node):
+    """Base class: subclasses implement ``advance() -> bool`` (did anything) and may set
+    ``self.done`` when their run is over."""
+
+    def __init__(self, name: str, **kwargs):
+        super().__init__(name, **kwargs)
+        self.declare_parameter("duration_s", 0.0)
+        self.declare_parameter("peers", [""])
+        self.declare_parameter("heartbeat_timeout_s", 1.0)
+        self.declare_parameter("recorded", False)
+        self.duration_s = float(self.get_parameter("duration_s").value)
+        self.peers = [p for p in self.get_parameter("peers").value if p]
+        self.heartbeat = HeartbeatMonitor(self, name, timeout_s=float(self.get_parameter("heartbeat_timeout_s").value),
+                                          on_lost=self._peer_lost)
+        self.recorded = bool(self.get_parameter("recorded").value)
+        self.done = False
+        self.failed = None
+        self._outputs: list = []          # (publisher, subscribers it must have before data flows)
+        self._outputs_ready = False
+        self.executor_ = SingleThreadedExecutor()
+        self.executor_.add_node(self)
+
+    def _peer_lost(self, peer: str) -> None:
+        # a peer that died cannot send what this node waits for: report and stop
+        if not self.done and peer in self.peers:
+            self.failed = f"peer node '{peer}' died or stopped responding"
+            self.get_logger().error(self.failed)
+            self.heartbeat.state = self.heartbeat.msg_type.STATE_ERROR
+            self.heartbeat.detail = self.failed
+
+    def require_subscribers(self, publisher, count: int) -> None:
+        """Hold this node's data back until ``publisher`` has ``count`` matched subscribers (+1 when
+        the run is recorded): samples published before a subscriber matches are lost, and a gap
+        would stall the receiver's delay line."""
+        self._outputs.append((publisher, count + (1 if self.recorded else 0)))
+
+    def outputs_ready(self) -> bool:
+        if not self._outputs_ready:
+            self._outputs_ready = all(p.get_subscription_count() >= n for p, n in self._outputs)
+        return self._outputs_ready
+
+    def advance(self) -> bool:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def spin_until_done(self) -> int:
+        ex = self.executor_
+        idle = 0
+        while rclpy.ok() and not self.done:
+            # take what has arrived without blocking, then compute; block briefly only when idle
+            ex.spin_once(timeout_sec=0.0 if idle == 0 else 0.002)
+            worked = self.advance()
+            idle = 0 if worked else idle + 1
+            if self.failed:
+                break
+        # keep answering (heartbeats, latched topics) for a moment so that peers see the end
+        end = time.monotonic() + 0.3
+        while rclpy.ok() and time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+        return 1 if self.failed else 0
+
+
+def run_node(factory, args=None) -> int:
+    """Create the node, spin it, and turn SIGINT/SIGTERM into a clean shutdown."""
+    import faulthandler
+
+    faulthandler.register(signal.SIGUSR1, all_threads=True)   # `kill -USR1 <pid>` dumps the stacks
+    rclpy.init(args=args if args is not None else sys.argv)
+    node = None
+    code = 0
+
+    def _stop(signum, frame):
+        if node is not None:
+            node.done = True
+            node.stop_reason = signal.Signals(signum).name
+
+    signal.signal(signal.SIGTERM, _stop)
+    signal.signal(signal.SIGINT, _stop)
+    try:
+        node = factory()
+        code = node.spin_until_done()
+        node.finish()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except Exception as exc:  # a clear message and a non-zero exit instead of a bare traceback
+        print(f"[{getattr(node, 'get_name', lambda: 'node')()}] error: {exc}", file=sys.stderr)
+        import traceback
+
+        traceback.print_exc()
+        code = 2
+    finally:
+        if node is not None:
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return code
+
+
+def summary_line(**kw) -> str:
+    return json.dumps(kw, default=float)

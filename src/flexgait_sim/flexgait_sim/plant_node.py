@@ -1,0 +1,176 @@
+"""``plant`` node: the body (flexgait_sim.plant.Plant) as a ROS 2 node.
+
+Owns simulated time and publishes /clock. Subscribes /efferent (MuscleStimulation) and applies
+the sample stamped t at t + the efferent delay. Publishes /afferent (AfferentSignals, every
+tick, batched), /body_state (BodyState), /joint_states (MuJoCo hinge angles), per-foot
+/foot_wrench/left|right, /markers (segments, feet, muscles coloured by activation),
+/gait/events and /gait/metrics (ground-truth gait measures), /afferent/initial (latched: the
+body at rest before t = 0) and its heartbeat.
+
+    ros2 run flexgait_sim plant --ros-args -p duration_s:=20.0 -p pace:=realtime
+"""
+from __future__ import annotations
+
+import json
+import math
+import pathlib
+import time
+
+import numpy as np
+from geometry_msgs.msg import WrenchStamped
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from visualization_msgs.msg import MarkerArray
+
+from flexgait_msgs.msg import BodyState, GaitEvent, GaitMetrics
+
+from .delays import DelayLine, Pathways
+from .gait_measures import GaitMeasures
+from .node_base import ModelNode, run_node
+from .params import load_model
+from .plant import Plant
+from .plant_messages import PlantMessages
+from .ros_io import DATA_QOS, LATCHED_QOS, TOPICS, AfferentCodec, StimulationCodec, tick_ns
+
+
+class PlantNode(ModelNode):
+    def __init__(self):
+        super().__init__("plant")
+        dp = self.declare_parameter
+        dp("model", "human_3d")
+        dp("sagittal", False)
+        dp("initial_speed_m_s", -1.0)
+        dp("pace", "fast")
+        dp("realtime_rate", 1.0)
+        dp("body_state_every_ticks", 10)
+        dp("viz_every_ticks", 10)
+        dp("markers_every_ticks", 33)
+        dp("max_batch_ticks", 50)
+        dp("seed", 0)
+        dp("summary_path", "")
+        dp("efferent_delay_s", -1.0)
+        g = lambda n: self.get_parameter(n).value  # noqa: E731
+        self.params = load_model(g("model"), sagittal=bool(g("sagittal")))
+        self.plant = Plant(self.params)
+        over = {} if g("efferent_delay_s") < 0 else {"efferent": float(g("efferent_delay_s"))}
+        self.pathways = Pathways.load(overrides=over)
+        self.tick_s = self.pathways.tick_s
+        self.tns = tick_ns(self.tick_s)
+        self.pace = str(g("pace"))
+        if self.pace not in ("fast", "realtime"):
+            raise ValueError(f"pace: '{self.pace}' is not one of fast, realtime")
+        self.rate = float(g("realtime_rate"))
+        if not (math.isfinite(self.rate) and self.rate > 0):
+            raise ValueError(f"realtime_rate: {self.rate} must be a positive number")
+        self.every_body = max(1, int(g("body_state_every_ticks")))
+        self.every_viz = max(1, int(g("viz_every_ticks")))
+        self.every_markers = max(1, int(g("markers_every_ticks")))
+        self.max_batch = max(1, int(g("max_batch_ticks")))
+        self.summary_path = str(g("summary_path"))
+        v0 = float(g("initial_speed_m_s"))
+        self.s0 = self.plant.reset(initial_speed=None if v0 < 0 else v0).copy()
+        self.end_tick = int(round(self.duration_s / self.tick_s)) if self.duration_s > 0 else None
+        lay = self.plant.layout
+        self.aff_codec = AfferentCodec(self.plant.afferent_layout, self.tick_s)
+        self.stim_codec = StimulationCodec(lay, self.tick_s)
+        self.efferent = DelayLine(lay.n_muscles, self.pathways.efferent_ticks,
+                                  initial=self.plant.muscles.initial_activation, capacity=4096)
+        self.measures = GaitMeasures(tick_s=self.tick_s)
+        self.out = PlantMessages(self.plant, self.measures, self.tick_s, body_every=self.every_body,
+                                 viz_every=self.every_viz, markers_every=self.every_markers)
+        self.next_tick = 0
+        types = {"afferent": self.aff_codec.msg_type, "body_state": BodyState, "clock": Clock,
+                 "joint_states": JointState, "wrench_left": WrenchStamped, "wrench_right": WrenchStamped,
+                 "markers": MarkerArray, "events": GaitEvent, "metrics": GaitMetrics}
+        self.pubs = {TOPICS[k]: self.create_publisher(t, TOPICS[k], DATA_QOS) for k, t in types.items()}
+        self.pub_aff = self.pubs[TOPICS["afferent"]]
+        self.require_subscribers(self.pub_aff, 2)   # spinal cord and supraspinal
+        self.pub_aff0 = self.create_publisher(self.aff_codec.msg_type, TOPICS["afferent"] + "/initial", LATCHED_QOS)
+        self.sub_eff = self.create_subscription(self.stim_codec.msg_type, TOPICS["efferent"], self._on_efferent, DATA_QOS)
+        self.pub_aff0.publish(self.aff_codec.to_msg(0, self.s0))
+        self.started = False
+        self.wall0 = None
+        self.fall_tick = None
+        self.heartbeat.state = self.heartbeat.msg_type.STATE_RUNNING
+        self.get_logger().info(f"plant: model {self.params.name} ({self.params.digest()}), tick {self.tick_s} s, "
+                               f"pace {self.pace}, duration {self.duration_s or 'unlimited'} s")
+
+    # ------------------------------------------------------------------ inputs
+    def _on_efferent(self, msg) -> None:
+        k0, stim = self.stim_codec.from_msg(msg)
+        self.efferent.push_batch(k0, stim)
+
+    # ------------------------------------------------------------------ the pump
+    def _ready_to_start(self) -> bool:
+        return self.outputs_ready() and all(self.heartbeat.seen(p) for p in self.peers)
+
+    def advance(self) -> bool:
+        if not self.started:
+            if not self._ready_to_start():
+                return False
+            self.started = True
+            self.wall0 = time.monotonic()
+            self.get_logger().info("all peers up: simulation starts")
+        limit = self.efferent.readable_until()
+        if self.end_tick is not None:
+            limit = min(limit, self.end_tick - 1)
+        if self.pace == "realtime":
+            limit = min(limit, int((time.monotonic() - self.wall0) * self.rate / self.tick_s))
+        limit = min(limit, self.next_tick + self.max_batch - 1)
+        if self.next_tick > limit:
+            if self.end_tick is not None and self.next_tick >= self.end_tick:
+                self._finish_run("duration reached")
+            return False
+        first = self.next_tick
+        plant, al = self.plant, self.plant.afferent_layout
+        ci = al.contact.start
+        samples = np.empty((limit - first + 1, al.size))
+        for i, k in enumerate(range(first, limit + 1)):
+            self.out.before_tick(k)
+            sample = plant.tick(self.efferent.read(k))
+            samples[i] = sample
+            self.measures.update(k * self.tick_s, sample[ci] > 0.5, sample[ci + 1] > 0.5, plant)
+            self.out.after_tick(k, sample)
+            if plant.fallen:
+                self.fall_tick = k
+                samples = samples[:i + 1]
+                break
+        self.next_tick = first + samples.shape[0]
+        for topic, msg in self.out.flush(first, samples, self.next_tick):
+            self.pubs[topic].publish(msg)
+        self.heartbeat.sim_time_s = self.next_tick * self.tick_s
+        if self.fall_tick is not None:
+            self._finish_run(f"fell at {self.fall_tick * self.tick_s:.3f} s: {plant.fallen}")
+        return True
+
+    # ------------------------------------------------------------------ end
+    def _finish_run(self, why: str) -> None:
+        if self.done:
+            return
+        self.done = True
+        self.stop_reason = why
+        self.heartbeat.state = self.heartbeat.msg_type.STATE_DONE
+        self.heartbeat.detail = why
+        self.get_logger().info(f"plant: run over ({why})")
+
+    def finish(self) -> None:
+        if not self.summary_path:
+            return
+        m = self.measures
+        t_end = self.next_tick * self.tick_s
+        w = m.window_stats(max(0.0, t_end - 10.0), t_end)
+        out = {"fell": self.fall_tick is not None, "fall_time_s": None if self.fall_tick is None else self.fall_tick * self.tick_s,
+               "fall_reason": self.plant.fallen, "duration_s": t_end, "distance_m": m.distance_m,
+               "cadence_steps_per_min": w["cadence_steps_per_min"], "step_length_m": w["step_length_m"],
+               "speed_m_s": w["speed_m_s"], "steps": [vars(s) for s in m.steps],
+               "stop_reason": getattr(self, "stop_reason", None),
+               "wall_s": None if self.wall0 is None else time.monotonic() - self.wall0}
+        pathlib.Path(self.summary_path).write_text(json.dumps(out, default=float))
+
+
+def main(args=None) -> int:
+    return run_node(PlantNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

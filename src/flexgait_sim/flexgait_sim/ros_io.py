@@ -1,0 +1,275 @@
+"""ROS-side helpers shared by the flexgait nodes: QoS, time stamps in ticks, message codecs for
+the batched signal messages, and the heartbeat monitor. This module imports rclpy: it belongs to
+the node shells, not to the model cores (which never import it).
+
+Time: every signal sample belongs to an integer control tick k (t = k * tick_s). Stamps are
+builtin_interfaces/Time of exactly k * tick_ns nanoseconds, so a receiver recovers k exactly.
+"""
+from __future__ import annotations
+
+import array
+import time
+
+import numpy as np
+from builtin_interfaces.msg import Time
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from .layout import Layout
+from .signals import AfferentLayout, DescendingLayout
+
+# signal streams: nothing may be lost (a gap would stall the receiver's delay line)
+DATA_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_ALL,
+                      durability=DurabilityPolicy.VOLATILE)
+# the active gait: late joiners get the current one
+LATCHED_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=1,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# gait commands: a schedule sent at start-up must reach a planner or recorder that joins late
+COMMAND_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=200,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+STATUS_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=200,
+                        durability=DurabilityPolicy.VOLATILE)
+HEARTBEAT_QOS = QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST, depth=20,
+                           durability=DurabilityPolicy.VOLATILE)
+
+TOPICS = {
+    "clock": "/clock", "afferent": "/afferent", "efferent": "/efferent", "descending": "/descending",
+    "body_state": "/body_state", "joint_states": "/joint_states", "wrench_left": "/foot_wrench/left",
+    "wrench_right": "/foot_wrench/right", "markers": "/markers", "events": "/gait/events",
+    "metrics": "/gait/metrics", "gait_command": "/gait_command", "gait_status": "/gait_command_status",
+    "gait_active": "/gait/active", "heartbeat": "/flexgait/heartbeat",
+}
+
+
+def tick_ns(tick_s: float) -> int:
+    return int(round(tick_s * 1e9))
+
+
+def stamp_of_tick(tick: int, tns: int) -> Time:
+    ns = tick * tns
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def tick_of_stamp(stamp: Time, tns: int) -> int:
+    ns = stamp.sec * 1_000_000_000 + stamp.nanosec
+    k, rem = divmod(ns, tns)
+    if rem:
+        raise ValueError(f"stamp {ns} ns is not a whole number of {tns} ns ticks")
+    return int(k)
+
+
+def _to_array(values: np.ndarray, typecode: str = "d") -> array.array:
+    a = array.array(typecode)
+    a.frombytes(np.ascontiguousarray(values, dtype=np.float64 if typecode == "d" else np.uint8).tobytes())
+    return a
+
+
+class AfferentCodec:
+    """AfferentSignals <-> afferent samples [n, AfferentLayout.size]."""
+
+    FIELDS = (("muscle_length_m", "l_ce"), ("muscle_velocity_m_s", "v_ce"), ("muscle_force_n", "force"),
+              ("joint_angle_rad", "phi"), ("joint_velocity_rad_s", "phidot"),
+              ("joint_acceleration_rad_s2", "phiddot"), ("foot_load_n", "load"), ("trunk_position_m", "trunk_pos"),
+              ("trunk_orientation", "trunk_quat"), ("trunk_velocity_m_s", "trunk_vel"),
+              ("trunk_angular_velocity_rad_s", "trunk_angvel"), ("center_of_mass_m", "com"),
+              ("center_of_pressure_m", "cop"))
+
+    def __init__(self, al: AfferentLayout, tick_s: float):
+        from flexgait_msgs.msg import AfferentSignals
+
+        self.al = al
+        self.msg_type = AfferentSignals
+        self.tick_s = tick_s
+        self.tns = tick_ns(tick_s)
+        self.layout_id = al.layout.layout_id
+
+    def to_msg(self, first_tick: int, samples: np.ndarray):
+        samples = np.atleast_2d(samples)
+        m = self.msg_type()
+        m.header.stamp = stamp_of_tick(first_tick, self.tns)
+        m.layout_id = self.layout_id
+        m.sample_period_s = self.tick_s
+        m.n_samples = samples.shape[0]
+        for fname, field in self.FIELDS:
+            setattr(m, fname, _to_array(samples[:, self.al.fields[field]].ravel()))
+        m.foot_contact = _to_array(samples[:, self.al.contact].ravel() > 0.5, "B")
+        return m
+
+    def from_msg(self, m) -> tuple[int, np.ndarray]:
+        self.al.layout.check(m.layout_id, "AfferentSignals")
+        n = m.n_samples
+        out = np.empty((n, self.al.size))
+        for fname, field in self.FIELDS:
+            sl = self.al.fields[field]
+            out[:, sl] = np.frombuffer(getattr(m, fname), dtype=np.float64).reshape(n, sl.stop - sl.start)
+        out[:, self.al.contact] = np.frombuffer(bytes(m.foot_contact), dtype=np.uint8).reshape(n, 2)
+        return tick_of_stamp(m.header.stamp, self.tns), out
+
+
+class StimulationCodec:
+    def __init__(self, layout: Layout, tick_s: float):
+        from flexgait_msgs.msg import MuscleStimulation
+
+        self.msg_type = MuscleStimulation
+        self.layout = layout
+        self.tick_s = tick_s
+        self.tns = tick_ns(tick_s)
+
+    def to_msg(self, first_tick: int, samples: np.ndarray):
+        samples = np.atleast_2d(samples)
+        m = self.msg_type()
+        m.header.stamp = stamp_of_tick(first_tick, self.tns)
+        m.layout_id = self.layout.layout_id
+        m.sample_period_s = self.tick_s
+        m.n_samples = samples.shape[0]
+        m.stimulation = _to_array(samples.ravel())
+        return m
+
+    def from_msg(self, m) -> tuple[int, np.ndarray]:
+        self.layout.check(m.layout_id, "MuscleStimulation")
+        x = np.frombuffer(m.stimulation, dtype=np.float64).reshape(m.n_samples, self.layout.n_muscles)
+        return tick_of_stamp(m.header.stamp, self.tns), x.copy()
+
+
+class DescendingCodec:
+    def __init__(self, dl: DescendingLayout, tick_s: float):
+        from flexgait_msgs.msg import DescendingCommand
+
+        self.msg_type = DescendingCommand
+        self.dl = dl
+        self.tick_s = tick_s
+        self.tns = tick_ns(tick_s)
+
+    def to_msg(self, first_tick: int, samples: np.ndarray):
+        samples = np.atleast_2d(samples)
+        dl = self.dl
+        m = self.msg_type()
+        m.header.stamp = stamp_of_tick(first_tick, self.tns)
+        m.layout_id = dl.layout.layout_id
+        m.sample_period_s = self.tick_s
+        m.n_samples = samples.shape[0]
+        m.threshold_m = _to_array(samples[:, dl.threshold].ravel())
+        m.threshold_rate_m_s = _to_array(samples[:, dl.threshold_rate].ravel())
+        m.stance_hip_reference_rad = _to_array(samples[:, dl.hip_ref].ravel())
+        m.leg_phase = _to_array(np.rint(samples[:, dl.phase]).ravel(), "B")
+        return m
+
+    def from_msg(self, m) -> tuple[int, np.ndarray]:
+        dl = self.dl
+        dl.layout.check(m.layout_id, "DescendingCommand")
+        n, nm = m.n_samples, dl.layout.n_muscles
+        out = np.empty((n, dl.size))
+        out[:, dl.threshold] = np.frombuffer(m.threshold_m, dtype=np.float64).reshape(n, nm)
+        out[:, dl.threshold_rate] = np.frombuffer(m.threshold_rate_m_s, dtype=np.float64).reshape(n, nm)
+        out[:, dl.hip_ref] = np.frombuffer(m.stance_hip_reference_rad, dtype=np.float64).reshape(n, 2)
+        out[:, dl.phase] = np.frombuffer(bytes(m.leg_phase), dtype=np.uint8).reshape(n, 2)
+        return tick_of_stamp(m.header.stamp, self.tns), out
+
+
+class HeartbeatMonitor:
+    """Publishes this node's heartbeat (10 Hz, wall clock) and watches the others'.
+
+    A peer counts as lost when it was seen once and then stays silent for ``timeout_s`` of wall
+    time; ``on_lost(name)`` is called once per loss.
+    """
+
+    def __init__(self, node, name: str, *, period_s: float = 0.1, timeout_s: float = 1.0, on_lost=None):
+        from flexgait_msgs.msg import Heartbeat
+
+        self.node = node
+        self.name = name
+        self.msg_type = Heartbeat
+        self.timeout_s = timeout_s
+        self.on_lost = on_lost
+        self.state = Heartbeat.STATE_STARTING
+        self.detail = ""
+        self.sim_time_s = 0.0
+        self.last_seen: dict[str, float] = {}
+        self.peer_state: dict[str, int] = {}
+        self.lost: set[str] = set()
+        self.pub = node.create_publisher(Heartbeat, TOPICS["heartbeat"], HEARTBEAT_QOS)
+        self.sub = node.create_subscription(Heartbeat, TOPICS["heartbeat"], self._on_beat, HEARTBEAT_QOS)
+        self.timer = node.create_timer(period_s, self._tick)
+
+    def _on_beat(self, msg) -> None:
+        if msg.node == self.name:
+            return
+        self.last_seen[msg.node] = time.monotonic()
+        self.peer_state[msg.node] = msg.state
+        if msg.node in self.lost:
+            self.lost.discard(msg.node)
+
+    def _tick(self) -> None:
+        m = self.msg_type()
+        m.header.stamp = self.node.get_clock().now().to_msg()
+        m.node = self.name
+        m.sim_time_s = float(self.sim_time_s)
+        m.state = self.state
+        m.detail = self.detail
+        self.pub.publish(m)
+        self.check()
+
+    def check(self) -> list[str]:
+        now = time.monotonic()
+        newly = []
+        for peer, seen in self.last_seen.items():
+            done = self.peer_state.get(peer) == self.msg_type.STATE_DONE
+            if not done and now - seen > self.timeout_s and peer not in self.lost:
+                self.lost.add(peer)
+                newly.append(peer)
+        for peer in newly:
+            self.node.get_logger().error(f"node '{peer}' stopped responding (no heartbeat for more than "
+                                         f"{self.timeout_s:.1f} s)")
+            if self.on_lost is not None:
+                self.on_lost(peer)
+        return newly
+
+    def seen(self, peer: str) -> bool:
+        return peer in self.last_seen and peer not in self.lost
+
+
+# every topic of the graph and its type (the recorder records them all)
+TOPIC_TYPES = {
+    TOPICS["clock"]: "rosgraph_msgs/msg/Clock",
+    TOPICS["afferent"]: "flexgait_msgs/msg/AfferentSignals",
+    TOPICS["afferent"] + "/initial": "flexgait_msgs/msg/AfferentSignals",
+    TOPICS["efferent"]: "flexgait_msgs/msg/MuscleStimulation",
+    TOPICS["descending"]: "flexgait_msgs/msg/DescendingCommand",
+    TOPICS["descending"] + "/initial": "flexgait_msgs/msg/DescendingCommand",
+    TOPICS["body_state"]: "flexgait_msgs/msg/BodyState",
+    TOPICS["joint_states"]: "sensor_msgs/msg/JointState",
+    TOPICS["wrench_left"]: "geometry_msgs/msg/WrenchStamped",
+    TOPICS["wrench_right"]: "geometry_msgs/msg/WrenchStamped",
+    TOPICS["markers"]: "visualization_msgs/msg/MarkerArray",
+    TOPICS["events"]: "flexgait_msgs/msg/GaitEvent",
+    TOPICS["metrics"]: "flexgait_msgs/msg/GaitMetrics",
+    TOPICS["gait_command"]: "flexgait_msgs/msg/GaitCommand",
+    TOPICS["gait_status"]: "flexgait_msgs/msg/GaitCommandStatus",
+    TOPICS["gait_active"]: "flexgait_msgs/msg/ActiveGait",
+    TOPICS["heartbeat"]: "flexgait_msgs/msg/Heartbeat",
+}
+LATCHED_TOPICS = {TOPICS["afferent"] + "/initial", TOPICS["descending"] + "/initial", TOPICS["gait_active"]}
+# topics whose header stamp is simulated time (log time = stamp); the others are logged at the
+# latest /clock time (the command's stamp is the sender's, the heartbeat's wall time)
+SIM_STAMPED = set(TOPIC_TYPES) - {TOPICS["markers"], TOPICS["gait_command"], TOPICS["heartbeat"]}
+
+
+def qos_for(topic: str):
+    if topic in LATCHED_TOPICS:
+        return LATCHED_QOS
+    if topic == TOPICS["gait_command"]:
+        return COMMAND_QOS
+    if topic == TOPICS["gait_status"]:
+        return STATUS_QOS
+    if topic == TOPICS["heartbeat"]:
+        return HEARTBEAT_QOS
+    return DATA_QOS
+
+
+def cdr_header_stamp_ns(data: bytes) -> int:
+    """The stamp at the start of a CDR message whose first field is a Header or a Time:
+    4 bytes of encapsulation, then int32 sec, uint32 nanosec (little endian in Fast DDS)."""
+    import struct
+
+    little = data[1] == 1
+    sec, nsec = struct.unpack_from("<iI" if little else ">iI", data, 4)
+    return sec * 1_000_000_000 + nsec

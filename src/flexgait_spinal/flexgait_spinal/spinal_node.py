@@ -1,0 +1,144 @@
+"""``spinal_cord`` node: the spinal cord (flexgait_spinal.cord.SpinalCord) as a ROS 2 node.
+
+Subscribes /afferent (AfferentSignals) and /descending (DescendingCommand), applies each
+pathway's conduction delay to the samples' stamps (the pathway table; delays are exposed as
+parameters), publishes /efferent (MuscleStimulation) in batches. It computes a tick as soon as
+the delayed inputs of that tick are there. Before t = 0 its delay lines return the latched
+/afferent/initial and /descending/initial samples.
+
+    ros2 run flexgait_spinal spinal_cord --ros-args -p form:=original
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from flexgait_sim.delays import Pathways
+from flexgait_sim.node_base import ModelNode, run_node
+from flexgait_sim.params import load_model
+from flexgait_sim.ros_io import DATA_QOS, LATCHED_QOS, TOPICS, AfferentCodec, DescendingCodec, StimulationCodec
+
+from .cord import SpinalCord
+from .parameters import SpinalParameters
+
+
+class SpinalNode(ModelNode):
+    def __init__(self):
+        super().__init__("spinal_cord")
+        dp = self.declare_parameter
+        dp("model", "human_3d")
+        dp("sagittal", False)
+        dp("parameters", "spinal_reference")
+        dp("form", "original")
+        dp("max_batch_ticks", 50)
+        pw = Pathways.load()
+        # the delays of this node's input pathways, as parameters (defaults: the pathway table)
+        for g, v in pw.delay_s("afferent").items():
+            dp(f"afferent_delay_{g}_s", float(v))
+        dp("afferent_delay_trunk_s", float(pw.raw["pathways"]["afferent"]["trunk_delay_s"]))
+        dp("descending_delay_s", float(pw.delay_s("descending")))
+        g = lambda n: self.get_parameter(n).value  # noqa: E731
+        raw = pw.raw
+        for grp in pw.delay_s("afferent"):
+            raw["pathways"]["afferent"]["delay_s"][grp] = float(g(f"afferent_delay_{grp}_s"))
+        raw["pathways"]["afferent"]["trunk_delay_s"] = float(g("afferent_delay_trunk_s"))
+        raw["pathways"]["descending"]["delay_s"] = float(g("descending_delay_s"))
+        pw._validate()
+        self.pathways = pw
+        self.params = load_model(g("model"), sagittal=bool(g("sagittal")))
+        sp = SpinalParameters.load(g("parameters"))
+        self.cord = SpinalCord(self.params, sp, pw, form=str(g("form")))
+        self.tick_s = pw.tick_s
+        # load (or compile) the cord's kernels now, before the node goes live
+        al, dl = self.cord.afferent_layout, self.cord.descending_layout
+        s0 = al.empty()
+        s0[al.trunk_quat.start] = 1.0
+        d0 = dl.empty()
+        self.cord.reset(s0, d0)
+        self.cord.step(0)
+        self.max_batch = max(1, int(g("max_batch_ticks")))
+        self.end_tick = int(round(self.duration_s / self.tick_s)) if self.duration_s > 0 else None
+        self.aff = AfferentCodec(self.cord.afferent_layout, self.tick_s)
+        self.desc = DescendingCodec(self.cord.descending_layout, self.tick_s)
+        self.stim = StimulationCodec(self.aff.al.layout, self.tick_s)
+        self.initial_aff = None
+        self.initial_desc = None
+        self.started = False
+        self.next_tick = 0
+        self.pub = self.create_publisher(self.stim.msg_type, TOPICS["efferent"], DATA_QOS)
+        self.require_subscribers(self.pub, 1)       # the plant
+        self.create_subscription(self.aff.msg_type, TOPICS["afferent"] + "/initial", self._on_aff0, LATCHED_QOS)
+        self.create_subscription(self.desc.msg_type, TOPICS["descending"] + "/initial", self._on_desc0, LATCHED_QOS)
+        self._pending_aff = []
+        self._pending_desc = []
+        self.create_subscription(self.aff.msg_type, TOPICS["afferent"], self._on_aff, DATA_QOS)
+        self.create_subscription(self.desc.msg_type, TOPICS["descending"], self._on_desc, DATA_QOS)
+
+    def _on_aff0(self, msg) -> None:
+        self.initial_aff = self.aff.from_msg(msg)[1][0]
+        self._try_start()
+
+    def _on_desc0(self, msg) -> None:
+        self.initial_desc = self.desc.from_msg(msg)[1][0]
+        self._try_start()
+
+    def _try_start(self) -> None:
+        if self.started or self.initial_aff is None or self.initial_desc is None:
+            return
+        self.cord.reset(self.initial_aff, self.initial_desc)
+        self.started = True
+        for k0, x in self._pending_aff:
+            self._push_aff(k0, x)
+        for k0, x in self._pending_desc:
+            self._push_desc(k0, x)
+        self._pending_aff, self._pending_desc = [], []
+        self.heartbeat.state = self.heartbeat.msg_type.STATE_RUNNING
+
+    def _push_aff(self, k0, x) -> None:
+        for i in range(x.shape[0]):
+            self.cord.push_afferent(k0 + i, x[i])
+
+    def _push_desc(self, k0, x) -> None:
+        for i in range(x.shape[0]):
+            self.cord.push_descending(k0 + i, x[i])
+
+    def _on_aff(self, msg) -> None:
+        k0, x = self.aff.from_msg(msg)
+        if self.started:
+            self._push_aff(k0, x)
+        else:
+            self._pending_aff.append((k0, x))
+
+    def _on_desc(self, msg) -> None:
+        k0, x = self.desc.from_msg(msg)
+        if self.started:
+            self._push_desc(k0, x)
+        else:
+            self._pending_desc.append((k0, x))
+
+    def advance(self) -> bool:
+        if not self.started or not self.outputs_ready():
+            return False
+        limit = min(self.cord.ready_until(), self.next_tick + self.max_batch - 1)
+        if self.end_tick is not None:
+            limit = min(limit, self.end_tick)
+        if self.next_tick > limit:
+            return False
+        first = self.next_tick
+        out = np.empty((limit - first + 1, self.aff.al.layout.n_muscles))
+        for i in range(out.shape[0]):
+            out[i] = self.cord.step(first + i)
+        self.next_tick = limit + 1
+        self.pub.publish(self.stim.to_msg(first, out))
+        self.heartbeat.sim_time_s = self.next_tick * self.tick_s
+        return True
+
+    def finish(self) -> None:
+        pass
+
+
+def main(args=None) -> int:
+    return run_node(SpinalNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

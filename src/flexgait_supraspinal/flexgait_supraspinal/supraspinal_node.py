@@ -1,0 +1,204 @@
+"""``supraspinal`` node: the planner (flexgait_supraspinal.planner.Supraspinal) as a ROS 2 node.
+
+Subscribes /afferent (ascending pathway, delayed by its conduction delay) and /gait_command;
+publishes /descending (DescendingCommand, batched), /descending/initial (latched: the command in
+force before t = 0), /gait_command_status (the answer to every command) and /gait/active
+(latched: the control-parameter set in force and its source).
+
+A gait command switches the control parameters at the planner's next tick (or at its
+apply_at_s), whatever the gait phase; the status and /gait/active carry the simulated time at
+which it took effect. A NaN, negative or out-of-range request is rejected with the field and
+the allowed range; the gait in force continues.
+
+    ros2 run flexgait_supraspinal supraspinal
+"""
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from flexgait_msgs.msg import ActiveGait, GaitCommand, GaitCommandStatus
+
+from flexgait_sim.delays import Pathways
+from flexgait_sim.node_base import ModelNode, run_node
+from flexgait_sim.params import load_model
+from flexgait_sim.ros_io import (COMMAND_QOS, DATA_QOS, LATCHED_QOS, STATUS_QOS, TOPICS, AfferentCodec,
+                                 DescendingCodec, stamp_of_tick)
+from flexgait_spinal.parameters import SpinalParameters
+
+from .control_parameters import ControlParameters, GaitRequestError
+from .gait_commands import GaitRequest, resolve
+from .library import GaitLibrary
+from .planner import Supraspinal
+from .planner_parameters import PlannerParameters
+
+
+class SupraspinalNode(ModelNode):
+    def __init__(self):
+        super().__init__("supraspinal")
+        dp = self.declare_parameter
+        dp("model", "human_3d")
+        dp("sagittal", False)
+        dp("planner", "planner_reference")
+        dp("gains", [0.0])
+        dp("planner_constants_json", "")
+        dp("spinal_parameters", "spinal_reference")
+        dp("form", "original")
+        dp("control_json", "")
+        dp("library", "")
+        dp("max_batch_ticks", 50)
+        pw = Pathways.load()
+        dp("ascending_delay_s", float(pw.delay_s("ascending")))
+        g = lambda n: self.get_parameter(n).value  # noqa: E731
+        pw.raw["pathways"]["ascending"]["delay_s"] = float(g("ascending_delay_s"))
+        pw._validate()
+        self.params = load_model(g("model"), sagittal=bool(g("sagittal")))
+        planner = PlannerParameters.load(g("planner"))
+        gains = list(g("gains"))
+        if len(gains) == len(planner.names):
+            planner = planner.from_vector(np.array(gains, float))
+        if g("planner_constants_json"):
+            planner = planner.with_constants(**json.loads(g("planner_constants_json")))
+        control = (ControlParameters.from_json(g("control_json")) if g("control_json")
+                   else ControlParameters.reference_default())
+        self.library = GaitLibrary.load(g("library") or None)
+        self.planner = Supraspinal(self.params, planner, control, pw, spinal=SpinalParameters.load(g("spinal_parameters")),
+                                   spinal_form=str(g("form")))
+        self.tick_s = pw.tick_s
+        self._warm_up()
+        self.max_batch = max(1, int(g("max_batch_ticks")))
+        self.end_tick = int(round(self.duration_s / self.tick_s)) if self.duration_s > 0 else None
+        self.aff = AfferentCodec(self.planner.al, self.tick_s)
+        self.desc = DescendingCodec(self.planner.dl, self.tick_s)
+        self.pub = self.create_publisher(self.desc.msg_type, TOPICS["descending"], DATA_QOS)
+        self.require_subscribers(self.pub, 1)       # the spinal cord
+        self.pub0 = self.create_publisher(self.desc.msg_type, TOPICS["descending"] + "/initial", LATCHED_QOS)
+        self.pub_status = self.create_publisher(GaitCommandStatus, TOPICS["gait_status"], STATUS_QOS)
+        self.pub_active = self.create_publisher(ActiveGait, TOPICS["gait_active"], LATCHED_QOS)
+        self.create_subscription(self.aff.msg_type, TOPICS["afferent"] + "/initial", self._on_aff0, LATCHED_QOS)
+        self.create_subscription(self.aff.msg_type, TOPICS["afferent"], self._on_aff, DATA_QOS)
+        self.create_subscription(GaitCommand, TOPICS["gait_command"], self._on_command, COMMAND_QOS)
+        self.started = False
+        self.next_tick = 0
+        self._pending_aff = []
+        self._scheduled: list[tuple[int, object, GaitRequest]] = []   # (tick, resolved, request)
+        self._active_source = ("default", float("nan"), float("nan"), [], 0)
+
+    def _warm_up(self) -> None:
+        """Run the planner once on the body's initial sample before the node goes live: the
+        compiled kernels load (or compile) now, not inside a callback where the node would miss
+        its heartbeats."""
+        from flexgait_sim.plant import Plant
+
+        s0 = Plant(self.params).reset(initial_speed=self.planner.control.initial_speed_m_s).copy()
+        self.planner.reset(s0)
+        self.planner.push_afferent(0, s0)
+        self.planner.step(0)
+
+    # ------------------------------------------------------------------ inputs
+    def _on_aff0(self, msg) -> None:
+        if self.started:
+            return
+        s0 = self.aff.from_msg(msg)[1][0]
+        cmd0 = self.planner.reset(s0)
+        self.pub0.publish(self.desc.to_msg(0, cmd0))
+        self.started = True
+        for k0, x in self._pending_aff:
+            self.planner.push_afferent_batch(k0, x)
+        self._pending_aff = []
+        self._publish_active(0)
+        self.heartbeat.state = self.heartbeat.msg_type.STATE_RUNNING
+
+    def _on_aff(self, msg) -> None:
+        k0, x = self.aff.from_msg(msg)
+        if self.started:
+            self.planner.push_afferent_batch(k0, x)
+        else:
+            self._pending_aff.append((k0, x))
+
+    def _on_command(self, msg) -> None:
+        req = GaitRequest(mode=int(msg.mode), cadence_steps_per_min=float(msg.cadence_steps_per_min),
+                          step_length_m=float(msg.step_length_m), allow_extrapolation=bool(msg.allow_extrapolation),
+                          parameters={n: getattr(msg.parameters, n) for n in ControlParameters.__dataclass_fields__}
+                          if msg.mode == GaitCommand.MODE_PARAMETERS else None,
+                          apply_at_s=float(msg.apply_at_s), source=msg.source, command_id=int(msg.command_id))
+        status = GaitCommandStatus()
+        status.command_id = req.command_id
+        status.header.stamp = stamp_of_tick(self.next_tick, self.aff.tns)
+        try:
+            if req.mode == GaitCommand.MODE_PARAMETERS and all(
+                    (getattr(msg.parameters, n) == 0.0) for n in ControlParameters.__dataclass_fields__):
+                raise GaitRequestError("parameters", "the explicit control-parameter set is empty (all fields 0); "
+                                                     "every field needs a value in its allowed range")
+            resolved = resolve(req, self.library, keep_initial_speed=self.planner.control.initial_speed_m_s)
+        except GaitRequestError as exc:
+            status.accepted = False
+            status.field = exc.field
+            status.reason = exc.reason
+            status.applied_at_s = float("nan")
+            self.get_logger().warn(f"gait command {req.command_id} from '{req.source}' rejected: {exc.reason}")
+            self.pub_status.publish(status)
+            return
+        # the first tick at or after apply_at_s that is still to be computed
+        tick = max(self.next_tick, int(math.ceil(req.apply_at_s / self.tick_s - 1e-9)))
+        self._scheduled.append((tick, resolved, req))
+        self._scheduled.sort(key=lambda x: x[0])
+        status.accepted = True
+        status.applied_at_s = tick * self.tick_s
+        self.get_logger().info(f"gait command {req.command_id} from '{req.source}' accepted: {resolved.source}, "
+                               f"applies at t = {tick * self.tick_s:.3f} s")
+        self.pub_status.publish(status)
+
+    def _publish_active(self, tick: int) -> None:
+        src, tc, ts, rows, cid = self._active_source
+        m = ActiveGait()
+        m.header.stamp = stamp_of_tick(tick, self.aff.tns)
+        self.planner.control.fill_msg(m.parameters)
+        m.source = src
+        m.target_cadence_steps_per_min = tc
+        m.target_step_length_m = ts
+        m.neighbour_rows = [int(r) for r in rows]
+        m.command_id = cid
+        self.pub_active.publish(m)
+
+    # ------------------------------------------------------------------ the pump
+    def advance(self) -> bool:
+        if not self.started or not self.outputs_ready():
+            return False
+        limit = min(self.planner.ready_until(), self.next_tick + self.max_batch - 1)
+        if self.end_tick is not None:
+            limit = min(limit, self.end_tick)
+        if self.next_tick > limit:
+            return False
+        first = self.next_tick
+        out = np.empty((limit - first + 1, self.planner.dl.size))
+        for i in range(out.shape[0]):
+            k = first + i
+            applied = False
+            while self._scheduled and self._scheduled[0][0] <= k:
+                _, resolved, req = self._scheduled.pop(0)
+                self.planner.set_control(resolved.control)
+                self._active_source = (resolved.source, resolved.target_cadence, resolved.target_step_length,
+                                       resolved.neighbour_rows, req.command_id)
+                applied = True
+            out[i] = self.planner.step(k)
+            if applied:
+                self._publish_active(k)
+                self.get_logger().info(f"t = {k * self.tick_s:.3f} s: gait switched ({self._active_source[0]})")
+        self.next_tick = limit + 1
+        self.pub.publish(self.desc.to_msg(first, out))
+        self.heartbeat.sim_time_s = self.next_tick * self.tick_s
+        return True
+
+    def finish(self) -> None:
+        pass
+
+
+def main(args=None) -> int:
+    return run_node(SupraspinalNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
