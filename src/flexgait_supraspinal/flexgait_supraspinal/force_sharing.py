@@ -173,73 +173,87 @@ def _sagittal_arms(phi4, MP, PJ, PM, PP, l_buf, r_buf, sag_idx, row_of_joint, R)
 
 
 # ----------------------------------------------------------------------------- network kernel
+# The kernels take the network and the frontal rule packed into one float array P and one int
+# array I: a call with few arguments costs a fraction of a microsecond in numba's dispatcher,
+# against ~0.15 us per array argument otherwise (the leg call would pay ~3 us for 20 arrays).
+#   P: [tau_scale (2x3: ext row, flex row), angle_lo (2), angle_hi (2), f_max (n_o),
+#       W1 (5 x H, row-major), b1 (H), W2 (H x n_o, row-major), b2 (n_o),
+#       frontal: S_pos, S_neg, arm (n_f)]
+#   I: [H, n_o, n_f, homogeneous, leg-joint index of hip_flex, knee, ankle, hip_abd,
+#       leg positions of the n_o sagittal muscles, leg positions of the n_f frontal muscles]
+_P_SCALE, _P_LO, _P_HI, _P_FMAX = 0, 6, 8, 10
+_I_H, _I_NO, _I_NF, _I_HOM, _I_JIDX = 0, 1, 2, 3, 4
+_I_POS = 8
+
+
 @nb.njit(cache=True)
-def _network_forces(tau3, phi_k, phi_a, tau_scale, ang_lo, ang_hi, homogeneous, W1, b1, W2, b2, f_max, out):
+def _network_forces(t0, t1, t2, phi_k, phi_a, P, I, out):
     """Appendix A1 network for one request: F = F_max * relu(tanh(x W1 + b1) W2 + b2) [* m].
 
-    x = [u, a]: u_j = tau_j / tau_scale[0, j] for tau_j >= 0, tau_j / tau_scale[1, j] otherwise
-    (extension and flexion scales); homogeneous: x uses u / m and the output is scaled by
-    m = |u| (eq. 6 is positively homogeneous, F(c tau) = c F(tau) for c > 0, and u(c tau) =
-    c u(tau)); a = knee and ankle angle clipped to the trained range [lo, hi] and mapped to
-    [-1, 1]. Returns 1 for a non-finite input (out untouched), else 0.
+    x = [u, a]: u_j = tau_j / (extension scale if tau_j >= 0 else flexion scale); homogeneous:
+    x uses u / m and the output is scaled by m = |u| (eq. 6 is positively homogeneous,
+    F(c tau) = c F(tau) for c > 0, and u(c tau) = c u(tau)); a = knee and ankle angle clipped to
+    the trained range [lo, hi] and mapped to [-1, 1]. Returns 1 for a non-finite input, else 0.
     """
-    u0 = tau3[0] / (tau_scale[0, 0] if tau3[0] >= 0.0 else tau_scale[1, 0])
-    u1 = tau3[1] / (tau_scale[0, 1] if tau3[1] >= 0.0 else tau_scale[1, 1])
-    u2 = tau3[2] / (tau_scale[0, 2] if tau3[2] >= 0.0 else tau_scale[1, 2])
+    H, n_o = I[_I_H], I[_I_NO]
+    u0 = t0 / (P[0] if t0 >= 0.0 else P[3])
+    u1 = t1 / (P[1] if t1 >= 0.0 else P[4])
+    u2 = t2 / (P[2] if t2 >= 0.0 else P[5])
     if not (math.isfinite(u0) and math.isfinite(u1) and math.isfinite(u2)
             and math.isfinite(phi_k) and math.isfinite(phi_a)):
         return 1
     m = 1.0
-    if homogeneous:
+    if I[_I_HOM] != 0:
         m = math.sqrt(u0 * u0 + u1 * u1 + u2 * u2)
         if m == 0.0:
-            for i in range(out.shape[0]):
-                out[i] = 0.0
+            for o in range(n_o):
+                out[o] = 0.0
             return 0
         u0 /= m
         u1 /= m
         u2 /= m
-    pk = min(max(phi_k, ang_lo[0]), ang_hi[0])
-    pa = min(max(phi_a, ang_lo[1]), ang_hi[1])
-    a0 = 2.0 * (pk - ang_lo[0]) / (ang_hi[0] - ang_lo[0]) - 1.0
-    a1 = 2.0 * (pa - ang_lo[1]) / (ang_hi[1] - ang_lo[1]) - 1.0
-    n_h = W1.shape[1]
-    n_o = W2.shape[1]
+    lo0, lo1, hi0, hi1 = P[_P_LO], P[_P_LO + 1], P[_P_HI], P[_P_HI + 1]
+    a0 = 2.0 * (min(max(phi_k, lo0), hi0) - lo0) / (hi0 - lo0) - 1.0
+    a1 = 2.0 * (min(max(phi_a, lo1), hi1) - lo1) / (hi1 - lo1) - 1.0
+    w1 = _P_FMAX + n_o
+    b1 = w1 + 5 * H
+    w2 = b1 + H
+    b2 = w2 + H * n_o
     for o in range(n_o):
-        out[o] = b2[o]
-    for k in range(n_h):
-        h = math.tanh(u0 * W1[0, k] + u1 * W1[1, k] + u2 * W1[2, k] + a0 * W1[3, k] + a1 * W1[4, k] + b1[k])
+        out[o] = P[b2 + o]
+    for k in range(H):
+        h = math.tanh(u0 * P[w1 + k] + u1 * P[w1 + H + k] + u2 * P[w1 + 2 * H + k]
+                      + a0 * P[w1 + 3 * H + k] + a1 * P[w1 + 4 * H + k] + P[b1 + k])
+        row = w2 + k * n_o
         for o in range(n_o):
-            out[o] += h * W2[k, o]
+            out[o] += h * P[row + o]
     for o in range(n_o):
         y = out[o]
-        out[o] = m * y * f_max[o] if y > 0.0 else 0.0
+        out[o] = m * y * P[_P_FMAX + o] if y > 0.0 else 0.0
     return 0
 
 
 @nb.njit(cache=True)
-def _leg_forces_network(tau4, phi4, jidx, sag_pos, fr_pos, fr_arm, fr_sum_pos, fr_sum_neg,
-                        tau_scale, ang_lo, ang_hi, homogeneous, W1, b1, W2, b2, f_max, tau3, sag, out):
-    """Whole leg in one call: frontal closed form + sagittal network, scattered into out (11,).
+def _leg_forces_network(tau4, phi4, P, I, work, out):
+    """Whole leg in one call: sagittal network + frontal closed form, scattered into out (11,).
 
-    jidx = leg-joint indices of (hip_flex, knee, ankle, hip_abd). Returns 0, or 1 on bad input.
+    Frontal: F_i = max(0, r_i tau_roll / S), S = S_pos for tau_roll > 0 else S_neg. Returns 0,
+    or 1 on a non-finite input.
     """
-    tau3[0] = tau4[jidx[0]]
-    tau3[1] = tau4[jidx[1]]
-    tau3[2] = tau4[jidx[2]]
-    t_roll = tau4[jidx[3]]
+    H, n_o, n_f = I[_I_H], I[_I_NO], I[_I_NF]
+    j = _I_JIDX
+    t_roll = tau4[I[j + 3]]
     if not math.isfinite(t_roll):
         return 1
-    status = _network_forces(tau3, phi4[jidx[1]], phi4[jidx[2]], tau_scale, ang_lo, ang_hi, homogeneous,
-                             W1, b1, W2, b2, f_max, sag)
-    if status != 0:
-        return status
-    for i in range(sag_pos.shape[0]):
-        out[sag_pos[i]] = sag[i]
-    s = fr_sum_pos if t_roll > 0.0 else fr_sum_neg
-    for i in range(fr_pos.shape[0]):
-        f = fr_arm[i] * t_roll / s if s > 0.0 else 0.0
-        out[fr_pos[i]] = f if f > 0.0 else 0.0
+    if _network_forces(tau4[I[j]], tau4[I[j + 1]], tau4[I[j + 2]], phi4[I[j + 1]], phi4[I[j + 2]], P, I, work):
+        return 1
+    for i in range(n_o):
+        out[I[_I_POS + i]] = work[i]
+    fr = _P_FMAX + n_o + 5 * H + H + H * n_o + n_o
+    s = P[fr] if t_roll > 0.0 else P[fr + 1]
+    for i in range(n_f):
+        f = P[fr + 2 + i] * t_roll / s if s > 0.0 else 0.0
+        out[I[_I_POS + n_o + i]] = f if f > 0.0 else 0.0
     return 0
 
 
@@ -377,7 +391,6 @@ class ForceSharing:
         self._fr_sum_pos = float(np.sum(r_fr[r_fr > 0] ** 2))
         self._fr_sum_neg = float(np.sum(r_fr[r_fr < 0] ** 2))
         self._phi_buf = np.array([j.offset for j in params.joints], dtype=float)  # straight/neutral
-        self._tau3 = np.zeros(3)
         self._sag = np.zeros(len(sag))
         self._qp = _QPWork(3, len(sag))
         self.network = None
@@ -436,6 +449,12 @@ class ForceSharing:
                                     f"parameters (fingerprint {network.fingerprint}, this model {fp}); retrain it "
                                     f"with `python -m flexgait_supraspinal.train_force_network --out FILE`")
         self.network = network
+        self._P = np.concatenate([network.tau_scale_nm.ravel(), network.angle_lo_rad, network.angle_hi_rad,
+                                  self.f_max_sagittal, network.W1.ravel(), network.b1, network.W2.ravel(),
+                                  network.b2, [self._fr_sum_pos, self._fr_sum_neg], self.frontal_arms_m])
+        self._I = np.concatenate([[network.hidden, len(network.muscles), len(self.frontal_index),
+                                   int(network.homogeneous)], self._jidx, self.sagittal_index,
+                                  self.frontal_index]).astype(np.int64)
 
     def _need_network(self) -> ForceNetwork:
         if self.network is None:
@@ -450,9 +469,7 @@ class ForceSharing:
         if tau.shape != (3,):
             raise ForceSharingError(f"tau_sagittal must have shape (3,) [hip_flex, knee, ankle] (N m), got {tau.shape}")
         out = np.empty(len(self.sagittal_index))
-        if _network_forces(tau, float(phi_knee), float(phi_ankle), net.tau_scale_nm, net.angle_lo_rad,
-                           net.angle_hi_rad, net.homogeneous, net.W1, net.b1, net.W2, net.b2,
-                           self.f_max_sagittal, out):
+        if _network_forces(tau[0], tau[1], tau[2], float(phi_knee), float(phi_ankle), self._P, self._I, out):
             raise ForceSharingError(f"torques and angles must be finite; got tau={tau.tolist()}, "
                                     f"phi_knee={phi_knee!r}, phi_ankle={phi_ankle!r}")
         return out
@@ -487,7 +504,7 @@ class ForceSharing:
         the model's joint order (hip_flex, hip_abd, knee, ankle). method: 'network' or 'exact'.
         """
         if method == "network":
-            net = self._need_network()
+            self._need_network()
             t = np.asarray(tau, dtype=float)
             p = np.asarray(phi, dtype=float)
             if t.shape != (4,) or p.shape != (4,):
@@ -495,10 +512,7 @@ class ForceSharing:
                                         f"got {t.shape} and {p.shape}")
             if out is None:
                 out = np.empty(len(self.muscle_types))
-            if _leg_forces_network(t, p, self._jidx, self.sagittal_index, self.frontal_index, self.frontal_arms_m,
-                                   self._fr_sum_pos, self._fr_sum_neg, net.tau_scale_nm, net.angle_lo_rad,
-                                   net.angle_hi_rad, net.homogeneous, net.W1, net.b1, net.W2, net.b2,
-                                   self.f_max_sagittal, self._tau3, self._sag, out):
+            if _leg_forces_network(t, p, self._P, self._I, self._sag, out):
                 raise ForceSharingError(f"torques and angles must be finite; got tau={t.tolist()}, phi={p.tolist()}")
             return out
         if method == "exact":

@@ -144,6 +144,20 @@ def _targets(F: np.ndarray, m: np.ndarray, f_max: np.ndarray) -> np.ndarray:
     return F / f_max / np.where(m > 0, m, 1.0)[:, None]
 
 
+def loss_and_grads(params, X, Y):
+    """MSE of y = relu(tanh(X W1 + b1) W2 + b2) against Y and its gradient (backpropagation).
+
+    params = [W1, b1, W2, b2]; returns (sum of squared errors, [dW1, db1, dW2, db2] of the mean).
+    """
+    W1, b1, W2, b2 = params
+    h = np.tanh(X @ W1 + b1)
+    z = h @ W2 + b2
+    d = np.maximum(z, 0) - Y
+    dz = (2.0 / d.size) * d * (z > 0)
+    dh = (dz @ W2.T) * (1 - h * h)
+    return float(np.sum(d * d)), [X.T @ dh, dh.sum(0), h.T @ dz, dz.sum(0)]
+
+
 def train_adam(X, Y, hidden: int, epochs: int, batch: int, lr: float, seed: int, log=None):
     """Fit y = relu(tanh(X W1 + b1) W2 + b2) to Y by Adam on the MSE (float32).
 
@@ -173,15 +187,8 @@ def train_adam(X, Y, hidden: int, epochs: int, batch: int, lr: float, seed: int,
         total = 0.0
         for s in range(steps_per_epoch):
             idx = order[s * batch:(s + 1) * batch]
-            xb, yb = X[idx], Y[idx]
-            h = np.tanh(xb @ W1 + b1)
-            z = h @ W2 + b2
-            y = np.maximum(z, 0)
-            d = y - yb
-            total += float(np.sum(d * d))
-            dz = (2.0 / d.size) * d * (z > 0)
-            dh = (dz @ W2.T) * (1 - h * h)
-            grads = [xb.T @ dh, dh.sum(0), h.T @ dz, dz.sum(0)]
+            sse, grads = loss_and_grads(params, X[idx], Y[idx])
+            total += sse
             t += 1
             c1 = 1 - beta1 ** t
             c2 = 1 - beta2 ** t
@@ -241,8 +248,8 @@ def main(argv=None) -> int:
     ap.add_argument("--hidden", type=int, default=64, help="hidden tanh units (paper: 1000)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--walking-samples", help=".npz with tau_sagittal_nm, phi_knee_rad, phi_ankle_rad")
-    ap.add_argument("--epochs", type=int, default=60)
-    ap.add_argument("--batch", type=int, default=512)
+    ap.add_argument("--epochs", type=int, default=300)
+    ap.add_argument("--batch", type=int, default=256)
     ap.add_argument("--lr", type=float, default=3e-3, help="initial Adam learning rate (cosine decay to 1/100)")
     ap.add_argument("--input-map", choices=("homogeneous", "plain"), default="homogeneous")
     ap.add_argument("--model", default="human_3d", help="model parameter file (name or path)")
