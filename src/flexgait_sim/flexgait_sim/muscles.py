@@ -33,7 +33,7 @@ F_MAX, L_OPT, V_MAX, L_SLACK = 0, 1, 2, 3
 P_PHI_REF, P_RHO, P_S, P_R0, P_RMAX, P_C0, P_PHIMAX, P_C1 = range(8)
 MODEL_NONE, MODEL_CONST, MODEL_VAR = -1, 0, 1
 # constants vector
-C_TAU, C_W, C_RES, C_N, C_K, C_EPS, C_ECC, C_FLOOR, C_SMIN, C_SMAX = range(10)
+C_TAU, C_W, C_RES, C_N, C_K, C_EPS, C_ECC, C_FLOOR, C_SMIN, C_SMAX, C_LNRES = range(11)
 
 _EPS = float(np.finfo(float).eps)  # MATLAB's eps, as in the original force equilibrium
 
@@ -71,7 +71,8 @@ class MuscleSet:
         self.C = np.array([mc["activation_time_constant_s"], mc["fl_width"], mc["fl_residual"],
                            mc["eccentric_enhancement"], mc["fv_shape"], mc["tendon_reference_strain"],
                            mc["eccentric_slope"], mc["force_velocity_floor_slope"],
-                           mc["min_stimulation"], mc["max_stimulation"]], dtype=float)
+                           mc["min_stimulation"], mc["max_stimulation"],
+                           math.log(mc["fl_residual"])], dtype=float)   # ln(c), used every evaluation
         self.initial_activation = float(mc["initial_activation"])
 
     @property
@@ -138,7 +139,7 @@ def _ce_velocity(A, l_ce, l_mtu, l_opt, l_slack, v_max, C):
     # force-length
     u = (ln - 1.0) / w
     au = abs(u)
-    lnc = math.log(C[C_RES])
+    lnc = C[C_LNRES]
     fl = math.exp(lnc * au * au * au)
     dfl = fl * lnc * 3.0 * au * u / (w * l_opt)   # d f_l / d l_ce
     fpe = 0.0
@@ -230,7 +231,7 @@ _GAMMA = 1.0 + 1.0 / math.sqrt(2.0)  # ROS2 (Verwer et al. 1999): L-stable, seco
 
 
 @nb.njit(cache=True)
-def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_buf, phi_buf):
+def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_buf, phi_buf, lm_start):
     """Advance A and l_ce over one body step of ``dt`` for held stimulation S.
 
     The joints move linearly from phi0 to phi1 (the body step's start and end), so l_MTU(t) is
@@ -242,7 +243,7 @@ def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu
         k2 = (v(l_n + h k1, t_n+1) - 2 k1) / (1 - gamma h J)
         l_n+1 = l_n + h (3 k1 + k2) / 2
     (J is clamped to <= 0 so that the step never amplifies; where v grows with l the system is
-    locally unstable and the explicit part carries it).
+    locally unstable and the explicit part carries it). ``lm_start`` is a work buffer (n,).
     """
     n = A.shape[0]
     nj = phi0.shape[0]
@@ -253,7 +254,6 @@ def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu
     for j in range(nj):
         phi_buf[j] = phi0[j]
     mtu_geometry(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf)
-    lm_start = np.empty(n)
     for i in range(n):
         lm_start[i] = l_mtu_buf[i]
     for s in range(nsub):

@@ -67,13 +67,14 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     tau_m, tau_lim, damp, phi_buf = W[8, :nj], W[9, :nj], W[10, :nj], W[11, :nj]
     l_mtu_buf = W[12, :nm]
     grf = W[13, :6]
+    lm_start = W[14, :nm]
     if mode == 1:
         # --- the sample of t_k: muscle and joint state stored at t_k, the rest from mjData
         _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf)
         # --- muscles over [t_k, t_k+1]
         for j in range(nj):
             phi_next[j] = offset[j] + sign[j] * qpos[JQ[j]] if JQ[j] >= 0 else offset[j]
-        integrate_muscles(A, l_ce, S, phi, phi_next, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_tau, phi_buf)
+        integrate_muscles(A, l_ce, S, phi, phi_next, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_tau, phi_buf, lm_start)
     # --- prepare the coming step from the joint state now in qpos/qvel
     for j in range(nj):
         if JQ[j] >= 0:
@@ -241,7 +242,7 @@ class Plant:
         self.l_ce = np.zeros(n)
         self.r_tau = np.zeros((n, 2))
         # float workspace of the kernel (see _advance); named views below
-        self._W = np.zeros((14, max(n, nj, 6)))
+        self._W = np.zeros((15, max(n, nj, 6)))
         W = self._W
         self.l_mtu, self.v_ce, self.F, self.f_l, self.f_v = W[0, :n], W[1, :n], W[2, :n], W[3, :n], W[4, :n]
         self.phi, self.phidot = W[5, :nj], W[6, :nj]

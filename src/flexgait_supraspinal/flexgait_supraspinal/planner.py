@@ -54,14 +54,14 @@ def lpf_alpha(dt: float, T: float) -> float:
 
 
 @nb.njit(cache=True)
-def _pose_leg(qpos, trunk_pos, trunk_quat, phi, qadr, sign, offset):
-    """Write a swing model's trunk pose and one leg's hinge angles (from internal angles)."""
+def _pose_leg(qpos, a, O, leg, qadr, sign, offset):
+    """Write a swing model's trunk pose and one leg's hinge angles from an afferent sample."""
     for k in range(3):
-        qpos[k] = trunk_pos[k]
+        qpos[k] = a[O[8] + k]
     for k in range(4):
-        qpos[3 + k] = trunk_quat[k]
+        qpos[3 + k] = a[O[9] + k]
     for j in range(4):
-        qpos[qadr[j]] = (phi[j] - offset[j]) * sign[j]
+        qpos[qadr[j]] = (a[O[3] + 4 * leg + j] - offset[j]) * sign[j]
 
 
 @nb.njit(cache=True)
@@ -169,6 +169,20 @@ def _swing_plan(a, O, sw, jsw, jst, early, first, st_ankle, st_foot_xmat, phi_f,
 
 
 @nb.njit(cache=True)
+def _propulsion_filter(prop, tau_st, st, kp, limit, tau_out):
+    """Stance gate and 10 ms filter with its state held in [-limit, limit] (a limited integrator,
+    no wind-up): the stance leg's filter follows tau_st, the swing leg's decays to 0; tau_out gets
+    the stance leg's filtered torques."""
+    for leg in range(2):
+        for k in range(4):
+            u = tau_st[k] if leg == st else 0.0
+            y = prop[leg, k] + kp * (u - prop[leg, k])
+            prop[leg, k] = min(max(y, -limit), limit)
+    for k in range(4):
+        tau_out[st, k] = prop[st, k]
+
+
+@nb.njit(cache=True)
 def _propulsion_torques(jacp, jacr, M, a_x, leg_dof, st_sign, out):
     """Paper eq. 3 and 5: q_dd = pinv(A) [a_x, 0, 0, 0] with A = [J_vx; J_wy; M_ball; M_hipabd]
     (full row rank: pinv(A) = A^T (A A^T)^-1), tau = M q_dd; internal torques of the leg joints."""
@@ -260,6 +274,15 @@ class Supraspinal:
         self._gains_early = np.array([g.gain("cd_early"), g.gain("cv_early"), g.gain("cd_lat_early"), g.gain("cv_lat_early")])
         self._gains_late = np.array([g.gain("cd_late"), g.gain("cv_late"), g.gain("cd_lat_late"), g.gain("cv_lat_late")])
         self._leg_joint_idx = [np.arange(4 * leg, 4 * leg + 4) for leg in (LEFT, RIGHT)]
+        self._phi_idx = [self.al.phi.start + np.arange(4 * leg, 4 * leg + 4) for leg in (LEFT, RIGHT)]
+        self._O = self.al.offsets
+        self._ci = self.al.contact.start
+        self._phase_sl, self._hip_ref_sl = self.dl.phase, self.dl.hip_ref
+        self._a_buf = np.empty(self.al.size)
+        self._leg_force_buf = np.zeros((2, len(self.params.muscles)))
+        self._leg_sl = (self.layout.leg_muscles(LEFT), self.layout.leg_muscles(RIGHT))
+        self._alpha_cache = {}
+        self._targets_cache = None
 
     # ------------------------------------------------------------------ state
     def reset(self, initial_afferent: np.ndarray) -> np.ndarray:
@@ -286,6 +309,7 @@ class Supraspinal:
         self.stimulation_desired = np.zeros(self.layout.n_muscles)
         self.qdd_des = np.zeros(4)
         self._pending_control = None
+        self._targets_cache = None
         self.control_applied_tick = 0
         self.command = self._plan(0, a, switched=True, first=True)
         self._last_heavy_tick = None     # the first step recomputes tick 0 with the real inputs
@@ -312,91 +336,102 @@ class Supraspinal:
             self.control = self._pending_control
             self._pending_control = None
             self.control_applied_tick = tick
-        a = self.ascending.read(tick)
+            self._targets_cache = None
+        a = self.ascending.read(tick, self._a_buf)
         t = tick * self.tick_s
-        cf, cr = a[self.al.contact]
-        switched = self.fsm.update(t, cf > 0.5, cr > 0.5, self.control.swing_duration_s)
-        heavy = switched or (tick % self.period_ticks == 0)
-        if heavy:
+        ci = self._ci
+        switched = self.fsm.update(t, a[ci] > 0.5, a[ci + 1] > 0.5, self.control.swing_duration_s)
+        if switched or tick % self.period_ticks == 0:
             self.command = self._plan(tick, a, switched=switched)
         else:
-            ph = self.fsm.leg_phases()
-            self.command[self.dl.phase] = ph
+            self.command[self._phase_sl] = self.fsm.leg_phases()
         return self.command
+
+    def _targets(self):
+        """(swh, swk, swa) of early and late swing for the control set in force (cached)."""
+        if self._targets_cache is None:
+            cp = self.control
+            self._targets_cache = {tag: (t.thigh_flexion_world_rad, t.knee_internal_rad, t.ankle_rad)
+                                   for tag in ("early", "late") for t in [cp.swing_targets(tag)]}
+        return self._targets_cache
+
+    def _alphas(self, dt: float) -> tuple:
+        al = self._alpha_cache.get(dt)
+        if al is None:
+            al = (lpf_alpha(dt, self.t_sensor), lpf_alpha(dt, self.t_heading), lpf_alpha(dt, self.t_target),
+                  lpf_alpha(dt, self.t_prop))
+            self._alpha_cache[dt] = al
+        return al
 
     # ------------------------------------------------------------------ the heavy part
     def _plan(self, tick: int, a: np.ndarray, *, switched: bool, first: bool = False) -> np.ndarray:
-        al, dl, cp = self.al, self.dl, self.control
+        cp = self.control
         t = tick * self.tick_s
         dt = self.tick_s if self._last_heavy_tick is None else (tick - self._last_heavy_tick) * self.tick_s
         self._last_heavy_tick = tick
         fsm = self.fsm
-        sw, st = fsm.swing_leg, fsm.stance_leg
+        sw = fsm.swing_leg
+        st = 1 - sw
+        early = fsm.early
         if switched:
             # jerk integrators restart at each early/late switch (hip, knee) and each new swing
             self._acc[HIP] = 0.0
             self._acc[KNEE] = 0.0
-            if fsm.early:
+            if early:
                 self._acc[ROLL] = 0.0
                 self._acc[ANKLE] = 0.0
         # ---- stance leg's internal-model kinematics: stance ankle (CoP stand-in) and foot
         sm_st, sm_sw = self.swing_models[st], self.swing_models[sw]
-        jst, jsw = self._leg_joint_idx[st], self._leg_joint_idx[sw]
-        O = al.offsets
-        _pose_leg(sm_st.data.qpos, a[al.trunk_pos], a[al.trunk_quat], a[al.phi][jst], sm_st.qadr, sm_st.sign,
-                  sm_st.offset)
-        mujoco.mj_kinematics(sm_st.model, sm_st.data)
+        O = self._O
+        d_st = sm_st.data
+        _pose_leg(d_st.qpos, a, O, st, sm_st.qadr, sm_st.sign, sm_st.offset)
+        mujoco.mj_kinematics(sm_st.model, d_st)
         # ---- balance, targets, minimal-jerk plans, inputs of the swing and stance models
-        g = self.planner
-        tag = "early" if fsm.early else "late"
-        targets = cp.swing_targets(tag)
         T_sw = cp.swing_duration_s
-        t_state = fsm.time_in_state(t)
+        t_state = t - fsm.entered_s
         par = self._par
-        par[0] = dt
-        par[1] = lpf_alpha(dt, self.t_sensor)
-        par[2] = lpf_alpha(dt, self.t_heading)
-        par[3] = lpf_alpha(dt, self.t_target)
-        par[4:8] = self._gains_early if fsm.early else self._gains_late
-        par[8] = self.target_lat
-        par[9], par[10], par[11] = targets.thigh_flexion_world_rad, targets.knee_internal_rad, targets.ankle_rad
-        par[12] = (self.early_fraction if fsm.early else 1.0 - self.early_fraction) * T_sw - t_state
+        k_sensor, k_heading, k_target, k_prop = self._alphas(dt)
+        swh, swk, swa = self._targets()["early" if early else "late"]
+        g = self._gains_early if early else self._gains_late
+        late = 1.0 - self.early_fraction
+        par[0], par[1], par[2], par[3] = dt, k_sensor, k_heading, k_target
+        par[4], par[5], par[6], par[7] = g[0], g[1], g[2], g[3]
+        par[8], par[9], par[10], par[11] = self.target_lat, swh, swk, swa
+        par[12] = (self.early_fraction if early else late) * T_sw - t_state
         par[13] = T_sw - (t - fsm.swing_started_s)
-        par[14] = 1.0 if fsm.late_time(t) >= (1.0 - self.early_fraction) * T_sw - 1e-9 else 0.0
+        par[14] = 1.0 if (not early and t_state >= late * T_sw - 1e-9) else 0.0
         par[15], par[16], par[17] = self.freeze, self.textbook_flag, self.acc_limit
         chain = self.stance_chains[st]
-        _swing_plan(a, O, sw, jsw, jst, fsm.early, first, sm_st.data.site_xpos[sm_st.site["ankle"]],
-                    sm_st.data.xmat[sm_st.foot_body], self._phi_f, self._phidot_f, self._R_heading_f, self._targ_f,
-                    self._coef, self._acc, par, self.qdd_des, self._bal, sm_sw.data.qpos, sm_sw.data.qvel,
-                    sm_sw.data.qacc, sm_sw.qadr, sm_sw.dadr, sm_sw.sign, sm_sw.offset, chain.data.qpos,
+        d_sw = sm_sw.data
+        _swing_plan(a, O, sw, self._leg_joint_idx[sw], self._leg_joint_idx[st], early, first,
+                    d_st.site_xpos[sm_st.site["ankle"]], d_st.xmat[sm_st.foot_body], self._phi_f, self._phidot_f,
+                    self._R_heading_f, self._targ_f, self._coef, self._acc, par, self.qdd_des, self._bal, d_sw.qpos,
+                    d_sw.qvel, d_sw.qacc, sm_sw.qadr, sm_sw.dadr, sm_sw.sign, sm_sw.offset, chain.data.qpos,
                     chain.leg_dof, chain.sign, chain.offset)
         # ---- swing inverse dynamics (5.4) and the stance chain (5.5) on MuJoCo
-        mujoco.mj_inverse(sm_sw.model, sm_sw.data)
-        tau_sw = sm_sw.data.qfrc_inverse[sm_sw.dadr] * sm_sw.sign
+        mujoco.mj_inverse(sm_sw.model, d_sw)
+        tau = self.tau
+        tau[sw] = d_sw.qfrc_inverse[sm_sw.dadr] * sm_sw.sign
         mujoco.mj_fwdPosition(chain.model, chain.data)
         mujoco.mj_jacSite(chain.model, chain.data, chain.jacp, chain.jacr, chain.com_site)
         mujoco.mj_fullM(chain.model, chain.data, chain.M)
         _propulsion_torques(chain.jacp, chain.jacr, chain.M, cp.propulsion_m_s2, chain.leg_dof, chain.sign,
                             self._tau_st)
-        kp = lpf_alpha(dt, self.t_prop)
-        prop = self._prop
-        prop[st] += kp * (self._tau_st - prop[st])
-        prop[sw] += kp * (0.0 - prop[sw])            # the stance gate: the swing leg's filter decays
-        np.clip(prop, -self.prop_limit, self.prop_limit, out=prop)   # a limited integrator, no wind-up
-        self.tau[st] = prop[st]
-        self.tau[sw] = tau_sw
+        _propulsion_filter(self._prop, self._tau_st, st, k_prop, self.prop_limit, tau)
         # ---- torques -> forces -> stimulation -> thresholds (eqs. 6-8)
-        lay = self.layout
-        for leg in (LEFT, RIGHT):
-            sl = lay.leg_muscles(leg)
-            self._leg_forces(self.tau[leg], a[al.phi][self._leg_joint_idx[leg]], self.forces[sl])
+        fs = self.force_sharing
+        forces = self.forces
+        for leg in (0, 1):
+            fs.leg_forces(tau[leg], a[self._phi_idx[leg]], method=self.method, out=self._leg_force_buf[leg])
+        forces[self._leg_sl[0]] = self._leg_force_buf[0]
+        forces[self._leg_sl[1]] = self._leg_force_buf[1]
         cmd = self.command
         ms = self.muscles
-        _thresholds(a, O, self.forces, ms.MP, ms.C, self.hill_floor, self.K_l, self.h, self._lambda_prev,
+        _thresholds(a, O, forces, ms.MP, ms.C, self.hill_floor, self.K_l, self.h, self._lambda_prev,
                     self._lambda_first, dt, cmd, self.stimulation_desired)
         self._lambda_first = False
-        cmd[dl.hip_ref] = cp.stance_hip_reference_rad
-        cmd[dl.phase] = fsm.leg_phases()
+        cmd[self._hip_ref_sl] = cp.stance_hip_reference_rad
+        cmd[self._phase_sl] = fsm.leg_phases()
         return cmd
 
     @property

@@ -1,0 +1,93 @@
+"""One evaluation: a 20 s in-process walk for a parameter vector, its measures and its cost.
+
+Deterministic: the same vector gives the same cost on any machine with the same code (the model
+has no noise source; the seed is recorded for provenance). Workers keep one runner each and swap
+parameters into it, so an evaluation costs the simulation, not the model construction.
+"""
+from __future__ import annotations
+
+import math
+import os
+import time
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from ..inprocess import InProcessRunner
+from ..parameter_set import ParameterSet
+from .costs import Measures, cost_self_selected, cost_target
+
+DURATION_S = 20.0
+WINDOW_S = 10.0
+
+
+@dataclass
+class EvalConfig:
+    stage: str                       # "self-selected" | "target"
+    duration_s: float = DURATION_S
+    cadence_target: float = float("nan")
+    step_length_target: float = float("nan")
+    model: str = "human_3d"
+    sagittal: bool = False
+    spinal_form: str = "original"
+
+
+@dataclass
+class EvalResult:
+    cost: float
+    fell: bool
+    fall_time_s: float
+    x_fall_m: float
+    speed_m_s: float
+    cadence_steps_per_min: float
+    step_length_m: float
+    d_steady: float
+    sim_s: float
+    wall_s: float
+    error: str = ""
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+_RUNNERS: dict = {}
+
+
+def _runner(cfg: EvalConfig, base: ParameterSet) -> InProcessRunner:
+    key = (cfg.model, cfg.sagittal, cfg.spinal_form, os.getpid())
+    r = _RUNNERS.get(key)
+    if r is None:
+        r = InProcessRunner(base, cfg.model, sagittal=cfg.sagittal, spinal_form=cfg.spinal_form)
+        _RUNNERS[key] = r
+    return r
+
+
+def evaluate(full_vector, cfg: EvalConfig, base: ParameterSet) -> EvalResult:
+    """Simulate ``cfg.duration_s`` with the parameter set ``base.from_vector(full_vector)``."""
+    t0 = time.perf_counter()
+    try:
+        ps = base.from_vector(np.asarray(full_vector, float))
+    except ValueError as exc:   # outside a validation range: as bad as falling at once
+        return EvalResult(cost=1000.0, fell=True, fall_time_s=0.0, x_fall_m=0.0, speed_m_s=float("nan"),
+                          cadence_steps_per_min=float("nan"), step_length_m=float("nan"), d_steady=float("inf"),
+                          sim_s=0.0, wall_s=time.perf_counter() - t0, error=str(exc))
+    r = _runner(cfg, base)
+    r.set_parameters(ps)
+    try:
+        res = r.run(cfg.duration_s)
+    except (ValueError, FloatingPointError, RuntimeError) as exc:   # a numerically broken run falls
+        return EvalResult(cost=1000.0, fell=True, fall_time_s=0.0, x_fall_m=0.0, speed_m_s=float("nan"),
+                          cadence_steps_per_min=float("nan"), step_length_m=float("nan"), d_steady=float("inf"),
+                          sim_s=0.0, wall_s=time.perf_counter() - t0, error=f"{type(exc).__name__}: {exc}")
+    m = res.measures
+    # the original measures: 10 s moving averages evaluated at the end of the run (section 6.1)
+    speed, cad, sl = m.mean_speed_m_s, m.cadence_steps_per_min, m.mean_step_length_m
+    meas = Measures(fell=res.fell, x_fall_m=max(0.0, res.distance_m), speed_m_s=speed, cadence_steps_per_min=cad,
+                    d_steady=m.d_steady)
+    if cfg.stage == "self-selected":
+        cost = cost_self_selected(meas)
+    else:
+        cost = cost_target(meas, cfg.cadence_target, cfg.step_length_target)
+    return EvalResult(cost=float(cost), fell=res.fell, fall_time_s=res.fall_time_s if res.fell else float("nan"),
+                      x_fall_m=float(res.distance_m), speed_m_s=speed, cadence_steps_per_min=cad, step_length_m=sl,
+                      d_steady=m.d_steady, sim_s=res.duration_s, wall_s=time.perf_counter() - t0)

@@ -1,0 +1,107 @@
+"""``flexgait optimize``: CMA-ES on the walking model (paper section 3; MODEL_REFERENCE 6).
+
+    flexgait optimize --stage self-selected --generations 200 --out self_selected.yaml
+    flexgait optimize --stage target --cadence 115 --step-length 0.75 --from self_selected.yaml --out t115.yaml
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import pathlib
+import sys
+import time
+
+
+def add_arguments(p) -> None:
+    p.add_argument("--stage", choices=["self-selected", "target"], required=True,
+                   help="self-selected: all 43 parameters, eq. 14; target: the 8 control parameters, eq. 15")
+    p.add_argument("--cadence", type=float, help="target cadence [steps/min] (stage target)")
+    p.add_argument("--step-length", type=float, help="target step length [m] (stage target)")
+    p.add_argument("--from", dest="start", default=None, help="starting parameter set (default: shipped default)")
+    p.add_argument("--workers", type=int, default=None, help="parallel evaluations (default: all cores)")
+    p.add_argument("--ray-address", default=None, help="evaluate on Ray: 'local' or a cluster address")
+    p.add_argument("--generations", type=int, default=100)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--sigma", type=float, default=0.1, help="initial CMA step size, in units of each search box")
+    p.add_argument("--popsize", type=int, default=None, help="CMA population (default 4 + 3 ln n)")
+    p.add_argument("--duration", type=float, default=20.0, help="simulated seconds per evaluation (default 20)")
+    p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
+    p.add_argument("--target-cost", type=float, default=None, help="stop once the best cost is at or below this")
+    p.add_argument("--model", default="human_3d")
+    p.add_argument("--sagittal", action="store_true", help="optimize the sagittal-plane variant")
+    p.add_argument("--out", required=True, help="result parameter-set file (.yaml)")
+
+
+def main(args) -> int:
+    from ..optimize.backends import make_backend
+    from ..optimize.cmaes import CMAOptimizer, convergence_plot
+    from ..optimize.evaluation import EvalConfig
+    from ..optimize.layout import StageLayout
+    from ..optimize.objective import WalkObjective
+    from ..parameter_set import ParameterSet, ParameterSetError
+    from ..report import code_version
+    from .walk import default_parameter_set
+
+    out = pathlib.Path(args.out)
+    if out.suffix not in (".yaml", ".yml"):
+        print("flexgait optimize: --out must name a .yaml file", file=sys.stderr)
+        return 2
+    if args.stage == "target":
+        for name, v, lo, hi in (("--cadence", args.cadence, 30, 250), ("--step-length", args.step_length, 0.1, 2.0)):
+            if v is None or not math.isfinite(v) or not lo <= v <= hi:
+                print(f"flexgait optimize: {name}: {v} is not allowed for stage target (a number in [{lo}, {hi}])",
+                      file=sys.stderr)
+                return 2
+    try:
+        start = ParameterSet.load(args.start or default_parameter_set())
+    except ParameterSetError as exc:
+        print(f"flexgait optimize: {exc}", file=sys.stderr)
+        return 2
+    cfg = EvalConfig(stage=args.stage, duration_s=args.duration, model=args.model, sagittal=args.sagittal,
+                     cadence_target=args.cadence if args.cadence else float("nan"),
+                     step_length_target=args.step_length if args.step_length else float("nan"))
+    layout = StageLayout.build(args.stage, start)
+    objective = WalkObjective(cfg, start, layout)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    ckpt = out.with_suffix(".ckpt")
+    opt = CMAOptimizer(layout.normalize(start.to_vector()), args.sigma, seed=args.seed, popsize=args.popsize,
+                       checkpoint=ckpt, resume=args.resume)
+    backend = make_backend(objective, args.workers, args.ray_address)
+    print(f"flexgait optimize: stage {args.stage}, {len(layout.free)} free parameters, population "
+          f"{opt.es.popsize}, backend {backend.name} x {backend.workers}, {args.duration:g} s per evaluation")
+    hist_path = out.with_suffix(".history.json")
+
+    def save_result(st, g=None):
+        if st.best_z is None:
+            return
+        ps = objective.parameter_set(st.best_z)
+        ps.name = out.stem
+        r = st.best_result
+        ps.save(out, stage=args.stage, cost=st.best_cost, measures=r.to_dict() if hasattr(r, "to_dict") else None,
+                seed=args.seed, evaluations=st.evaluations, generations=len(st.history), wall_s=st.wall_s,
+                cores=backend.workers, backend=backend.name, code_version=code_version(),
+                started_from=str(args.start or "default"), sigma0=args.sigma,
+                target={"cadence_steps_per_min": args.cadence, "step_length_m": args.step_length}
+                if args.stage == "target" else None, sagittal=args.sagittal)
+        hist_path.write_text(json.dumps([vars(h) for h in st.history]))
+
+    t0 = time.time()
+    try:
+        st = opt.run(args.generations, backend, target_cost=args.target_cost, on_generation=save_result)
+    except KeyboardInterrupt:
+        print("flexgait optimize: interrupted; the checkpoint allows --resume", file=sys.stderr)
+        st = opt.state
+    finally:
+        backend.close()
+    save_result(st)
+    if st.history:
+        convergence_plot(st.history, out.with_suffix(".convergence.png"),
+                         f"{args.stage} ({len(layout.free)} parameters), seed {args.seed}")
+    r = st.best_result
+    print(f"best cost {st.best_cost:.4f} after {st.evaluations} evaluations in {time.time() - t0:.0f} s "
+          f"({st.evaluations / max(st.wall_s, 1e-9):.2f} evaluations/s on {backend.workers} workers)")
+    if r is not None and hasattr(r, "to_dict"):
+        print(json.dumps(r.to_dict(), default=float))
+    print(f"wrote {out}")
+    return 0
