@@ -74,8 +74,8 @@ def record_walk(directory, duration_s: float = 2.0, run_id: str = "walk", *, wit
 
     Body-state sample t_k (k a multiple of BODY_EVERY, k >= BODY_EVERY) pairs the positions
     saved after tick k-1 (the state at t_k) with the ground reaction and contacts of tick k's
-    afferent sample (also of t_k). The run goes on after a fall, so the bag always spans
-    ``duration_s``. /gait/active: the start-up set ('default', explicit: NaN targets) and, at
+    afferent sample (also of t_k). A fall ends the run and the recording, as in a walk.
+    /gait/active: the start-up set ('default', explicit: NaN targets) and, at
     ``switch_at_s``, a made-up library target ``target`` (cadence, step length).
     """
     from flexgait_msgs.msg import GaitEvent, GaitMetrics
@@ -130,7 +130,7 @@ def record_walk(directory, duration_s: float = 2.0, run_id: str = "walk", *, wit
             g.cadence_steps_per_min = 60.0 / s.step_time_s if s.step_time_s > 0 else math.nan
             w.write("/gait/metrics", _ns(s.t_s), g)
 
-    runner.run(duration_s, stop_on_fall=False, on_tick=on_tick)
+    runner.run(duration_s, on_tick=on_tick)
     _flush(state, w, params, nq, nv, dt)
     return w.close()
 

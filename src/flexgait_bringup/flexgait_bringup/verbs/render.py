@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import sys
-import warnings
 
 
 def add_arguments(p) -> None:
@@ -26,7 +25,7 @@ def add_arguments(p) -> None:
 
 
 def main(args) -> int:
-    from ..visual.errors import GLBackendError, VisualError, VisualWarning
+    from ..visual.errors import GLBackendError, VisualError, warnings_to_stderr
     from ..visual.gl import check_backend
 
     def progress(done, total, wall):
@@ -38,18 +37,10 @@ def main(args) -> int:
         check_backend()    # before `import mujoco`: with a broken backend even the import fails
         from ..visual import render_bag
 
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", VisualWarning)
-            try:
-                out = render_bag(args.bag, args.out, fps=args.fps, width=args.width, height=args.height,
-                                 camera=args.camera, t_from=args.t_from, t_to=args.t_to, overlay=not args.no_text,
-                                 quality="fast" if args.fast else "high", progress=progress)
-            finally:
-                for w in caught:
-                    if issubclass(w.category, VisualWarning):
-                        print(f"flexgait render: warning: {w.message}", file=sys.stderr)
-                    else:
-                        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+        with warnings_to_stderr("flexgait render"):
+            out = render_bag(args.bag, args.out, fps=args.fps, width=args.width, height=args.height,
+                             camera=args.camera, t_from=args.t_from, t_to=args.t_to, overlay=not args.no_text,
+                             quality="fast" if args.fast else "high", progress=progress)
     except (VisualError, GLBackendError) as exc:
         print(f"flexgait render: {exc}", file=sys.stderr)
         return 2

@@ -26,12 +26,17 @@ JOINT_LABELS = {"hip_flex": "hip flexion-extension (180 = straight, larger = ext
                 "ankle": "ankle (90 = neutral, larger = plantarflexed)"}
 
 
-def _figure(w: float, h: float):
+def _figure(w: float, h: float, **margins):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(w, h), dpi=DPI, layout="constrained")
+    # fixed margins in inches: a layout engine would triple the drawing time
+    fig = Figure(figsize=(w, h), dpi=DPI)
     FigureCanvasAgg(fig)
+    m = {"left": 0.8 / w, "right": 1 - 0.25 / w, "bottom": 0.6 / h, "top": 1 - 0.55 / h, "hspace": 0.45,
+         "wspace": 0.3}
+    m.update(margins)
+    fig.subplots_adjust(**m)
     return fig
 
 
@@ -83,7 +88,8 @@ def fig_joint_angles(run, path: Path, kin: Kinematics | None = None) -> Path:
     for ax, jt in zip(axes, types):
         _cycle_panel(ax, run, spans, lambda leg, jt=jt: phi[:, lay.joint(f"{jt}_{'lr'[leg]}")], "angle [deg]")
         ax.set_title(JOINT_LABELS.get(jt, jt), fontsize=9, loc="left")
-    axes[0].legend(fontsize=8, loc="best")
+    if axes[0].get_legend_handles_labels()[0]:
+        axes[0].legend(fontsize=8, loc="best")
     axes[-1].set_xlabel("gait cycle [% of stride, heel strike to heel strike of the same leg]")
     _title(fig, run, "Joint angles per stride (mean +- SD, internal convention)")
     return _save(fig, path)
@@ -183,7 +189,8 @@ def fig_targets(run, path: Path, steps: list[dict] | None = None) -> Path:
             ax.text(0.5, 0.5, "no step measured", ha="center", va="center", transform=ax.transAxes, color="0.4")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="lower right")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8, loc="lower right")
     axes[0].set_xlim(float(b.t[0]), b.t_end)
     axes[-1].set_xlabel("time [s] (each point: the step ending at that heel strike)")
     _title(fig, run, "Cadence and step length per step, with the commanded targets")
@@ -197,7 +204,7 @@ def fig_region(run, path: Path, steps: list[dict] | None = None) -> Path:
     steps = step_table(run) if steps is None else steps
     pts = np.array([(s["cadence_steps_per_min"], s["step_length_m"], s["t"]) for s in steps
                     if math.isfinite(s["cadence_steps_per_min"]) and math.isfinite(s["step_length_m"])]).reshape(-1, 3)
-    fig = _figure(8, 6.5)
+    fig = _figure(8, 6.5, right=1 - 0.3 / 8)
     ax = fig.subplots()
     poly = np.array(HUMAN_REGION_POLYGON)
     ax.fill(poly[:, 0], poly[:, 1], color="#7fbf7f", alpha=0.35, lw=1.2, ec="#3c8c3c",
