@@ -75,7 +75,7 @@ class GraphLauncher:
     def __init__(self, run_dir: pathlib.Path, parameters: ParameterSet, *, duration_s: float = 30.0,
                  pace: str = "fast", seed: int = 0, record: bool = True, bag_dir: pathlib.Path | None = None,
                  run_id: str = "", manifest: dict | None = None, model: str = "human_3d", sagittal: bool = False,
-                 spinal_form: str = "original"):
+                 spinal_form: str = "original", node_overrides: dict | None = None):
         self.run_dir = pathlib.Path(run_dir)
         self.run_dir.mkdir(parents=True, exist_ok=True)
         (self.run_dir / "logs").mkdir(exist_ok=True)
@@ -90,6 +90,7 @@ class GraphLauncher:
         self.model = model
         self.sagittal = sagittal
         self.spinal_form = spinal_form
+        self.node_overrides = node_overrides or {}   # node -> extra ROS parameters (tests)
         self.procs: dict[str, subprocess.Popen] = {}
         self.logs: dict[str, object] = {}
         self.summary_path = self.run_dir / "plant_summary.json"
@@ -127,7 +128,7 @@ class GraphLauncher:
             log = open(self.run_dir / "logs" / f"{name}.log", "wb")
             self.logs[name] = log
             pfile = self.run_dir / f"{name}.params.yaml"
-            pfile.write_text(_params_yaml(name, params[name]))
+            pfile.write_text(_params_yaml(name, {**params[name], **self.node_overrides.get(name, {})}))
             cmd = [executable(pkg, exe), "--ros-args", "--params-file", str(pfile)]
             self.procs[name] = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=os.environ.copy(),
                                                 start_new_session=True)

@@ -29,6 +29,12 @@ class ModelNode(Node):
         self.declare_parameter("peers", [""])
         self.declare_parameter("heartbeat_timeout_s", 1.0)
         self.declare_parameter("recorded", False)
+        # fault injection for tests of the conduction delays: add test_perturb_delta to channel
+        # test_perturb_index of the sample of tick test_perturb_tick in this node's data output
+        # (the plant's /afferent, the spinal cord's /efferent, the planner's /descending)
+        self.declare_parameter("test_perturb_tick", -1)
+        self.declare_parameter("test_perturb_index", 0)
+        self.declare_parameter("test_perturb_delta", 0.0)
         self.duration_s = float(self.get_parameter("duration_s").value)
         self.peers = [p for p in self.get_parameter("peers").value if p]
         self.heartbeat = HeartbeatMonitor(self, name, timeout_s=float(self.get_parameter("heartbeat_timeout_s").value),
@@ -48,6 +54,15 @@ class ModelNode(Node):
             self.get_logger().error(self.failed)
             self.heartbeat.state = self.heartbeat.msg_type.STATE_ERROR
             self.heartbeat.detail = self.failed
+
+    def perturb(self, first_tick: int, samples) -> None:
+        """Apply the configured test perturbation to a batch of outgoing samples, in place."""
+        k = int(self.get_parameter("test_perturb_tick").value)
+        if k < first_tick or k >= first_tick + samples.shape[0]:
+            return
+        samples[k - first_tick, int(self.get_parameter("test_perturb_index").value)] += float(
+            self.get_parameter("test_perturb_delta").value)
+        self.get_logger().warn(f"test perturbation applied at tick {k}")
 
     def require_subscribers(self, publisher, count: int) -> None:
         """Hold this node's data back until ``publisher`` has ``count`` matched subscribers (+1 when

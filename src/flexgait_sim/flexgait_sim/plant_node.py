@@ -136,6 +136,7 @@ class PlantNode(ModelNode):
                 samples = samples[:i + 1]
                 break
         self.next_tick = first + samples.shape[0]
+        self.perturb(first, samples)      # tests only: the published sample, not the body
         for topic, msg in self.out.flush(first, samples, self.next_tick):
             self.pubs[topic].publish(msg)
         self.heartbeat.sim_time_s = self.next_tick * self.tick_s

@@ -188,6 +188,7 @@ class SupraspinalNode(ModelNode):
                 self._publish_active(k)
                 self.get_logger().info(f"t = {k * self.tick_s:.3f} s: gait switched ({self._active_source[0]})")
         self.next_tick = limit + 1
+        self.perturb(first, out)
         self.pub.publish(self.desc.to_msg(first, out))
         self.heartbeat.sim_time_s = self.next_tick * self.tick_s
         return True

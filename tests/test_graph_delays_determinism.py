@@ -1,0 +1,135 @@
+"""The running node graph: conduction delays per pathway, determinism, graph = in-process.
+
+Delays are measured with fault injection: a node adds a step to one channel of one sample it
+publishes (test_perturb_* parameters); the run is otherwise identical to an unperturbed one
+(the graph is deterministic, checked below), so the first tick at which the receiver's recorded
+output differs is when the step took effect there.
+"""
+import numpy as np
+import pytest
+
+from flexgait_bringup.inprocess import InProcessRunner
+from flexgait_bringup.inprocess_record import InProcessRecorder
+from flexgait_bringup.recording import BagWriter
+from flexgait_sim.delays import Pathways
+
+from conftest import Streams, first_difference, walking_parameters
+
+pytestmark = pytest.mark.ros
+
+DURATION_S = 0.25
+T0 = 49            # tick of the injected step; left leg in stance (the run starts in S0)
+
+
+@pytest.fixture(scope="module")
+def baseline(tmp_path_factory):
+    from conftest import GraphRun
+
+    tmp = tmp_path_factory.mktemp("baseline")
+    runs = []
+    for i in range(2):
+        r = GraphRun(tmp, f"base{i}", DURATION_S).start()
+        r.wait()
+        r.check_clean()
+        runs.append(r)
+    return runs
+
+
+def test_two_graph_runs_give_identical_physics(baseline):
+    a, b = (Streams(r.bag) for r in baseline)
+    for topic in ("/afferent", "/efferent", "/descending"):
+        x, y = a.array(topic), b.array(topic)
+        assert len(x) == len(y) and len(x) >= DURATION_S / 0.001 - 2
+        assert np.array_equal(x, y, equal_nan=True), f"{topic} differs between two identical runs"
+
+
+def test_graph_and_inprocess_runner_are_bit_identical(baseline, tmp_path):
+    runner = InProcessRunner(walking_parameters())
+    w = BagWriter(tmp_path, run_id="inproc")
+    runner.run(DURATION_S, recorder=InProcessRecorder(w, runner), stop_on_fall=False)
+    w.close()
+    g, ip = Streams(baseline[0].bag), Streams(w.path)
+    for topic in ("/afferent", "/efferent", "/descending"):
+        x, y = g.array(topic), ip.array(topic)
+        n = min(len(x), len(y))
+        assert n >= DURATION_S / 0.001 - 2
+        assert np.array_equal(x[:n], y[:n], equal_nan=True), f"{topic}: graph and in-process runner differ"
+
+
+def _perturbed(graph, name, node, index, delta, **kw):
+    r = graph(name, DURATION_S, overrides={node: {"test_perturb_tick": T0, "test_perturb_index": int(index),
+                                                  "test_perturb_delta": float(delta)}}, **kw).start()
+    r.wait()
+    r.check_clean()
+    assert "test perturbation applied at tick" in r.log(node)
+    return Streams(r.bag)
+
+
+@pytest.mark.parametrize("muscle,group", [("GLU_l", "hip"), ("VAS_l", "knee"), ("SOL_l", "ankle")])
+def test_afferent_delay_by_muscle_group(graph, baseline, muscle, group):
+    """A step in the stance leg's force signal of a compliant-leg muscle (positive force feedback
+    S += G F(t - delay)) changes the spinal cord's output exactly one group delay later."""
+    pw = Pathways.load()
+    base = Streams(baseline[0].bag)
+    al = base.al
+    idx = al.force.start + al.layout.muscle(muscle)
+    pert = _perturbed(graph, f"aff-{group}", "plant", idx, 500.0)
+    # the plant's own afferent stream carries the step at T0 (only there)
+    da = first_difference(base.array("/afferent"), pert.array("/afferent"))
+    assert da == T0
+    de = first_difference(base.array("/efferent"), pert.array("/efferent"))
+    assert de == T0 + pw.ticks(pw.delay_s("afferent")[group], group)
+
+
+def test_afferent_delay_of_the_trunk(graph):
+    """The trunk's roll rate reaches the stance leg's lateral balance (HAB/HAD) after the trunk
+    delay (15 + 2.5 ms in the original, 17 ticks here). The paper form of the spinal cord reads
+    the delayed angular velocity itself, which no other node reads (the planner takes the trunk's
+    orientation, the original form differentiates the roll angle), so only this pathway carries
+    the step."""
+    pw = Pathways.load()
+    b = graph("trunk-base", DURATION_S, spinal_form="paper").start()
+    b.wait()
+    b.check_clean()
+    base = Streams(b.bag)
+    idx = base.al.trunk_angvel.start          # x: roll rate
+    pert = _perturbed(graph, "aff-trunk", "plant", idx, 2.0, spinal_form="paper")
+    assert first_difference(base.array("/afferent"), pert.array("/afferent")) == T0
+    de = first_difference(base.array("/efferent"), pert.array("/efferent"))
+    assert de == T0 + pw.ticks(pw.raw["pathways"]["afferent"]["trunk_delay_s"], "trunk")
+
+
+def test_ascending_delay(graph, baseline):
+    """A step in the stance leg's knee angle reaches the planner one ascending delay later (the
+    planner's heavy part runs on even ticks; T0 + 1 = 50 is one)."""
+    pw = Pathways.load()
+    base = Streams(baseline[0].bag)
+    idx = base.al.phi.start + base.al.layout.joint("knee_l")
+    pert = _perturbed(graph, "asc", "plant", idx, 0.2)
+    dd = first_difference(base.array("/descending"), pert.array("/descending"))
+    assert dd == T0 + pw.ascending_ticks
+
+
+def test_descending_delay(graph, baseline):
+    """A step in the stretch-reflex threshold of the stance VAS (lower threshold: more drive)
+    changes the spinal cord's output one descending delay later."""
+    pw = Pathways.load()
+    base = Streams(baseline[0].bag)
+    idx = base.dl.threshold.start + base.dl.layout.muscle("VAS_l")
+    pert = _perturbed(graph, "desc", "supraspinal", idx, -0.05)
+    assert first_difference(base.array("/descending"), pert.array("/descending")) == T0
+    de = first_difference(base.array("/efferent"), pert.array("/efferent"))
+    assert de == T0 + pw.descending_ticks
+
+
+def test_efferent_delay(graph, baseline):
+    """A step in the stimulation of VAS_l generated at T0 is applied by the plant at T0 + efferent
+    delay, over the step to the next tick: the first afferent sample that differs is
+    T0 + efferent delay + 1 (a sample holds the state at the start of its tick)."""
+    pw = Pathways.load()
+    base = Streams(baseline[0].bag)
+    idx = base.al.layout.muscle("VAS_l")
+    pert = _perturbed(graph, "eff", "spinal_cord", idx, 0.3)
+    assert first_difference(base.array("/efferent"), pert.array("/efferent")) == T0
+    da = first_difference(base.array("/afferent"), pert.array("/afferent"))
+    assert da == T0 + pw.efferent_ticks + 1
