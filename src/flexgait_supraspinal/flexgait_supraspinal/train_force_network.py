@@ -2,13 +2,16 @@
 
     python -m flexgait_supraspinal.train_force_network --out FILE.npz [--samples N] [--hidden H]
         [--seed S] [--walking-samples FILE.npz] [--epochs E] [--input-map homogeneous|plain]
+        [--sparse-fraction F] [--eval-samples FILE.npz]
 
 Samples (appendix A1: random torque/angle combinations within physiological limits, plus
 walking samples when given): knee and ankle internal angles uniform over the soft-limit range
 widened by the abort margin of the model file (a running simulation can visit exactly that
-range; beyond it the run is stopped), and each joint torque uniform between the joint's
-maximal muscle flexion and extension torque at the sampled angles,
-T_ext,j = sum_{R_ji > 0} F_max,i R_ji, T_flex,j = sum_{R_ji < 0} F_max,i |R_ji|.
+range; beyond it the run is stopped), and joint torques within the joint's maximal muscle
+flexion and extension torque at the sampled angles,
+T_ext,j = sum_{R_ji > 0} F_max,i R_ji, T_flex,j = sum_{R_ji < 0} F_max,i |R_ji|: uniform in that
+box, and for ``--sparse-fraction`` of them along walking-like sparse directions (see
+``sample_requests``).
 Targets are the exact eq. 6 forces (``force_sharing.min_squared_forces``) over F_max.
 
 Network: 5 inputs, one tanh hidden layer, a ReLU output layer (the paper's activations), trained
@@ -83,12 +86,19 @@ def torque_scale(fs: ForceSharing, lo, hi, n_grid: int = 41) -> np.ndarray:
 
 
 # ----------------------------------------------------------------------------- samples
-def sample_requests(fs: ForceSharing, n: int, rng: np.random.Generator, lo, hi, torque_cap_nm: float | None = None):
-    """Random requests: angles uniform in [lo, hi], torques uniform in the capacity box.
+def sample_requests(fs: ForceSharing, n: int, rng: np.random.Generator, lo, hi, torque_cap_nm: float | None = None,
+                    sparse_fraction: float = 0.0):
+    """Random requests: angles uniform in [lo, hi], torques in the capacity box.
 
-    Returns tau (n, 3) [N m], phi_knee (n,), phi_ankle (n,) [rad], R (n, 3, 9) [m].
-    ``torque_cap_nm`` additionally limits every |tau_j| (the walking-like held-out set).
+    Torques are uniform in the box, except for a ``sparse_fraction`` of the requests whose
+    direction is drawn with independent Laplace components (in units of the capacity) and whose
+    size is uniform up to the box: those directions lie near the planes and axes where one or
+    two joint torques are small, as in walking (a swing leg with a near-zero ankle torque), which
+    the uniform box samples thinly. Returns tau (n, 3) [N m], phi_knee (n,), phi_ankle (n,)
+    [rad], R (n, 3, 9) [m]. ``torque_cap_nm`` additionally limits every |tau_j|.
     """
+    if not 0.0 <= sparse_fraction <= 1.0:
+        raise ForceSharingError(f"sparse_fraction must lie in [0, 1], got {sparse_fraction}")
     pk = rng.uniform(lo[0], hi[0], n)
     pa = rng.uniform(lo[1], hi[1], n)
     R = np.stack([fs.sagittal_moment_arms(a, b) for a, b in zip(pk, pa)]) if n else np.zeros((0, 3, 9))
@@ -96,6 +106,11 @@ def sample_requests(fs: ForceSharing, n: int, rng: np.random.Generator, lo, hi, 
     if torque_cap_nm is not None:
         t_ext, t_flex = np.minimum(t_ext, torque_cap_nm), np.minimum(t_flex, torque_cap_nm)
     tau = -t_flex + rng.uniform(0.0, 1.0, (n, 3)) * (t_ext + t_flex)
+    if sparse_fraction > 0.0:
+        sparse = rng.uniform(0.0, 1.0, n) < sparse_fraction
+        d = rng.laplace(0.0, 1.0, (n, 3))
+        c = d / np.max(np.abs(d), axis=1, keepdims=True) * rng.uniform(0.0, 1.0, (n, 1))
+        tau[sparse] = (c * np.where(c > 0, t_ext, t_flex))[sparse]
     return tau, pk, pa, R
 
 
@@ -226,14 +241,20 @@ def compare(F_net: np.ndarray, F_exact: np.ndarray, R: np.ndarray, tau: np.ndarr
 
 
 def heldout_sets(fs: ForceSharing, params, seed: int, n: int = TEST_SAMPLES) -> dict:
-    """The three held-out sets of every report, each (tau, phi_knee, phi_ankle, R, F_exact)."""
+    """The held-out sets of every report, each (tau, phi_knee, phi_ankle, R, F_exact).
+
+    soft_limits: angles within the soft limits, torques uniform up to capacity; widened: angles
+    to the abort margin; moderate: |tau_j| <= 150 N m; sparse: soft limits, all requests with
+    the sparse (walking-like) directions of ``sample_requests``.
+    """
     lo_w, hi_w = angle_domain(params, widen=True)
     lo_s, hi_s = angle_domain(params, widen=False)
     rng = np.random.default_rng(seed + TEST_SEED_OFFSET)
     sets = {}
-    for name, (lo, hi, cap) in {"soft_limits": (lo_s, hi_s, None), "widened": (lo_w, hi_w, None),
-                                "moderate": (lo_s, hi_s, MODERATE_TORQUE_NM)}.items():
-        tau, pk, pa, R = sample_requests(fs, n, rng, lo, hi, cap)
+    for name, (lo, hi, cap, sparse) in {"soft_limits": (lo_s, hi_s, None, 0.0), "widened": (lo_w, hi_w, None, 0.0),
+                                        "moderate": (lo_s, hi_s, MODERATE_TORQUE_NM, 0.0),
+                                        "sparse": (lo_s, hi_s, None, 1.0)}.items():
+        tau, pk, pa, R = sample_requests(fs, n, rng, lo, hi, cap, sparse)
         F, _ = solve_requests(R, tau)
         sets[name] = (tau, pk, pa, R, F)
     return sets
@@ -248,6 +269,10 @@ def main(argv=None) -> int:
     ap.add_argument("--hidden", type=int, default=64, help="hidden tanh units (paper: 1000)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--walking-samples", help=".npz with tau_sagittal_nm, phi_knee_rad, phi_ankle_rad")
+    ap.add_argument("--sparse-fraction", type=float, default=0.5,
+                    help="fraction of random samples with sparse (walking-like) torque directions")
+    ap.add_argument("--eval-samples", action="append", default=[],
+                    help="extra held-out .npz (walking-samples format), e.g. recorded planner requests; repeatable")
     ap.add_argument("--epochs", type=int, default=300)
     ap.add_argument("--batch", type=int, default=256)
     ap.add_argument("--lr", type=float, default=3e-3, help="initial Adam learning rate (cosine decay to 1/100)")
@@ -271,7 +296,9 @@ def main(argv=None) -> int:
     lo, hi = angle_domain(params, widen=True)
     scale = torque_scale(fs, lo, hi)
     rng = np.random.default_rng(a.seed)
-    tau, pk, pa, R = sample_requests(fs, a.samples, rng, lo, hi)
+    if not 0.0 <= a.sparse_fraction <= 1.0:
+        ap.error(f"--sparse-fraction must lie in [0, 1], got {a.sparse_fraction}")
+    tau, pk, pa, R = sample_requests(fs, a.samples, rng, lo, hi, sparse_fraction=a.sparse_fraction)
     n_walk = 0
     if a.walking_samples:
         tw, kw, aw, Rw = load_walking_samples(a.walking_samples, fs, lo, hi)
@@ -301,6 +328,11 @@ def main(argv=None) -> int:
     evaluation = {}
     for name, (tt, kk, aa, RR, FF) in heldout_sets(fs, params, a.seed, a.test_samples).items():
         evaluation[name] = compare(fs.solve_network_batch(tt, kk, aa), FF, RR, tt, fs.f_max_sagittal)
+    for path in a.eval_samples:
+        tt, kk, aa, RR = load_walking_samples(path, fs, lo, hi)
+        FF, _ = solve_requests(RR, tt)
+        evaluation["file:" + pathlib.Path(path).name] = compare(fs.solve_network_batch(tt, kk, aa), FF, RR, tt,
+                                                                fs.f_max_sagittal)
     t_eval = time.perf_counter() - t2
     report = {
         "command": "python -m flexgait_supraspinal.train_force_network " + " ".join(argv if argv is not None else sys.argv[1:]),
@@ -308,7 +340,8 @@ def main(argv=None) -> int:
         "input_map": a.input_map, "hidden": a.hidden, "hidden_activation": "tanh", "output_activation": "relu",
         "inputs": ["u_hip_flex", "u_knee", "u_ankle", "phi_knee (to [-1,1])", "phi_ankle (to [-1,1])"],
         "tau_scale_nm": scale.tolist(), "angle_lo_deg": np.degrees(lo).tolist(), "angle_hi_deg": np.degrees(hi).tolist(),
-        "samples_random": a.samples, "samples_walking": n_walk, "infeasible_samples": infeasible,
+        "samples_random": a.samples, "sparse_fraction": a.sparse_fraction, "samples_walking": n_walk,
+        "infeasible_samples": infeasible,
         "epochs": a.epochs, "batch": a.batch, "lr": a.lr, "optimizer": "Adam, cosine lr decay to lr/100",
         "loss": "MSE of F/F_max" + (" per unit torque magnitude" if homogeneous else ""), "seed": a.seed,
         "final_train_mse": hist[-1], "train_mse_every_10_epochs": hist[::10],

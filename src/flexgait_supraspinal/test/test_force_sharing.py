@@ -209,13 +209,13 @@ def test_network_kernel_matches_batch_form_and_is_zero_at_zero_torque(fs, params
 
 # Stated accuracy of the shipped network (docs/FORCE_SHARING.md): on its 20000-request
 # held-out set within the soft limits (force_network_h64.json, "soft_limits") the 99th
-# percentile force error is 0.045 F_max, the per-joint torque error p99 <= 7.6 N m and the
-# median relative torque error 0.9 %. The bounds below are those plus about 50 % for the
+# percentile force error is 0.045 F_max, the per-joint torque error p99 <= 9.2 N m and the
+# median relative torque error 1.1 %. The bounds below are those plus about 50 % for the
 # sampling spread of the 400 requests used here (a seed the training never used): a p99 of
 # 400 samples rests on 4 samples.
 NETWORK_FORCE_P99_FRAC_FMAX = 0.07
-NETWORK_TORQUE_P99_NM = 11.0
-NETWORK_REL_TORQUE_MEDIAN = 0.015
+NETWORK_TORQUE_P99_NM = 14.0
+NETWORK_REL_TORQUE_MEDIAN = 0.016
 
 
 def test_shipped_network_stays_close_to_the_exact_solution(fs, params):
@@ -265,3 +265,15 @@ def test_walking_samples_file_is_read_and_checked(fs, params, tmp_path):
     np.savez(bad, tau=np.zeros((2, 3)))
     with pytest.raises(ForceSharingError, match="tau_sagittal_nm"):
         tfn.load_walking_samples(bad, fs, lo, hi)
+
+
+def test_training_requests_stay_within_the_muscle_capacity(fs, params):
+    # both samplers draw torques inside [-T_flex, T_ext] per joint at the sampled angles, where
+    # T_ext = sum of F_max r over the extending arms (capacity_torques)
+    lo, hi = tfn.angle_domain(params)
+    for fraction in (0.0, 1.0):
+        tau, _, _, R = tfn.sample_requests(fs, 300, np.random.default_rng(11), lo, hi, sparse_fraction=fraction)
+        t_ext, t_flex = tfn.capacity_torques(R, fs.f_max_sagittal)
+        assert np.all(tau <= t_ext + 1e-9) and np.all(tau >= -t_flex - 1e-9)
+    with pytest.raises(ForceSharingError, match="sparse_fraction"):
+        tfn.sample_requests(fs, 3, np.random.default_rng(0), lo, hi, sparse_fraction=1.5)
