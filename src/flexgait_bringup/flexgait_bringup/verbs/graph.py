@@ -1,0 +1,53 @@
+"""``flexgait graph up``: start the node set and keep it running for an operator (what `ros2 run`
+of each node, or a launch file, would do). Ctrl-C stops every child cleanly (the recorder
+finalizes its bag).
+
+    flexgait graph up --pace realtime            # then, in another shell: flexgait gait set ...
+"""
+from __future__ import annotations
+
+import datetime
+import os
+import pathlib
+import secrets
+import sys
+import tempfile
+
+
+def add_arguments(p) -> None:
+    sub = p.add_subparsers(dest="action", metavar="ACTION", required=True)
+    up = sub.add_parser("up", help="start the node set and keep it running until Ctrl-C")
+    up.add_argument("--pace", choices=["realtime", "fast"], default="realtime")
+    up.add_argument("--duration", type=float, default=0.0, help="simulated seconds (0 = until Ctrl-C)")
+    up.add_argument("--params", default=None, help="walking parameter set (default: the shipped one)")
+    up.add_argument("--record", default=None, metavar="DIR", help="bag directory (default bags/)")
+    up.add_argument("--no-record", action="store_true")
+    up.add_argument("--seed", type=int, default=0)
+    up.add_argument("--model", default="human_3d")
+
+
+def main(args) -> int:
+    from flexgait_sim.params import load_model
+
+    from .. import report
+    from ..graph import GraphLauncher
+    from ..parameter_set import ParameterSet
+    from .walk import default_parameter_set
+
+    ps = ParameterSet.load(args.params or default_parameter_set())
+    model = load_model(args.model)
+    root = pathlib.Path(os.environ.get("FLEXGAIT_ROOT", pathlib.Path.cwd()))
+    bag_dir = pathlib.Path(args.record) if args.record else root / "bags"
+    run_id = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ") + "-" + secrets.token_hex(2)
+    args.runner = "graph"
+    manifest = report.run_manifest(ps, model, args, run_id, [])
+    work = pathlib.Path(tempfile.mkdtemp(prefix=f"flexgait-{run_id}-"))
+    launcher = GraphLauncher(work, ps, duration_s=args.duration, pace=args.pace, seed=args.seed,
+                             record=not args.no_record, bag_dir=bag_dir, run_id=run_id, manifest=manifest,
+                             model=str(model.path))
+    launcher.start()
+    print(f"flexgait graph: nodes {', '.join(launcher.procs)} started (pace {args.pace}); logs in {work / 'logs'}; "
+          f"bag {bag_dir / run_id if not args.no_record else 'not recorded'}. Ctrl-C stops them.", flush=True)
+    res = launcher.wait()
+    print(f"flexgait graph: {res.message}; exit codes {res.exit_codes}")
+    return 0 if res.ok or res.message.startswith("interrupted") else 1
