@@ -14,3 +14,5 @@ list:
   base-paths: [src]
 graph:
   base-paths: [src]
+info:
+  base-paths: [src]

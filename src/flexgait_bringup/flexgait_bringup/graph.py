@@ -141,7 +141,8 @@ class GraphLauncher:
         import rclpy
 
         from flexgait_msgs.msg import GaitCommand
-        from flexgait_sim.ros_io import COMMAND_QOS, TOPICS
+        from flexgait_sim.qos import COMMAND_QOS
+        from flexgait_sim.ros_io import TOPICS
 
         if not rclpy.ok():
             rclpy.init()

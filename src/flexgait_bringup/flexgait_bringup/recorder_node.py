@@ -13,7 +13,8 @@ import json
 import pathlib
 
 from flexgait_sim.node_base import ModelNode, run_node
-from flexgait_sim.ros_io import LATCHED_TOPICS, SIM_STAMPED, TOPIC_TYPES, TOPICS, cdr_header_stamp_ns, qos_for
+from flexgait_sim.qos import qos_for
+from flexgait_sim.ros_io import LATCHED_TOPICS, SIM_STAMPED, TOPIC_TYPES, TOPICS, cdr_header_stamp_ns
 
 from .recording import BagWriter
 from .recording.definitions import message_class

@@ -16,7 +16,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
-from .ros_io import HeartbeatMonitor
+from .qos import HeartbeatMonitor
 
 
 class ModelNode(Node):

@@ -30,7 +30,8 @@ from .node_base import ModelNode, run_node
 from .params import load_model
 from .plant import Plant
 from .plant_messages import PlantMessages
-from .ros_io import DATA_QOS, LATCHED_QOS, TOPICS, AfferentCodec, StimulationCodec, tick_ns
+from .qos import DATA_QOS, LATCHED_QOS
+from .ros_io import TOPICS, AfferentCodec, StimulationCodec, tick_ns
 
 
 class PlantNode(ModelNode):

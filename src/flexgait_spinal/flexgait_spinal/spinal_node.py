@@ -15,7 +15,8 @@ import numpy as np
 from flexgait_sim.delays import Pathways
 from flexgait_sim.node_base import ModelNode, run_node
 from flexgait_sim.params import load_model
-from flexgait_sim.ros_io import DATA_QOS, LATCHED_QOS, TOPICS, AfferentCodec, DescendingCodec, StimulationCodec
+from flexgait_sim.qos import DATA_QOS, LATCHED_QOS
+from flexgait_sim.ros_io import TOPICS, AfferentCodec, DescendingCodec, StimulationCodec
 
 from .cord import SpinalCord
 from .parameters import SpinalParameters

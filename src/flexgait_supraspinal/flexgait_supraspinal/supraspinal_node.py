@@ -24,8 +24,8 @@ from flexgait_msgs.msg import ActiveGait, GaitCommand, GaitCommandStatus
 from flexgait_sim.delays import Pathways
 from flexgait_sim.node_base import ModelNode, run_node
 from flexgait_sim.params import load_model
-from flexgait_sim.ros_io import (COMMAND_QOS, DATA_QOS, LATCHED_QOS, STATUS_QOS, TOPICS, AfferentCodec,
-                                 DescendingCodec, stamp_of_tick)
+from flexgait_sim.qos import COMMAND_QOS, DATA_QOS, LATCHED_QOS, STATUS_QOS
+from flexgait_sim.ros_io import TOPICS, AfferentCodec, DescendingCodec, stamp_of_tick
 from flexgait_spinal.parameters import SpinalParameters
 
 from .control_parameters import ControlParameters, GaitRequestError

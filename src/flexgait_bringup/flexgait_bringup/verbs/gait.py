@@ -44,7 +44,8 @@ def main(args) -> int:
     import rclpy
 
     from flexgait_msgs.msg import GaitCommand, GaitCommandStatus
-    from flexgait_sim.ros_io import COMMAND_QOS, STATUS_QOS, TOPICS
+    from flexgait_sim.qos import COMMAND_QOS, STATUS_QOS
+    from flexgait_sim.ros_io import TOPICS
 
     msg = GaitCommand()
     msg.command_id = int(time.time() * 1000) % 2_000_000_000
