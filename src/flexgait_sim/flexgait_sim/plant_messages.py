@@ -60,6 +60,8 @@ class PlantMessages:
         self._events(k, sample[ci] > 0.5, sample[ci + 1] > 0.5)
         if k % self.viz_every == 0:
             self._viz(k)
+        if k % self.markers_every == 0:
+            self._out.append((TOPICS["markers"], self._markers(stamp_of_tick(k, self.tns))))
 
     # ------------------------------------------------------------------ batches
     def flush(self, first_tick: int, samples: np.ndarray, next_tick: int) -> list:
@@ -136,8 +138,6 @@ class PlantMessages:
             w.header.frame_id = "world"
             w.wrench.force.x, w.wrench.force.y, w.wrench.force.z = (float(x) for x in p.grf[leg])
             self._out.append((topic, w))
-        if k % self.markers_every == 0:
-            self._out.append((TOPICS["markers"], self._markers(stamp)))
 
     def _markers(self, stamp) -> MarkerArray:
         p = self.plant

@@ -50,6 +50,7 @@ class PlantNode(ModelNode):
         dp("seed", 0)
         dp("summary_path", "")
         dp("efferent_delay_s", -1.0)
+        dp("standalone_stimulation", -1.0)   # >= 0: no spinal cord; hold this stimulation on every muscle
         g = lambda n: self.get_parameter(n).value  # noqa: E731
         self.params = load_model(g("model"), sagittal=bool(g("sagittal")))
         self.plant = Plant(self.params)
@@ -85,10 +86,15 @@ class PlantNode(ModelNode):
                  "markers": MarkerArray, "events": GaitEvent, "metrics": GaitMetrics}
         self.pubs = {TOPICS[k]: self.create_publisher(t, TOPICS[k], DATA_QOS) for k, t in types.items()}
         self.pub_aff = self.pubs[TOPICS["afferent"]]
-        self.require_subscribers(self.pub_aff, 2)   # spinal cord and supraspinal
+        self.standalone = float(g("standalone_stimulation"))
+        if self.standalone < 0:
+            self.require_subscribers(self.pub_aff, 2)   # spinal cord and supraspinal
         self.pub_aff0 = self.create_publisher(self.aff_codec.msg_type, TOPICS["afferent"] + "/initial", LATCHED_QOS)
-        self.sub_eff = self.create_subscription(self.stim_codec.msg_type, TOPICS["efferent"], self._on_efferent, DATA_QOS)
+        if self.standalone < 0:
+            self.sub_eff = self.create_subscription(self.stim_codec.msg_type, TOPICS["efferent"], self._on_efferent,
+                                                    DATA_QOS)
         self.pub_aff0.publish(self.aff_codec.to_msg(0, self.s0))
+        self._standalone_stim = np.full(lay.n_muscles, max(self.standalone, 0.0))
         self.started = False
         self.wall0 = None
         self.fall_tick = None
@@ -112,7 +118,7 @@ class PlantNode(ModelNode):
             self.started = True
             self.wall0 = time.monotonic()
             self.get_logger().info("all peers up: simulation starts")
-        limit = self.efferent.readable_until()
+        limit = self.efferent.readable_until() if self.standalone < 0 else self.next_tick + self.max_batch - 1
         if self.end_tick is not None:
             limit = min(limit, self.end_tick - 1)
         if self.pace == "realtime":
@@ -128,7 +134,7 @@ class PlantNode(ModelNode):
         samples = np.empty((limit - first + 1, al.size))
         for i, k in enumerate(range(first, limit + 1)):
             self.out.before_tick(k)
-            sample = plant.tick(self.efferent.read(k))
+            sample = plant.tick(self.efferent.read(k) if self.standalone < 0 else self._standalone_stim)
             samples[i] = sample
             self.measures.update(k * self.tick_s, sample[ci] > 0.5, sample[ci + 1] > 0.5, plant)
             self.out.after_tick(k, sample)

@@ -1,0 +1,66 @@
+"""The plant node alone: it publishes /clock and its topics at the declared rates, received by a
+test in another process (here: this test process; the node runs as its own process)."""
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+from flexgait_bringup.graph import executable
+
+pytestmark = pytest.mark.ros
+
+
+def test_plant_node_publishes_its_topics_at_the_declared_rates(tmp_path):
+    import rclpy
+    from geometry_msgs.msg import WrenchStamped
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import JointState
+    from visualization_msgs.msg import MarkerArray
+
+    from flexgait_msgs.msg import AfferentSignals, BodyState
+    from flexgait_sim.qos import DATA_QOS, HEARTBEAT_QOS
+    from flexgait_sim.ros_io import TOPICS
+
+    duration = 1.0
+    # standalone: no spinal cord; the body holds a constant stimulation and falls. Declared rates:
+    # afferent every 1 ms tick, body state every 10 ticks, joint states and wrenches every 10,
+    # markers every 33 (the node's defaults)
+    proc = subprocess.Popen([executable("flexgait_sim", "plant"), "--ros-args", "-p", f"duration_s:={duration}",
+                             "-p", "standalone_stimulation:=0.05", "-p", "pace:=realtime"],
+                            stdout=open(tmp_path / "plant.log", "wb"), stderr=subprocess.STDOUT)
+    got = {k: [] for k in ("clock", "afferent", "body", "js", "wl", "markers")}
+    rclpy.init()
+    try:
+        node = rclpy.create_node("plant_probe")
+        node.create_subscription(Clock, TOPICS["clock"], lambda m: got["clock"].append(m), DATA_QOS)
+        node.create_subscription(AfferentSignals, TOPICS["afferent"], lambda m: got["afferent"].append(m), DATA_QOS)
+        node.create_subscription(BodyState, TOPICS["body_state"], lambda m: got["body"].append(m), DATA_QOS)
+        node.create_subscription(JointState, TOPICS["joint_states"], lambda m: got["js"].append(m), DATA_QOS)
+        node.create_subscription(WrenchStamped, TOPICS["wrench_left"], lambda m: got["wl"].append(m), DATA_QOS)
+        node.create_subscription(MarkerArray, TOPICS["markers"], lambda m: got["markers"].append(m), DATA_QOS)
+        t0 = time.monotonic()
+        while proc.poll() is None and time.monotonic() - t0 < 60:
+            rclpy.spin_once(node, timeout_sec=0.02)
+        for _ in range(50):
+            rclpy.spin_once(node, timeout_sec=0.02)
+        node.destroy_node()
+    finally:
+        rclpy.shutdown()
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0, (tmp_path / "plant.log").read_text()
+    log = (tmp_path / "plant.log").read_text()
+    # the falling body may end the run early: rates are counted over the simulated time it covered
+    t_end = max(c.clock.sec + c.clock.nanosec * 1e-9 for c in got["clock"])
+    assert t_end > 0.2, log
+    n_samples = sum(m.n_samples for m in got["afferent"])
+    assert n_samples == round(t_end / 0.001)                       # one afferent sample per 1 ms tick
+    stamps = np.array([m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in got["afferent"]])
+    assert np.all(np.diff(stamps) > 0)                             # in order, no repeats
+    body = sum(m.n_samples for m in got["body"])
+    assert body == pytest.approx(t_end / 0.010, abs=1)             # every 10 ms
+    assert len(got["js"]) == pytest.approx(t_end / 0.010, abs=1)
+    assert len(got["wl"]) == pytest.approx(t_end / 0.010, abs=1)
+    assert len(got["markers"]) == pytest.approx(t_end / 0.033, abs=1)
+    assert len(got["js"][0].name) == 8 and got["body"][0].nq == 15
