@@ -28,10 +28,14 @@ def main(args) -> int:
     from ..visual.errors import GLBackendError, VisualError, warnings_to_stderr
     from ..visual.gl import check_backend
 
+    tty = sys.stderr.isatty()
+
     def progress(done, total, wall):
+        # one updating line on a terminal, a line per tenth in a log
         if not args.quiet and (done == total or done % max(1, total // 10) == 0):
-            print(f"\rrendering: {done}/{total} frames ({done / wall if wall > 0 else 0:.1f} frames/s)",
-                  end="\n" if done == total else "", file=sys.stderr, flush=True)
+            text = f"rendering: {done}/{total} frames ({done / wall if wall > 0 else 0:.1f} frames/s)"
+            print(("\r" + text) if tty else text, end="\n" if done == total or not tty else "",
+                  file=sys.stderr, flush=True)
 
     try:
         check_backend()    # before `import mujoco`: with a broken backend even the import fails

@@ -23,6 +23,7 @@ from flexgait_sim.muscles import MODEL_CONST, MODEL_NONE, P_C0, P_PHIMAX, P_R0, 
 
 N_PER_M_ARROW = 1000.0          # ground-reaction arrows: 1 m per 1000 N
 ARROW_MIN_N = 5.0               # smaller forces (noise of a lifting foot) draw no arrow
+ARROW_TOWARD_CAMERA_M = 0.35    # arrows are drawn this much nearer the camera (see Decorator.decorate)
 CONTACT_TOL_M = 0.002           # a contact sphere this close to the floor counts as touching
 SINGLE_JOINT_DEPTH = 0.4        # origin/insertion of a one-joint muscle: this fraction along its segment
 MULTI_JOINT_DEPTH = 0.1         # a multi-joint muscle spans the middle segment, its ends lie near the joints
@@ -148,7 +149,14 @@ class Decorator:
 
     def decorate(self, scene: mujoco.MjvScene, data: mujoco.MjData, activation=None, grf=None,
                  contact=None) -> None:
-        """Append the decoration geoms to ``scene`` (after ``update_scene``)."""
+        """Append the decoration geoms to ``scene`` (after ``update_scene``).
+
+        A ground reaction force points along the stance leg, so its arrow would run inside the
+        shank and its muscles. Each end of the arrow is therefore moved ARROW_TOWARD_CAMERA_M
+        toward the camera along its own viewing ray: it lands on the same pixel, in front of
+        the body (the picture is unchanged except for a slightly thicker arrow).
+        """
+        cam = (np.array(scene.camera[0].pos) + np.array(scene.camera[1].pos)) / 2
         if activation is not None and len(activation):
             for path in self.paths:
                 a = activation[self.muscle_index[path.name]]
@@ -172,8 +180,15 @@ class Decorator:
             ids = touch or self.spheres[leg]
             base = np.mean([data.geom_xpos[g] for g in ids], axis=0)
             base[2] = max(base[2] - self.radius, 0.0)    # from the sole, where the force acts
-            _connector(scene, mujoco.mjtGeom.mjGEOM_ARROW, 0.012, base, base + f / N_PER_M_ARROW,
-                       np.array([1.0, 0.75, 0.05, 1.0], np.float32))
+            _connector(scene, mujoco.mjtGeom.mjGEOM_ARROW, 0.012, _toward(cam, base),
+                       _toward(cam, base + f / N_PER_M_ARROW), np.array([1.0, 0.75, 0.05, 1.0], np.float32))
+
+
+def _toward(cam, p, d: float = ARROW_TOWARD_CAMERA_M) -> np.ndarray:
+    """``p`` moved by d along the ray to the camera (at most half-way): same pixel, nearer."""
+    ray = cam - p
+    n = float(np.linalg.norm(ray))
+    return p + ray / n * min(d, 0.5 * n) if n > 0 else p
 
 
 def _add(scene, gtype, size, pos, rgba, mat=None):
