@@ -27,7 +27,8 @@ def test_plant_node_publishes_its_topics_at_the_declared_rates(tmp_path):
     # afferent every 1 ms tick, body state every 10 ticks, joint states and wrenches every 10,
     # markers every 33 (the node's defaults)
     proc = subprocess.Popen([executable("flexgait_sim", "plant"), "--ros-args", "-p", f"duration_s:={duration}",
-                             "-p", "standalone_stimulation:=0.05", "-p", "pace:=realtime"],
+                             "-p", "standalone_stimulation:=0.05", "-p", "pace:=realtime",
+                             "-p", "afferent_subscribers:=1"],
                             stdout=open(tmp_path / "plant.log", "wb"), stderr=subprocess.STDOUT)
     got = {k: [] for k in ("clock", "afferent", "body", "js", "wl", "markers")}
     rclpy.init()
@@ -52,12 +53,15 @@ def test_plant_node_publishes_its_topics_at_the_declared_rates(tmp_path):
     assert proc.returncode == 0, (tmp_path / "plant.log").read_text()
     log = (tmp_path / "plant.log").read_text()
     # the falling body may end the run early: rates are counted over the simulated time it covered
-    t_end = max(c.clock.sec + c.clock.nanosec * 1e-9 for c in got["clock"])
-    assert t_end > 0.2, log
-    n_samples = sum(m.n_samples for m in got["afferent"])
-    assert n_samples == round(t_end / 0.001)                       # one afferent sample per 1 ms tick
     stamps = np.array([m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in got["afferent"]])
     assert np.all(np.diff(stamps) > 0)                             # in order, no repeats
+    n_samples = sum(m.n_samples for m in got["afferent"])
+    t_end = stamps[-1] + got["afferent"][-1].n_samples * 0.001
+    assert t_end > 0.2, log
+    assert n_samples == round(t_end / 0.001)                       # one afferent sample per 1 ms tick
+    clocks = [c.clock.sec + c.clock.nanosec * 1e-9 for c in got["clock"]]
+    assert len(clocks) == pytest.approx(t_end / 0.010, abs=1)      # /clock every 10 ms
+    assert max(clocks) <= t_end + 1e-9
     body = sum(m.n_samples for m in got["body"])
     assert body == pytest.approx(t_end / 0.010, abs=1)             # every 10 ms
     assert len(got["js"]) == pytest.approx(t_end / 0.010, abs=1)

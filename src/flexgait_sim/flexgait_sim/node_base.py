@@ -8,6 +8,7 @@ lock-step: the conduction delays are the lookahead (docs/TIMING.md). This module
 from __future__ import annotations
 
 import json
+import os
 import signal
 import sys
 import time
@@ -17,6 +18,17 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
 from .qos import HeartbeatMonitor
+
+
+def make_executor():
+    """The C++ events executor (rclpy.experimental): about 150 us less per callback than the Python
+    executor (ROS_ON_PIP.md), which is most of a tick's cost in the graph. FLEXGAIT_EXECUTOR=single
+    selects rclpy's SingleThreadedExecutor instead."""
+    if os.environ.get("FLEXGAIT_EXECUTOR", "events") == "single":
+        return SingleThreadedExecutor()
+    from rclpy.experimental import EventsExecutor
+
+    return EventsExecutor()
 
 
 class ModelNode(Node):
@@ -44,7 +56,7 @@ class ModelNode(Node):
         self.failed = None
         self._outputs: list = []          # (publisher, subscribers it must have before data flows)
         self._outputs_ready = False
-        self.executor_ = SingleThreadedExecutor()
+        self.executor_ = make_executor()
         self.executor_.add_node(self)
 
     def _peer_lost(self, peer: str) -> None:
@@ -111,9 +123,20 @@ def run_node(factory, args=None) -> int:
 
     signal.signal(signal.SIGTERM, _stop)
     signal.signal(signal.SIGINT, _stop)
+    prof_dir = os.environ.get("FLEXGAIT_PROFILE_DIR")   # developers: cProfile each node into this folder
+    prof = None
+    if prof_dir:
+        import cProfile
+
+        prof = cProfile.Profile()
     try:
         node = factory()
+        if prof:
+            prof.enable()
         code = node.spin_until_done()
+        if prof:
+            prof.disable()
+            prof.dump_stats(os.path.join(prof_dir, f"{node.get_name()}.prof"))
         node.finish()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

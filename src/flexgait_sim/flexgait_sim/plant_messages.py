@@ -23,12 +23,13 @@ from .ros_io import TOPICS, AfferentCodec, stamp_of_tick, tick_ns
 
 class PlantMessages:
     def __init__(self, plant: Plant, measures: GaitMeasures, tick_s: float, *, body_every: int = 10,
-                 viz_every: int = 10, markers_every: int = 33):
+                 viz_every: int = 10, markers_every: int = 33, clock_every: int = 10):
         self.plant = plant
         self.measures = measures
         self.tick_s = tick_s
         self.tns = tick_ns(tick_s)
         self.body_every, self.viz_every, self.markers_every = body_every, viz_every, markers_every
+        self.clock_every = clock_every
         self.aff_codec = AfferentCodec(plant.afferent_layout, tick_s)
         self.digest = plant.params.digest()
         self.reset()
@@ -39,6 +40,7 @@ class PlantMessages:
         self._pre = None
         self._prev_contact = (True, True)
         self._steps_done = 0
+        self._clock_block = -1
 
     def initial(self, s0) -> tuple[str, object]:
         return TOPICS["afferent"] + "/initial", self.aff_codec.to_msg(0, s0)
@@ -71,9 +73,13 @@ class PlantMessages:
             self._body = []
         out += self._out
         self._out = []
-        clock = Clock()
-        clock.clock = stamp_of_tick(next_tick, self.tns)
-        out.append((TOPICS["clock"], clock))
+        # /clock every clock_every ticks of simulated time (each message costs a publish and a
+        # receive in every listener; 10 ms is far finer than any consumer of /clock needs)
+        if next_tick // self.clock_every != self._clock_block:
+            self._clock_block = next_tick // self.clock_every
+            clock = Clock()
+            clock.clock = stamp_of_tick(self._clock_block * self.clock_every, self.tns)
+            out.append((TOPICS["clock"], clock))
         return out
 
     def _body_msg(self) -> BodyState:

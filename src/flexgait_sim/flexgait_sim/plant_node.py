@@ -51,6 +51,7 @@ class PlantNode(ModelNode):
         dp("summary_path", "")
         dp("efferent_delay_s", -1.0)
         dp("standalone_stimulation", -1.0)   # >= 0: no spinal cord; hold this stimulation on every muscle
+        dp("afferent_subscribers", -1)       # subscribers /afferent needs before the run starts (-1: 2, or 0 standalone)
         g = lambda n: self.get_parameter(n).value  # noqa: E731
         self.params = load_model(g("model"), sagittal=bool(g("sagittal")))
         self.plant = Plant(self.params)
@@ -87,8 +88,11 @@ class PlantNode(ModelNode):
         self.pubs = {TOPICS[k]: self.create_publisher(t, TOPICS[k], DATA_QOS) for k, t in types.items()}
         self.pub_aff = self.pubs[TOPICS["afferent"]]
         self.standalone = float(g("standalone_stimulation"))
-        if self.standalone < 0:
-            self.require_subscribers(self.pub_aff, 2)   # spinal cord and supraspinal
+        n_subs = int(g("afferent_subscribers"))
+        if n_subs < 0:
+            n_subs = 2 if self.standalone < 0 else 0    # spinal cord and supraspinal
+        if n_subs > 0:
+            self.require_subscribers(self.pub_aff, n_subs)
         self.pub_aff0 = self.create_publisher(self.aff_codec.msg_type, TOPICS["afferent"] + "/initial", LATCHED_QOS)
         if self.standalone < 0:
             self.sub_eff = self.create_subscription(self.stim_codec.msg_type, TOPICS["efferent"], self._on_efferent,

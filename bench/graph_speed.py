@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""Graph vs in-process vs MuJoCo-only speed, in one run: simulated seconds per wall second.
+
+  graph        the node set as separate processes (plant, spinal_cord, supraspinal, recorder),
+               pace fast, recording on: flexgait walk's default configuration
+  graph -rec   the same without the recorder
+  in-process   the same cores and delay lines in one process (what the optimizer runs)
+  mujoco       mj_step alone on the same body, replaying the in-process run's joint torques
+
+Usage: python bench/graph_speed.py [--duration 10] [--params FILE]
+The wall time of a graph run counts from the plant's first tick to its last (start-up and
+shutdown of the processes are reported separately).
+"""
+import argparse
+import json
+import pathlib
+import tempfile
+import time
+
+import mujoco
+import numpy as np
+
+from flexgait_bringup.graph import GraphLauncher
+from flexgait_bringup.inprocess import InProcessRunner
+from flexgait_bringup.parameter_set import ParameterSet
+from flexgait_bringup.verbs.walk import default_parameter_set
+
+
+def graph_run(ps, duration, record):
+    tmp = pathlib.Path(tempfile.mkdtemp(prefix="fg-graph-bench-"))
+    t0 = time.monotonic()
+    g = GraphLauncher(tmp / "work", ps, duration_s=duration, pace="fast", record=record, bag_dir=tmp / "bags",
+                      run_id="bench")
+    g.start()
+    res = g.wait(timeout_s=600)
+    total = time.monotonic() - t0
+    s = res.summary
+    sim = s.get("duration_s") or 0.0
+    wall = s.get("wall_s") or float("nan")
+    return sim, wall, total, res.ok, s.get("fell")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--duration", type=float, default=10.0)
+    ap.add_argument("--params", default=None)
+    args = ap.parse_args()
+    ps = ParameterSet.load(args.params or default_parameter_set())
+    rows = []
+    for label, rec in (("graph (recording)", True), ("graph (no recorder)", False)):
+        sim, wall, total, ok, fell = graph_run(ps, args.duration, rec)
+        rows.append((label, sim, wall, f"start-up + shutdown {total - wall:.1f} s, ok={ok}, fell={fell}"))
+    r = InProcessRunner(ps)
+    r.run(0.1)
+    qfrc = []
+    orig = r.plant.tick
+
+    def tick(stim):
+        qfrc.append(r.plant._qfrc.copy())
+        return orig(stim)
+
+    res = r.run(args.duration)
+    rows.append(("in-process", res.duration_s, res.wall_s, f"fell={res.fell}"))
+    r.plant.tick = tick
+    r.run(args.duration)
+    r.plant.tick = orig
+    p = r.plant
+    p.reset(initial_speed=ps.control.initial_speed_m_s)
+    m, d = p.model, p.data
+    t0 = time.perf_counter()
+    for q in qfrc:
+        d.qfrc_applied[:] = q
+        mujoco.mj_step(m, d)
+    rows.append(("mujoco only", len(qfrc) * 0.001, time.perf_counter() - t0, "same body, replayed torques"))
+    print(f"parameter set {ps.name}, {args.duration} s requested")
+    print("| runner | simulated [s] | wall [s] | x real time | note |")
+    print("|---|---|---|---|---|")
+    for label, sim, wall, note in rows:
+        print(f"| {label} | {sim:.2f} | {wall:.2f} | {sim / wall:.2f} | {note} |")
+    ip = rows[2][1] / rows[2][2]
+    mj = rows[3][1] / rows[3][2]
+    print(f"in-process / mujoco-only speed ratio: {ip / mj:.2f} (target >= 0.5, i.e. within 2x)")
+
+
+if __name__ == "__main__":
+    main()
