@@ -33,6 +33,8 @@ class InProcessRecorder:
         self._aff, self._stim, self._desc = [], [], []
         self._first = 0
         self._clock_ns = 0
+        if getattr(self, "start_hook", None):
+            self.start_hook()
 
     def _write(self, topic, msg) -> None:
         # log time as the graph's recorder takes it: the simulated stamp, or for messages
@@ -51,6 +53,18 @@ class InProcessRecorder:
 
     def write_message(self, topic, msg, t_ns: int) -> None:
         self.w.write(topic, t_ns, msg)
+
+    def active_gait(self, tick: int, control, source: str, target=(float("nan"), float("nan")), command_id: int = 0):
+        """Record /gait/active as the planner node publishes it when a set takes effect."""
+        from flexgait_msgs.msg import ActiveGait
+
+        m = ActiveGait()
+        m.header.stamp = stamp_of_tick(tick, self.tns)
+        control.fill_msg(m.parameters)
+        m.source = source
+        m.target_cadence_steps_per_min, m.target_step_length_m = float(target[0]), float(target[1])
+        m.command_id = int(command_id)
+        self.w.write(TOPICS["gait_active"], tick * self.tns, m)
 
     def before_tick(self, k: int) -> None:
         self.msgs.before_tick(k)

@@ -12,6 +12,13 @@ Original-model measures ("CMA Data" in the Simulink model):
   * cadence = 60 * mean speed / mean step length [steps/min];
   * a steadiness measure d_steady from body-point snapshots one stride apart (section 6.2).
 Per-step records (for tables and GaitMetrics) come from the heel strikes (contact onsets).
+
+Contact chatter: MuJoCo's soft contacts let a landing foot bounce for a few milliseconds, and a
+foot rolling over its ball can lose and regain contact. The original's smooth Simscape contact
+hardly does, so its measures use the raw flags. Here a foot counts as off the ground only after
+its raw flag has been 0 for ``DEBOUNCE_S`` (30 ms, a tenth of the shortest swing); shorter gaps are
+merged into the stance. Every measure (strikes, double support, the step counter, steadiness)
+uses these debounced contacts; the model itself (the planner's state machine) uses the raw ones.
 """
 from __future__ import annotations
 
@@ -26,6 +33,7 @@ WINDOW_SAMPLES = 1001             # 10 s at 10 ms, the current sample included
 PREFILL_STEP_LENGTH_M = 1.0
 PREFILL_SPEED_M_S = 1.2
 STEADY_POINTS = ("ball_r", "ankle_r", "hip_r", "trunk_ref", "hip_l", "ball_l", "ankle_l")
+DEBOUNCE_S = 0.03
 
 
 def heading_axes(hip_l, hip_r):
@@ -66,6 +74,8 @@ class GaitMeasures:
         self._held_sl = 0.0
         self._prev_contact = (True, True)
         self._prev_double = True
+        self._last_raw_on = [0.0, 0.0]          # last time each foot's raw contact flag was 1
+        self.events: list[tuple[float, int, str]] = []   # (t, leg, "strike" | "off")
         self._last_strike_t = None
         self._last_strike_x = None
         self._n_l = 0
@@ -89,6 +99,20 @@ class GaitMeasures:
         maps point names (heel_l, heel_r, hip_l, hip_r, ankle_*, ball_*, trunk_ref) to world
         positions [m], ``body.trunk_velocity()`` is the trunk velocity [m/s]."""
         self.t = t_s
+        raw = (contact_l, contact_r)
+        deb = []
+        for leg in (0, 1):
+            if raw[leg]:
+                self._last_raw_on[leg] = t_s
+                deb.append(True)
+            else:
+                deb.append(t_s - self._last_raw_on[leg] < DEBOUNCE_S - 1e-9)
+        contact_l, contact_r = deb
+        for leg in (0, 1):
+            if deb[leg] != self._prev_contact[leg]:
+                # a lift-off is known DEBOUNCE_S late; it happened when the raw flag dropped
+                self.events.append((t_s if deb[leg] else self._last_raw_on[leg] + self.tick_s, leg,
+                                    "strike" if deb[leg] else "off"))
         double = contact_l and contact_r
         strike_l = contact_l and not self._prev_contact[0]
         strike_r = contact_r and not self._prev_contact[1]

@@ -156,8 +156,8 @@ def build_mjcf(p: ModelParams, *, visual_extras: bool = False, fixed_trunk: bool
       {trunk_inertial_xml(p)}
       <geom class="visual" type="box" size="{_v([x / 2 for x in t['box_size_m']])}" rgba="0.45 0.55 0.7 1"/>
       <site name="trunk_ref" pos="0 0 0" size="0.02"/>
-      <camera name="side" pos="0 -3.2 0.1" xyaxes="1 0 0 0 0 1" mode="trackcom"/>
-      <camera name="front" pos="3.2 0 0.1" xyaxes="0 1 0 0 0 1" mode="trackcom"/>
+      <camera name="side" pos="0 -3.6 -0.3" xyaxes="1 0 0 0 0 1" mode="trackcom"/>
+      <camera name="front" pos="3.6 0 -0.3" xyaxes="0 1 0 0 0 1" mode="trackcom"/>
       {legs}
     </body>
   </worldbody>

@@ -40,6 +40,7 @@ class PlantMessages:
         self._pre = None
         self._prev_contact = (True, True)
         self._steps_done = 0
+        self._events_done = 0
         self._clock_block = -1
 
     def initial(self, s0) -> tuple[str, object]:
@@ -100,15 +101,17 @@ class PlantMessages:
         return m
 
     def _events(self, k: int, cl: bool, cr: bool) -> None:
-        for leg, c, pc in ((0, cl, self._prev_contact[0]), (1, cr, self._prev_contact[1])):
-            if c != pc:
-                e = GaitEvent()
-                e.header.stamp = stamp_of_tick(k, self.tns)
-                e.event = GaitEvent.HEEL_STRIKE if c else GaitEvent.TOE_OFF
-                e.leg = leg
-                e.step_index = len(self.measures.steps)
-                self._out.append((TOPICS["events"], e))
-        self._prev_contact = (cl, cr)
+        # the gait measures' (debounced) heel strikes and lift-offs
+        ev = self.measures.events
+        while self._events_done < len(ev):
+            t, leg, kind = ev[self._events_done]
+            self._events_done += 1
+            e = GaitEvent()
+            e.header.stamp = stamp_of_tick(int(round(t / self.tick_s)), self.tns)
+            e.event = GaitEvent.HEEL_STRIKE if kind == "strike" else GaitEvent.TOE_OFF
+            e.leg = leg
+            e.step_index = len(self.measures.steps)
+            self._out.append((TOPICS["events"], e))
         steps, m = self.measures.steps, self.measures
         while self._steps_done < len(steps):
             s = steps[self._steps_done]

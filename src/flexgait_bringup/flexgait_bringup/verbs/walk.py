@@ -74,7 +74,7 @@ def main(args) -> int:
                 return _fail(f"--switch: time {t} is not inside the run (0 to {args.duration} s)")
             res = resolve(GaitRequest(cadence_steps_per_min=c, step_length_m=s),
                           keep_initial_speed=ps.control.initial_speed_m_s)
-            schedule.append({"t_s": t, "cadence": c, "step_length": s, "control": res.control})
+            schedule.append({"t_s": t, "cadence": c, "step_length": s, "control": res.control, "source": res.source})
             targets.append((t, c, s))
     except GaitRequestError as exc:
         return _fail(f"gait target refused ({exc.field}): {exc.reason}")
@@ -161,8 +161,32 @@ def _run_inprocess(args, ps, model, bag_dir, run_id, manifest, schedule):
              for c in schedule]
     writer = None if args.no_record else BagWriter(bag_dir, run_id=run_id, manifest=manifest)
     rec = InProcessRecorder(writer, runner) if writer else None
+    start_target = (args.gait[0], args.gait[1]) if args.gait else (float("nan"), float("nan"))
+    targets = {id(c.control): (s["cadence"], s["step_length"]) for c, s in zip(sched, schedule)}
+
+    sources = {id(c.control): s["source"] for c, s in zip(sched, schedule)}
+
+    def on_switch(tick, c):
+        if rec:
+            rec.active_gait(tick, c.control, sources[id(c.control)], targets[id(c.control)],
+                            command_id=1 + sched.index(c))
+
+    def start_hook():
+        # what the graph records at start-up: the scheduled commands, then the gait in force
+        from flexgait_msgs.msg import GaitCommand
+
+        for i, c in enumerate(schedule, 1):
+            m = GaitCommand()
+            m.command_id, m.source, m.apply_at_s = i, "schedule", float(c["t_s"])
+            m.mode = GaitCommand.MODE_PARAMETERS
+            c["control"].fill_msg(m.parameters)
+            rec.write_message("/gait_command", m, 0)
+        rec.active_gait(0, ps.control, "library target" if args.gait else "default", start_target)
+
     try:
-        res = runner.run(args.duration, sched, recorder=rec)
+        if rec:
+            rec.start_hook = start_hook
+        res = runner.run(args.duration, sched, recorder=rec, on_switch=on_switch)
     finally:
         if writer:
             writer.close()
