@@ -61,6 +61,16 @@ def _params_yaml(node: str, params: dict) -> str:
     return yaml.safe_dump({node: {"ros__parameters": clean}}, sort_keys=False)
 
 
+def _death(name: str, code: int) -> str:
+    if code < 0:
+        try:
+            sig = signal.Signals(-code).name
+        except ValueError:
+            sig = f"signal {-code}"
+        return f"node '{name}' died (killed by {sig})"
+    return f"node '{name}' died (exit code {code})"
+
+
 @dataclass
 class GraphResult:
     ok: bool
@@ -178,17 +188,22 @@ class GraphLauncher:
                 plant = self.procs.get("plant")
                 if plant is not None and plant.poll() is not None:
                     if plant.returncode != 0:
-                        ok, message = False, f"node 'plant' exited with code {plant.returncode}"
+                        ok, message = False, _death("plant", plant.returncode)
                     break
                 dead = [n for n, p in self.procs.items() if n != "plant" and p.poll() is not None]
                 if dead:
-                    n = dead[0]
-                    ok = False
-                    message = f"node '{n}' died (exit code {self.procs[n].returncode})"
+                    ok, message = False, _death(dead[0], self.procs[dead[0]].returncode)
                     break
                 if timeout_s is not None and time.monotonic() - t0 > timeout_s:
                     ok, message = False, f"the run did not finish within {timeout_s:.0f} s of wall time"
                     break
+            if not ok and "died" in message:
+                # let the survivors notice (heartbeat timeout) and report it in their logs: they
+                # stop themselves when a peer they depend on is gone
+                t_dead = time.monotonic()
+                while time.monotonic() - t_dead < 2.5 and any(p.poll() is None for n, p in self.procs.items()
+                                                              if n != "recorder"):
+                    time.sleep(0.05)
         except KeyboardInterrupt:
             ok, message = False, "interrupted (Ctrl-C)"
         wall = time.monotonic() - t0
