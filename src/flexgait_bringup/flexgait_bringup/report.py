@@ -85,34 +85,3 @@ def summary_text(s: dict) -> str:
             f"last 10 s: cadence {f('cadence_steps_per_min', ' steps/min', '{:.1f}')}, step length "
             f"{f('step_length_m', ' m')}, speed {f('speed_m_s', ' m/s')}\n"
             f"bag: {s.get('bag') or 'not recorded'}")
-
-
-def stride_plot(steps: list[dict], targets: list, path: pathlib.Path) -> pathlib.Path:
-    """Cadence and step length per step against time, with the commanded targets (PNG)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    t = [s["t_s"] for s in steps if _finite(s.get("step_time_s")) and s["step_time_s"] > 0]
-    cad = [60.0 / s["step_time_s"] for s in steps if _finite(s.get("step_time_s")) and s["step_time_s"] > 0]
-    sl = [s["step_length_m"] for s in steps if _finite(s.get("step_time_s")) and s["step_time_s"] > 0]
-    fig, ax = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
-    ax[0].plot(t, cad, "o", ms=3, color="tab:blue", label="per step")
-    ax[1].plot(t, sl, "o", ms=3, color="tab:blue", label="per step")
-    end = max(t) if t else 1.0
-    for i, (t0, c, s) in enumerate(targets):
-        t1 = targets[i + 1][0] if i + 1 < len(targets) else end
-        ax[0].plot([t0, t1], [c, c], "r-", lw=1.5, label="target" if i == 0 else None)
-        ax[1].plot([t0, t1], [s, s], "r-", lw=1.5, label="target" if i == 0 else None)
-    ax[0].set_ylabel("cadence [steps/min]")
-    ax[1].set_ylabel("step length [m]")
-    ax[1].set_xlabel("simulated time [s]")
-    for a in ax:
-        a.grid(alpha=0.3)
-        a.legend(loc="best", fontsize=8)
-    fig.tight_layout()
-    path = pathlib.Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path

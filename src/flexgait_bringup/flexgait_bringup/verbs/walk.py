@@ -62,20 +62,17 @@ def main(args) -> int:
         ps = ParameterSet.load(args.params or default_parameter_set())
     except (ModelFileError, ParameterSetError) as exc:
         return _fail(str(exc))
-    targets = []          # (t_s, cadence, step_length) for reports
     schedule = []
     try:
         if args.gait:
             res = resolve(GaitRequest(cadence_steps_per_min=args.gait[0], step_length_m=args.gait[1]))
             ps.control = res.control
-            targets.append((0.0, args.gait[0], args.gait[1]))
         for t, c, s in sorted(args.switch):
             if not (math.isfinite(t) and 0 <= t < args.duration):
                 return _fail(f"--switch: time {t} is not inside the run (0 to {args.duration} s)")
             res = resolve(GaitRequest(cadence_steps_per_min=c, step_length_m=s),
                           keep_initial_speed=ps.control.initial_speed_m_s)
             schedule.append({"t_s": t, "cadence": c, "step_length": s, "control": res.control, "source": res.source})
-            targets.append((t, c, s))
     except GaitRequestError as exc:
         return _fail(f"gait target refused ({exc.field}): {exc.reason}")
     root = pathlib.Path(os.environ.get("FLEXGAIT_ROOT", pathlib.Path.cwd()))
@@ -94,8 +91,9 @@ def main(args) -> int:
     summary["runner"] = args.runner
     if bag:
         try:
-            png = report.stride_plot(summary.get("steps", []), targets, pathlib.Path(bag) / "strides.png")
-            summary["stride_plot"] = str(png)
+            from ..visual import plot_targets
+
+            summary["stride_plot"] = str(plot_targets(bag))
         except Exception as exc:  # a figure must not lose the run's result
             print(f"flexgait walk: could not write the stride figure: {exc}", file=sys.stderr)
         report.append_manifest(bag, {"result": {k: v for k, v in summary.items() if k != "steps"}})
@@ -103,7 +101,8 @@ def main(args) -> int:
         try:
             from ..visual import render_bag
 
-            summary["video"] = str(render_bag(bag))
+            # --fast quality: about 25 frames/s with software GL, so a 30 s walk renders in ~40 s
+            summary["video"] = str(render_bag(bag, quality="fast"))
         except Exception as exc:
             print(f"flexgait walk: could not render the video: {exc}", file=sys.stderr)
     if args.json:
