@@ -1,0 +1,257 @@
+"""The optimizer machinery (issue 7): costs, CMA-ES loop, checkpoint/resume, backends.
+
+Nothing here optimizes the walking model; the walking objective is touched only by a one-
+generation CLI run of a few 1 s walks that checks the result file and its provenance.
+"""
+from __future__ import annotations
+
+import math
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+
+from flexgait_bringup.optimize.analytic import ShiftedEllipsoid
+from flexgait_bringup.optimize.backends import LocalPoolBackend, SerialBackend
+from flexgait_bringup.optimize.cmaes import CMAOptimizer
+from flexgait_bringup.optimize.costs import (C0, C1, C2, C3, DELTA_CAD_STEPS_PER_MIN, DELTA_V_M_S, Measures,
+                                             cost_self_selected, cost_target)
+
+CAD_T, SL_T = 115.0, 0.75
+V_T = CAD_T * SL_T / 60.0          # 1.4375 m/s
+
+
+def walk(speed=V_T, cad=CAD_T, d=0.3, fell=False, x=12.0):
+    return Measures(fell=fell, x_fall_m=x, speed_m_s=speed, cadence_steps_per_min=cad, d_steady=d)
+
+
+# ---------------------------------------------------------------- eq. 14
+
+
+def test_eq14_fall_costs_c0_minus_distance():
+    assert cost_self_selected(walk(fell=True, x=7.5)) == pytest.approx(C0 - 7.5)
+
+
+def test_eq14_walk_costs_half_c0_plus_steadiness():
+    assert cost_self_selected(walk(d=0.42)) == pytest.approx(C0 / 2 + 0.42)
+
+
+def test_eq14_any_walk_beats_any_fall():
+    # the worst walk (undefined steadiness) against the best fall of a 20 s run (< 60 m)
+    worst_walk = cost_self_selected(walk(d=math.inf))
+    best_fall = cost_self_selected(walk(fell=True, x=59.0))
+    assert worst_walk < best_fall
+
+
+# ---------------------------------------------------------------- eq. 15
+
+
+def test_eq15_fall_branch():
+    # a fall costs c0 - x_fall whatever speed and cadence were reached
+    assert cost_target(walk(fell=True, x=3.0, speed=V_T, cad=CAD_T), CAD_T, SL_T) == pytest.approx(C0 - 3.0)
+
+
+def test_eq15_speed_branch():
+    # 0.1 m/s too slow (cadence on target): c1 + |dv|
+    assert cost_target(walk(speed=V_T - 0.1), CAD_T, SL_T) == pytest.approx(C1 + 0.1)
+    # the speed branch wins over a cadence error too
+    assert cost_target(walk(speed=V_T + 0.05, cad=CAD_T + 10), CAD_T, SL_T) == pytest.approx(C1 + 0.05)
+
+
+def test_eq15_cadence_branch():
+    # speed inside its 0.02 m/s margin, cadence 5 steps/min high: c2 + |dcad|
+    assert cost_target(walk(speed=V_T + 0.01, cad=CAD_T + 5), CAD_T, SL_T) == pytest.approx(C2 + 5)
+
+
+def test_eq15_steadiness_branch():
+    # both inside their margins: c3 + d_steady
+    assert cost_target(walk(speed=V_T - 0.015, cad=CAD_T + 1.5, d=0.2), CAD_T, SL_T) == pytest.approx(C3 + 0.2)
+
+
+def test_eq15_margins_are_strict_inequalities():
+    # |dv| > delta_v selects the speed branch, so exactly delta_v is inside the margin (the cadence
+    # error then decides). Offsets chosen so they are exact in binary floating point around V_T.
+    eps = 1e-9
+    inside = cost_target(walk(speed=V_T + DELTA_V_M_S - eps, cad=CAD_T + DELTA_CAD_STEPS_PER_MIN - eps, d=0.1),
+                         CAD_T, SL_T)
+    assert inside == pytest.approx(C3 + 0.1)
+    just_out_v = cost_target(walk(speed=V_T + DELTA_V_M_S + 1e-6), CAD_T, SL_T)
+    assert just_out_v == pytest.approx(C1 + DELTA_V_M_S + 1e-6)
+    just_out_c = cost_target(walk(cad=CAD_T - DELTA_CAD_STEPS_PER_MIN - 1e-6), CAD_T, SL_T)
+    assert just_out_c == pytest.approx(C2 + DELTA_CAD_STEPS_PER_MIN + 1e-6)
+
+
+def test_eq15_branches_are_ordered():
+    # every branch must cost less than the one above it, however bad its error term:
+    # fall > speed error > cadence error > steadiness
+    fall = cost_target(walk(fell=True, x=59.0), CAD_T, SL_T)
+    speed = cost_target(walk(speed=V_T + 1e6), CAD_T, SL_T)
+    cad = cost_target(walk(cad=CAD_T + 1e6), CAD_T, SL_T)
+    steady = cost_target(walk(d=math.inf), CAD_T, SL_T)
+    nan_speed = cost_target(walk(speed=float("nan")), CAD_T, SL_T)
+    assert fall > speed > cad > steady
+    assert C1 < nan_speed < fall
+
+
+# ---------------------------------------------------------------- CMA-ES machinery
+
+CENTER = (0.3, 0.7, 0.55, 0.2, 0.45)
+
+
+def test_cma_converges_on_an_analytic_function(tmp_path):
+    f = ShiftedEllipsoid(CENTER)
+    opt = CMAOptimizer(np.full(5, 0.5), 0.2, seed=4, checkpoint=tmp_path / "e.ckpt", log=lambda *_: None)
+    st = opt.run(120, SerialBackend(f), progress=False, target_cost=1e-10)
+    # the start costs 18.8 (axis 3 weighs 10^2.25 = 178 with offset 0.3; axis 4 weighs 1000 with 0.05);
+    # converging means reaching 1e-10, i.e. every coordinate within ~1e-5 of the centre
+    assert f(np.full(5, 0.5)) > 1.0
+    assert st.best_cost <= 1e-10
+    np.testing.assert_allclose(st.best_z, CENTER, atol=1e-4)
+    assert st.history[-1].evaluations == st.evaluations == sum(opt.es.popsize for _ in st.history)
+
+
+def test_cma_respects_the_unit_box(tmp_path):
+    # the optimum lies outside [0, 1] on axis 0: the best point found must sit on the bound
+    f = ShiftedEllipsoid((1.3, 0.5, 0.5))
+    seen = []
+
+    def g(z):
+        seen.append(np.asarray(z).copy())
+        return f(z)
+
+    opt = CMAOptimizer(np.full(3, 0.5), 0.2, seed=2, log=lambda *_: None)
+    st = opt.run(60, SerialBackend(g), progress=False)
+    assert all((z >= 0.0).all() and (z <= 1.0).all() for z in seen)
+    assert st.best_z[0] == pytest.approx(1.0, abs=1e-3)
+
+
+class Recorder:
+    """A serial backend that remembers every candidate it was asked to evaluate."""
+
+    def __init__(self, f):
+        self.f, self.asked = f, []
+        self.workers = 1
+
+    def map(self, zs):
+        zs = [np.asarray(z).copy() for z in zs]
+        self.asked.extend(zs)
+        return [self.f(z) for z in zs]
+
+
+def test_checkpoint_resume_gives_the_uninterrupted_sequence(tmp_path):
+    f = ShiftedEllipsoid(CENTER)
+    x0 = np.full(5, 0.5)
+    full = Recorder(f)
+    CMAOptimizer(x0, 0.2, seed=9, checkpoint=tmp_path / "a.ckpt", log=lambda *_: None).run(12, full, progress=False)
+
+    first = Recorder(f)
+    CMAOptimizer(x0, 0.2, seed=9, checkpoint=tmp_path / "b.ckpt", log=lambda *_: None).run(5, first, progress=False)
+    # draw unrelated numbers from numpy's global generator between the two halves, as any other
+    # code in a new process would: the checkpoint must restore the generator state itself
+    np.random.seed(12345)
+    np.random.rand(17)
+    second = Recorder(f)
+    opt = CMAOptimizer(x0, 0.2, seed=9, checkpoint=tmp_path / "b.ckpt", resume=True, log=lambda *_: None)
+    assert len(opt.state.history) == 5
+    st = opt.run(12, second, progress=False)
+
+    resumed = first.asked + second.asked
+    assert len(resumed) == len(full.asked)
+    for a, b in zip(full.asked, resumed):
+        np.testing.assert_array_equal(a, b)
+    assert [g.best for g in st.history] == [g.best for g in _history(tmp_path / "a.ckpt")]
+
+
+def _history(ckpt):
+    import pickle
+
+    with open(ckpt, "rb") as fh:
+        return pickle.load(fh).history
+
+
+def _run_with(backend, seed=5, gens=8):
+    opt = CMAOptimizer(np.full(5, 0.5), 0.2, seed=seed, log=lambda *_: None)
+    try:
+        st = opt.run(gens, backend, progress=False)
+    finally:
+        backend.close()
+    return [g.best for g in st.history], [g.median for g in st.history], st.best_z
+
+
+def test_local_pool_gives_the_serial_results():
+    f = ShiftedEllipsoid(CENTER)
+    serial = _run_with(SerialBackend(f))
+    pool = _run_with(LocalPoolBackend(f, workers=2))
+    assert serial[0] == pool[0] and serial[1] == pool[1]
+    np.testing.assert_array_equal(serial[2], pool[2])
+
+
+def test_ray_backend_gives_the_local_pool_results(tmp_path):
+    pytest.importorskip("ray")
+    from flexgait_bringup.optimize.backends import RayBackend
+
+    os.environ["RAY_USAGE_STATS_ENABLED"] = "0"
+    f = ShiftedEllipsoid(CENTER)
+    pool = _run_with(LocalPoolBackend(f, workers=2))
+    # a private local Ray instance on loopback, started and shut down by the backend
+    ray = _run_with(RayBackend(f, "local", workers=2))
+    assert pool[0] == ray[0] and pool[1] == ray[1]
+    np.testing.assert_array_equal(pool[2], ray[2])
+
+
+# ---------------------------------------------------------------- the walking objective
+
+
+def test_walk_evaluation_is_deterministic():
+    from flexgait_bringup.optimize.evaluation import EvalConfig
+    from flexgait_bringup.optimize.layout import StageLayout
+    from flexgait_bringup.optimize.objective import WalkObjective
+    from flexgait_bringup.parameter_set import ParameterSet
+    from flexgait_bringup.verbs.walk import default_parameter_set
+
+    start = ParameterSet.load(default_parameter_set())
+    layout = StageLayout.build("target", start)
+    obj = WalkObjective(EvalConfig(stage="target", duration_s=2.0, cadence_target=CAD_T, step_length_target=SL_T),
+                        start, layout)
+    z = layout.normalize(start.to_vector())
+    # the starting point maps back onto the shipped set exactly (only free entries are touched)
+    np.testing.assert_allclose(obj.full_vector(z), start.to_vector(), rtol=0, atol=1e-12)
+    a, b = obj(z), obj(z)
+    # bit-identical apart from the wall time (assert_equal treats NaN as equal to NaN)
+    np.testing.assert_equal(a.to_dict() | {"wall_s": 0}, b.to_dict() | {"wall_s": 0})
+    assert not a.fell and a.sim_s == pytest.approx(2.0)
+
+
+def test_optimize_cli_writes_a_parameter_set_with_provenance(tmp_path):
+    out = tmp_path / "t.yaml"
+    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "optimize", "--stage", "target", "--cadence", "115",
+           "--step-length", "0.75", "--generations", "1", "--popsize", "3", "--duration", "1.0", "--workers", "1",
+           "--seed", "7", "--out", str(out)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert "gen    1" in p.stdout + p.stderr
+    data = yaml.safe_load(out.read_text())
+    prov = data["provenance"]
+    for key in ("stage", "cost", "measures", "seed", "evaluations", "wall_s", "cores", "code_version"):
+        assert key in prov, key
+    assert prov["seed"] == 7 and prov["evaluations"] == 3 and prov["stage"] == "target"
+    # a 1 s walk has no 10 s window: the cost is the speed branch or worse, never the steadiness one
+    assert prov["cost"] > C2
+    assert out.with_suffix(".convergence.png").stat().st_size > 1000
+    assert out.with_suffix(".ckpt").exists()
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["--stage", "target", "--cadence", "-5", "--step-length", "0.7"], "--cadence"),
+    (["--stage", "target", "--cadence", "100", "--step-length", "nan"], "--step-length"),
+    (["--stage", "self-selected", "--from", "/nonexistent/set.yaml"], "/nonexistent/set.yaml"),
+])
+def test_optimize_cli_rejects_bad_input(tmp_path, args, needle):
+    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "optimize", *args, "--out", str(tmp_path / "x.yaml")]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2
+    assert needle in p.stderr
