@@ -64,6 +64,12 @@ class ParameterSet:
         hi_c = np.array([spec[n].high for n in FIELD_NAMES])
         return np.concatenate([lo_s, lo_g, lo_c]), np.concatenate([hi_s, hi_g, hi_c])
 
+    def same_body_and_gains(self, other: "ParameterSet", rtol: float = 1e-9) -> bool:
+        """Whether ``other`` differs from this set in its control section only (the part a gait
+        command may switch live)."""
+        return (np.allclose(self.spinal.to_vector(), other.spinal.to_vector(), rtol=rtol, atol=0)
+                and np.allclose(self.planner.to_vector(), other.planner.to_vector(), rtol=rtol, atol=0))
+
     # ---------------------------------------------------------------- files
     @classmethod
     def reference(cls) -> "ParameterSet":

@@ -129,6 +129,18 @@ def test_cma_respects_the_unit_box(tmp_path):
     assert st.best_z[0] == pytest.approx(1.0, abs=1e-3)
 
 
+def test_accept_check_decides_the_reported_best():
+    # the check refuses every point with z0 < 0.5 while the optimum has z0 = 0.3: the reported best
+    # must be the best *accepted* point, on the boundary z0 = 0.5 of the accepted region
+    f = ShiftedEllipsoid(CENTER)
+    opt = CMAOptimizer(np.full(5, 0.6), 0.2, seed=3, log=lambda *_: None)
+    st = opt.run(80, SerialBackend(f), progress=False, accept=lambda z, r: z[0] >= 0.5, max_checks=20)
+    assert st.rejected > 0
+    assert st.best_z[0] >= 0.5
+    assert st.best_z[0] == pytest.approx(0.5, abs=0.02)
+    assert st.best_cost == pytest.approx(f(st.best_z))
+
+
 class Recorder:
     """A serial backend that remembers every candidate it was asked to evaluate."""
 
@@ -229,7 +241,7 @@ def test_walk_evaluation_is_deterministic():
 def test_optimize_cli_writes_a_parameter_set_with_provenance(tmp_path):
     out = tmp_path / "t.yaml"
     cmd = [sys.executable, "-m", "flexgait_bringup.cli", "optimize", "--stage", "target", "--cadence", "115",
-           "--step-length", "0.75", "--generations", "1", "--popsize", "3", "--duration", "1.0", "--workers", "1",
+           "--step-length", "0.75", "--generations", "1", "--popsize", "3", "--duration", "1.0", "--check-duration", "2", "--workers", "1",
            "--seed", "7", "--out", str(out)]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
@@ -241,6 +253,8 @@ def test_optimize_cli_writes_a_parameter_set_with_provenance(tmp_path):
     assert prov["seed"] == 7 and prov["evaluations"] == 3 and prov["stage"] == "target"
     # a 1 s walk has no 10 s window: the cost is the speed branch or worse, never the steadiness one
     assert prov["cost"] > C2
+    # the result passed the extra walk check, recorded with it (2 s, no fall)
+    assert prov["check"]["sim_s"] == pytest.approx(2.0) and prov["check"]["fell"] is False
     assert out.with_suffix(".convergence.png").stat().st_size > 1000
     assert out.with_suffix(".ckpt").exists()
 

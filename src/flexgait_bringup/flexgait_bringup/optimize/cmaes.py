@@ -40,6 +40,7 @@ class OptimizeState:
     best_result: object = None
     evaluations: int = 0
     wall_s: float = 0.0
+    rejected: int = 0          # candidates that improved the cost but failed ``accept``
 
 
 def _cost(r) -> float:
@@ -80,8 +81,14 @@ class CMAOptimizer:
         tmp.replace(self.checkpoint)
 
     def run(self, generations: int, backend, *, target_cost: float | None = None, progress: bool = True,
-            on_generation=None) -> OptimizeState:
-        """Run until ``generations`` generations in total (resumed ones count) or ``target_cost``."""
+            on_generation=None, accept=None, max_checks: int = 3) -> OptimizeState:
+        """Run until ``generations`` generations in total (resumed ones count) or ``target_cost``.
+
+        ``accept(z, result) -> bool``: an extra check a candidate must pass to become the best
+        (e.g. a 100 s walk). Per generation, the candidates that would improve the best are checked
+        in cost order, at most ``max_checks`` of them; the search itself (CMA ranking) still sees
+        every cost, so the check changes what is reported, not where the search goes.
+        """
         st = self.state
         bar = None
         if progress:
@@ -101,9 +108,14 @@ class CMAOptimizer:
                 dt = time.perf_counter() - t0
                 st.evaluations += len(zs)
                 st.wall_s += dt
-                i = int(np.argmin(costs))
-                if costs[i] < st.best_cost:
-                    st.best_cost, st.best_z, st.best_result = costs[i], np.asarray(zs[i]).copy(), results[i]
+                order = [int(j) for j in np.argsort(costs, kind="stable") if costs[j] < st.best_cost]
+                if accept is not None:
+                    order = order[:max_checks]
+                for i in order:
+                    if accept is None or accept(np.asarray(zs[i]), results[i]):
+                        st.best_cost, st.best_z, st.best_result = costs[i], np.asarray(zs[i]).copy(), results[i]
+                        break
+                    st.rejected += 1
                 g = Generation(index=len(st.history) + 1, best=min(costs), median=float(np.median(costs)),
                                sigma=float(st.es.sigma), evaluations=st.evaluations, evals_per_s=len(zs) / dt,
                                wall_s=st.wall_s)

@@ -5,6 +5,7 @@
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -26,6 +27,9 @@ def add_arguments(p) -> None:
     p.add_argument("--sigma", type=float, default=0.1, help="initial CMA step size, in units of each search box")
     p.add_argument("--popsize", type=int, default=None, help="CMA population (default 4 + 3 ln n)")
     p.add_argument("--duration", type=float, default=20.0, help="simulated seconds per evaluation (default 20)")
+    p.add_argument("--check-duration", type=float, default=100.0,
+                   help="a candidate becomes the result only if it also walks this many simulated seconds "
+                        "without falling (default 100, as the paper's accepted sets; 0 turns the check off)")
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
     p.add_argument("--target-cost", type=float, default=None, help="stop once the best cost is at or below this")
     p.add_argument("--model", default="human_3d")
@@ -63,6 +67,24 @@ def main(args) -> int:
                      step_length_target=args.step_length if args.step_length else float("nan"))
     layout = StageLayout.build(args.stage, start)
     objective = WalkObjective(cfg, start, layout)
+    if not (math.isfinite(args.check_duration) and args.check_duration >= 0):
+        print(f"flexgait optimize: --check-duration: {args.check_duration} is not allowed (seconds >= 0)",
+              file=sys.stderr)
+        return 2
+    checks: dict = {}
+    accept = None
+    if args.check_duration > 0:
+        check_objective = WalkObjective(dataclasses.replace(cfg, duration_s=args.check_duration), start, layout)
+
+        def accept(z, result):
+            if result.fell:      # a fall in the evaluation is a fall; nothing to check
+                return True
+            r = check_objective(z)
+            checks[z.tobytes()] = r
+            ok = not r.fell
+            print(f"  check {args.check_duration:g} s: "
+                  + ("walks" if ok else f"falls at {r.fall_time_s:.1f} s") + f" (cost {result.cost:.4f})", flush=True)
+            return ok
     out.parent.mkdir(parents=True, exist_ok=True)
     ckpt = out.with_suffix(".ckpt")
     opt = CMAOptimizer(layout.normalize(start.to_vector()), args.sigma, seed=args.seed, popsize=args.popsize,
@@ -81,6 +103,8 @@ def main(args) -> int:
         ps.save(out, stage=args.stage, cost=st.best_cost, measures=r.to_dict() if hasattr(r, "to_dict") else None,
                 seed=args.seed, evaluations=st.evaluations, generations=len(st.history), wall_s=st.wall_s,
                 cores=backend.workers, backend=backend.name, code_version=code_version(),
+                check=(checks[st.best_z.tobytes()].to_dict() if st.best_z.tobytes() in checks else None),
+                rejected_by_check=st.rejected,
                 started_from=str(args.start or "default"), sigma0=args.sigma,
                 target={"cadence_steps_per_min": args.cadence, "step_length_m": args.step_length}
                 if args.stage == "target" else None, sagittal=args.sagittal)
@@ -88,7 +112,8 @@ def main(args) -> int:
 
     t0 = time.time()
     try:
-        st = opt.run(args.generations, backend, target_cost=args.target_cost, on_generation=save_result)
+        st = opt.run(args.generations, backend, target_cost=args.target_cost, on_generation=save_result,
+                     accept=accept)
     except KeyboardInterrupt:
         print("flexgait optimize: interrupted; the checkpoint allows --resume", file=sys.stderr)
         st = opt.state

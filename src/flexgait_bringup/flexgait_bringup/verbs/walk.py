@@ -21,6 +21,9 @@ def add_arguments(p) -> None:
                    help="start at this target gait [steps/min, m] (interpolated from the gait library)")
     p.add_argument("--switch", nargs=3, type=float, action="append", default=[], metavar=("T", "CADENCE", "STEP_LENGTH"),
                    help="at simulated time T [s] switch to this target gait (repeatable)")
+    p.add_argument("--switch-to", nargs=2, action="append", default=[], metavar=("T", "SET"),
+                   help="at simulated time T [s] switch to the control parameters of a walking parameter set "
+                        "(a shipped name such as target_115_0.75, or a .yaml path; repeatable)")
     p.add_argument("--runner", choices=["graph", "inprocess"], default="graph",
                    help="graph: the ROS 2 node set as separate processes (default); inprocess: one process")
     p.add_argument("--pace", choices=["realtime", "fast"], default="fast", help="graph pacing (default fast)")
@@ -75,6 +78,29 @@ def main(args) -> int:
             schedule.append({"t_s": t, "cadence": c, "step_length": s, "control": res.control, "source": res.source})
     except GaitRequestError as exc:
         return _fail(f"gait target refused ({exc.field}): {exc.reason}")
+    for t_text, name in args.switch_to:
+        try:
+            t = float(t_text)
+        except ValueError:
+            return _fail(f"--switch-to: time {t_text!r} is not a number of seconds")
+        if not (math.isfinite(t) and 0 <= t < args.duration):
+            return _fail(f"--switch-to: time {t_text} is not inside the run (0 to {args.duration} s)")
+        try:
+            other = ParameterSet.load(name)
+        except ParameterSetError as exc:
+            return _fail(f"--switch-to: {exc}")
+        # only the control section switches live; a set learned for other spinal parameters or
+        # gains would be switched into a body it was not optimized for
+        if not ps.same_body_and_gains(other):
+            return _fail(f"--switch-to: set {name} has other spinal parameters or balance gains than the running "
+                         f"set {ps.name}; only sets optimized from it (flexgait optimize --stage target --from "
+                         f"{ps.name}) can be switched to live")
+        tgt = (other.provenance.get("target") or {})
+        schedule.append({"t_s": t, "cadence": float(tgt.get("cadence_steps_per_min") or math.nan),
+                         "step_length": float(tgt.get("step_length_m") or math.nan),
+                         "control": other.control.replace(initial_speed_m_s=ps.control.initial_speed_m_s),
+                         "source": f"set:{other.name}"})
+    schedule.sort(key=lambda c: c["t_s"])
     root = pathlib.Path(os.environ.get("FLEXGAIT_ROOT", pathlib.Path.cwd()))
     bag_dir = pathlib.Path(args.record) if args.record else root / "bags"
     run_id = args.run_id or (datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ") + "-"

@@ -1,0 +1,63 @@
+"""``flexgait walk --switch-to``: live switches to the control section of another parameter set."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import yaml
+
+from flexgait_bringup.parameter_set import ParameterSet
+
+
+def _walk(*args, timeout=300):
+    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "walk", "--runner", "inprocess", "--no-record", "--json",
+           *args]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+
+
+def _summary(p):
+    assert p.returncode == 0, p.stderr
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def test_switch_to_the_gait_in_force_changes_nothing():
+    # the planner takes the new control parameters at the switch; identical ones must leave the
+    # deterministic run bit-identical (no hidden reset at a switch)
+    plain = _summary(_walk("--duration", "4"))
+    switched = _summary(_walk("--duration", "4", "--switch-to", "2", "self_selected"))
+    for k in ("distance_m", "cadence_steps_per_min", "step_length_m", "fell"):
+        assert plain[k] == switched[k], k
+
+
+def test_switch_to_another_control_set_changes_the_run(tmp_path):
+    # a set that differs from the running one in its control section only (a longer swing) is
+    # switched in at 2 s, so the run must end elsewhere than the unswitched one
+    from flexgait_bringup.parameter_set import shipped_path
+
+    raw = yaml.safe_load(shipped_path("self_selected").read_text())
+    other = ParameterSet.load("self_selected").control.to_dict()
+    other["swing_duration_s"] *= 1.05
+    raw["control"] = other
+    raw["name"] = "longer_swing"
+    f = tmp_path / "longer_swing.yaml"
+    f.write_text(yaml.safe_dump(raw))
+    plain = _summary(_walk("--duration", "4"))
+    switched = _summary(_walk("--duration", "4", "--switch-to", "2", str(f)))
+    assert plain["distance_m"] != switched["distance_m"]
+
+
+def test_switch_to_a_set_for_another_body_is_refused():
+    p = _walk("--duration", "2", "--switch-to", "1", "reference")
+    assert p.returncode == 2
+    assert "reference" in p.stderr and "spinal parameters or balance gains" in p.stderr
+
+
+def test_switch_to_a_missing_set_is_refused():
+    p = _walk("--duration", "2", "--switch-to", "1", "no_such_set")
+    assert p.returncode == 2 and "no_such_set" in p.stderr
+
+
+def test_switch_to_time_outside_the_run_is_refused():
+    p = _walk("--duration", "2", "--switch-to", "5", "self_selected")
+    assert p.returncode == 2 and "--switch-to" in p.stderr
