@@ -88,6 +88,7 @@ class GaitMeasures:
         self.x0 = None
         self.x = 0.0
         self.t = 0.0
+        self._xy: list[tuple[float, float]] = []     # trunk (x, y) every SAMPLE_PERIOD_S
 
     @property
     def n_steps(self) -> int:
@@ -138,6 +139,7 @@ class GaitMeasures:
         if sample:
             self._sl.append(self._held_sl)
             self._v.append(float(np.asarray(body.trunk_velocity()) @ fwd))
+            self._xy.append((float(trunk[0]), float(trunk[1])))
 
     def _heel_strike(self, t_s, leg, points, fwd) -> None:
         # the original's asymmetric alternating step counter (MODEL_REFERENCE 6.1)
@@ -199,6 +201,23 @@ class GaitMeasures:
     @property
     def distance_m(self) -> float:
         return 0.0 if self.x0 is None else self.x - self.x0
+
+    def travel_directions_rad(self, window_s: float = 10.0) -> np.ndarray:
+        """Direction of travel atan2(dy, dx) of the trunk over each window of ``window_s`` (every
+        SAMPLE_PERIOD_S; 0 = straight along +x, the direction the model starts in). Empty if the
+        run is shorter than one window. Not an original measure: the original's speed is taken
+        along the body's own heading, so a model that turns keeps its speed; this one shows it."""
+        w = int(round(window_s / SAMPLE_PERIOD_S))
+        xy = np.asarray(self._xy, float).reshape(-1, 2)
+        if len(xy) <= w:
+            return np.zeros(0)
+        d = xy[w:] - xy[:-w]
+        return np.arctan2(d[:, 1], d[:, 0])
+
+    def max_travel_deviation_rad(self, window_s: float = 10.0) -> float:
+        """Largest |direction of travel| over any ``window_s`` window (nan if none)."""
+        d = self.travel_directions_rad(window_s)
+        return float(np.max(np.abs(d))) if d.size else float("nan")
 
     def window_stats(self, t_from: float, t_to: float | None = None) -> dict:
         """Per-step means over heel strikes in [t_from, t_to]: cadence, step length, speed."""

@@ -45,6 +45,8 @@ class EvalResult:
     sim_s: float
     wall_s: float
     error: str = ""
+    # largest direction of travel off +x over any 10 s window [deg] (GaitMeasures; nan if shorter)
+    max_turn_deg: float = float("nan")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -90,4 +92,5 @@ def evaluate(full_vector, cfg: EvalConfig, base: ParameterSet) -> EvalResult:
         cost = cost_target(meas, cfg.cadence_target, cfg.step_length_target)
     return EvalResult(cost=float(cost), fell=res.fell, fall_time_s=res.fall_time_s if res.fell else float("nan"),
                       x_fall_m=float(res.distance_m), speed_m_s=speed, cadence_steps_per_min=cad, step_length_m=sl,
-                      d_steady=m.d_steady, sim_s=res.duration_s, wall_s=time.perf_counter() - t0)
+                      d_steady=m.d_steady, sim_s=res.duration_s, wall_s=time.perf_counter() - t0,
+                      max_turn_deg=math.degrees(m.max_travel_deviation_rad()))

@@ -30,6 +30,10 @@ def add_arguments(p) -> None:
     p.add_argument("--check-duration", type=float, default=100.0,
                    help="a candidate becomes the result only if it also walks this many simulated seconds "
                         "without falling (default 100, as the paper's accepted sets; 0 turns the check off)")
+    p.add_argument("--max-turn-deg", type=float, default=45.0,
+                   help="the check also refuses a walk whose direction of travel over any 10 s leaves +x by "
+                        "more than this (default 45 deg): eqs. 14-15 measure speed along the body's heading, "
+                        "so a model that walks in circles would otherwise pass")
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
     p.add_argument("--target-cost", type=float, default=None, help="stop once the best cost is at or below this")
     p.add_argument("--model", default="human_3d")
@@ -81,9 +85,12 @@ def main(args) -> int:
                 return True
             r = check_objective(z)
             checks[z.tobytes()] = r
-            ok = not r.fell
-            print(f"  check {args.check_duration:g} s: "
-                  + ("walks" if ok else f"falls at {r.fall_time_s:.1f} s") + f" (cost {result.cost:.4f})", flush=True)
+            turned = math.isfinite(r.max_turn_deg) and r.max_turn_deg > args.max_turn_deg
+            ok = not r.fell and not turned
+            verdict = (f"falls at {r.fall_time_s:.1f} s" if r.fell else
+                       f"turns {r.max_turn_deg:.0f} deg off +x" if turned else
+                       f"walks (at most {r.max_turn_deg:.0f} deg off +x)")
+            print(f"  check {args.check_duration:g} s: {verdict} (cost {result.cost:.4f})", flush=True)
             return ok
     out.parent.mkdir(parents=True, exist_ok=True)
     ckpt = out.with_suffix(".ckpt")

@@ -1,0 +1,160 @@
+"""Gait measures (MODEL_REFERENCE 6.1-6.2) on a kinematic walker whose gait is known exactly.
+
+The walker: trunk moving at speed v along a direction theta; steps of length s every T = 60/c s
+(v = s c / 60), alternating left (first) and right; each foot is on the ground for T + d (d the
+double support), heel fixed where it struck, half a step ahead of the trunk. Every measure then
+has an analytic value: step length s, cadence c, speed v, steadiness 0 (the motion is exactly
+periodic), direction of travel theta.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from flexgait_sim.gait_measures import DEBOUNCE_S, GaitMeasures
+
+TICK = 0.001
+
+
+class Walker:
+    def __init__(self, s=0.7, c=110.0, theta=0.0, double_frac=0.2, chatter=None):
+        self.s, self.c, self.theta = s, c, theta
+        self.T = 60.0 / c
+        self.v = s * c / 60.0
+        self.d = double_frac * self.T
+        self.fwd = np.array([math.cos(theta), math.sin(theta), 0.0])
+        self.left = np.array([-math.sin(theta), math.cos(theta), 0.0])
+        self.chatter = chatter          # (t_from, gap_s): a raw contact gap in the right stance
+        self.t = 0.0
+
+    def _foot(self, leg, t):
+        """(in contact, heel position) of leg 0 (left, strikes at 0, 2T, ...) or 1 (right, T, 3T, ...)."""
+        T = self.T
+        k = math.floor((t - leg * T) / (2 * T))           # the last strike of this leg
+        t_strike = (2 * k + leg) * T
+        x_strike = self.v * t_strike + self.s / 2
+        side = 0.1 if leg == 0 else -0.1
+        if t - t_strike <= T + self.d:
+            x = x_strike
+            on = True
+        else:   # swing: straight to the next strike point
+            u = (t - t_strike - T - self.d) / (T - self.d)
+            x = x_strike + u * 2 * self.s
+            on = False
+        return on, x * self.fwd + side * self.left
+
+    def contacts(self, t):
+        on_l, _ = self._foot(0, t)
+        on_r, _ = self._foot(1, t)
+        if self.chatter and self.chatter[0] <= t < self.chatter[0] + self.chatter[1]:
+            on_r = False
+        return on_l, on_r
+
+    # the body interface GaitMeasures reads
+    def body_points(self):
+        t = self.t
+        trunk = self.v * t * self.fwd + np.array([0, 0, 1.0])
+        pts = {"trunk_ref": trunk, "hip_l": trunk + 0.1 * self.left - [0, 0, 0.1],
+               "hip_r": trunk - 0.1 * self.left - [0, 0, 0.1]}
+        for leg, tag in ((0, "l"), (1, "r")):
+            _, heel = self._foot(leg, t)
+            pts[f"heel_{tag}"] = heel
+            pts[f"ankle_{tag}"] = heel + 0.05 * self.fwd + [0, 0, 0.08]
+            pts[f"ball_{tag}"] = heel + 0.18 * self.fwd
+        return pts
+
+    def trunk_velocity(self):
+        return self.v * self.fwd
+
+
+def walk(w: Walker, duration_s=20.0) -> GaitMeasures:
+    m = GaitMeasures(tick_s=TICK)
+    # start just after the first left strike, in double support
+    for k in range(1, int(round(duration_s / TICK)) + 1):
+        w.t = k * TICK
+        m.update(w.t, *w.contacts(w.t), w)
+    return m
+
+
+@pytest.mark.parametrize("s, c", [(0.7, 110.0), (0.6, 95.0), (0.85, 125.0)])
+def test_original_measures_recover_the_walker_gait(s, c):
+    w = Walker(s=s, c=c)
+    m = walk(w)
+    # after 20 s the 10 s moving averages hold only real samples (the 1.0 m / 1.2 m/s prefill is gone)
+    assert m.mean_step_length_m == pytest.approx(s, abs=1e-9)
+    assert m.mean_speed_m_s == pytest.approx(w.v, abs=1e-9)
+    assert m.cadence_steps_per_min == pytest.approx(c, abs=1e-6)
+
+
+def test_per_step_window_stats_recover_the_walker_gait():
+    w = Walker(s=0.7, c=110.0)
+    m = walk(w)
+    st = m.window_stats(10.0, 20.0)
+    # strikes land on the 1 ms grid, so step times are T rounded to a tick: cadence within 60/T^2 * 1 ms
+    tol_c = 60.0 / w.T ** 2 * TICK
+    assert st["cadence_steps_per_min"] == pytest.approx(110.0, abs=tol_c)
+    assert st["step_length_m"] == pytest.approx(0.7, abs=w.v * TICK + 1e-9)
+    assert st["speed_m_s"] == pytest.approx(w.v, rel=1e-2)
+    assert st["steps"] == pytest.approx(10.0 / w.T, abs=1.5)
+
+
+def test_strikes_alternate_and_are_counted():
+    w = Walker(s=0.7, c=110.0)
+    m = walk(w, 10.0)
+    legs = [st.leg for st in m.steps]
+    assert all(a != b for a, b in zip(legs, legs[1:]))
+    # one strike every T after the first at t = T (the right foot; the left is down at t = 0)
+    assert len(m.steps) == math.floor(10.0 / w.T)
+
+
+def test_periodic_walk_is_perfectly_steady():
+    w = Walker(s=0.7, c=110.0)
+    m = walk(w)
+    assert len(m.ss_dist) >= 3
+    # exactly periodic motion, up to the 1 ms grid the strikes land on: a snapshot can be late by
+    # one tick relative to the previous one, shifting the three moving points (trunk, both hips;
+    # the left foot is still down at a right strike) by v * 1 ms each; three snapshots summed
+    assert m.d_steady <= 3 * 3 * w.v * TICK + 1e-12
+
+
+def test_unsteady_walk_has_a_positive_steadiness_distance():
+    class Wobbly(Walker):
+        def body_points(self):
+            p = super().body_points()
+            # the trunk sways with a period of 3 steps, which no stride (2 steps) repeats
+            p["trunk_ref"] = p["trunk_ref"] + [0, 0.05 * math.sin(2 * math.pi * self.t / (3 * self.T)), 0]
+            return p
+
+    assert walk(Wobbly(s=0.7, c=110.0)).d_steady > 0.05
+
+
+def test_contact_chatter_shorter_than_the_debounce_is_merged():
+    base = walk(Walker(s=0.7, c=110.0), 6.0)
+    # a 20 ms raw contact loss in the middle of a right stance (T = 0.545 s; right strikes at T, 3T)
+    w = Walker(s=0.7, c=110.0, chatter=(3 * 60.0 / 110.0 + 0.2, 0.8 * DEBOUNCE_S))
+    m = walk(w, 6.0)
+    assert len(m.steps) == len(base.steps)
+    assert [s.leg for s in m.steps] == [s.leg for s in base.steps]
+
+
+def test_contact_gap_longer_than_the_debounce_is_a_step():
+    base = walk(Walker(s=0.7, c=110.0), 6.0)
+    w = Walker(s=0.7, c=110.0, chatter=(3 * 60.0 / 110.0 + 0.2, 2 * DEBOUNCE_S))
+    m = walk(w, 6.0)
+    assert len(m.steps) == len(base.steps) + 1
+
+
+@pytest.mark.parametrize("theta_deg", [0.0, 20.0, -60.0])
+def test_travel_direction_and_heading_invariance(theta_deg):
+    w = Walker(s=0.7, c=110.0, theta=math.radians(theta_deg))
+    m = walk(w)
+    assert m.max_travel_deviation_rad() == pytest.approx(abs(math.radians(theta_deg)), abs=1e-9)
+    # step length and speed are taken along the body's heading, so a turned walk measures the same
+    assert m.mean_step_length_m == pytest.approx(0.7, abs=1e-9)
+    assert m.mean_speed_m_s == pytest.approx(w.v, abs=1e-9)
+
+
+def test_travel_direction_is_undefined_before_one_window():
+    assert math.isnan(walk(Walker(), 5.0).max_travel_deviation_rad())
