@@ -48,8 +48,11 @@ COLUMNS = LIBRARY_PARAMETER_COLUMNS + GAIT_COLUMNS + PROVENANCE_COLUMNS
 METHODS = ("original", "paper", "nearest")
 DEFAULT_LIBRARY = "basis_library_original.csv"
 
-# Neighbours per interpolation: the nearest plus four supporting points [P appendix A2].
+# Neighbours per interpolation: the nearest plus four supporting points [P appendix A2]. A
+# smaller library (one being built up, like the project's own) uses all of its points; three
+# is the least that can span the (cadence, step length) plane.
 N_NEIGHBOURS = 5
+MIN_POINTS = 3
 
 # Sanity limits on a target gait, applied even when extrapolation is allowed: ~5 steps/s is
 # a sprinter's stepping rate, 3 m longer than any human step.
@@ -290,12 +293,13 @@ class GaitLibrary:
         if method not in METHODS:
             raise ValueError(f"interpolate: method must be one of {', '.join(METHODS)}, got {method!r}")
         c, s = check_target(target_cadence, target_step_length)
+        if method != "nearest" and len(self) < MIN_POINTS:
+            raise LibraryFileError(f"{self.name}: interpolation needs at least {MIN_POINTS} basis points (the "
+                                   f"nearest and two directions that span the gait plane), the library has "
+                                   f"{len(self)}; method 'nearest' works with any number")
         inside = self.covers(c, s)
         if not inside and not allow_extrapolation:
             raise GaitTargetError("cadence_steps_per_min, step_length_m", self._outside_message(c, s))
-        if method != "nearest" and len(self) < N_NEIGHBOURS:
-            raise LibraryFileError(f"{self.name}: interpolation needs at least {N_NEIGHBOURS} basis points, "
-                                   f"the library has {len(self)}")
         if method == "original":
             rows, dist, coef, vec, pred, rank = self._original(c, s)
         elif method == "paper":
@@ -324,7 +328,7 @@ class GaitLibrary:
         X = [m, n_norm] rows of the 5 nearest (normalized distance); D = (X - X_1) / |n_norm - n_1,norm|
         (zero row for the nearest); alpha = pinv(D_gait^T) (t_norm - n_1,norm); p = D^T alpha + X_1.
         """
-        rows, dist = self.nearest(c, s, N_NEIGHBOURS, space="normalized")
+        rows, dist = self.nearest(c, s, min(N_NEIGHBOURS, len(self)), space="normalized")
         t = normalize_gait(c, s)
         x = np.hstack([self.parameter_matrix[rows], self.gait_normalized[rows]])
         shift = x - x[0]
@@ -347,7 +351,7 @@ class GaitLibrary:
         """Appendix A2, eqs. B1-B6 in the consistent reading of MODEL_REFERENCE 7.2: the 5 nearest
         in raw (cadence, step length); N, M = rows of n_i - n_1, m_i - m_1 (i = 2..5);
         alpha = pinv(N^T) (n_des - n_1); m_des = m_1 + M^T alpha (v_init combined likewise)."""
-        rows, dist = self.nearest(c, s, N_NEIGHBOURS, space="raw")
+        rows, dist = self.nearest(c, s, min(N_NEIGHBOURS, len(self)), space="raw")
         n = self.gait[rows]
         m = self.parameter_matrix[rows]
         n_dir = n[1:] - n[0]

@@ -161,6 +161,29 @@ def test_interpolation_reproduces_an_affine_parameter_map(method):
         assert (r.predicted_cadence_steps_per_min, r.predicted_step_length_m) == pytest.approx((c, s), abs=1e-9)
 
 
+@pytest.mark.parametrize("method", ["original", "paper"])
+@pytest.mark.parametrize("n_points", [3, 4])
+def test_a_small_library_interpolates_with_all_its_points(method, n_points):
+    # a library being built up (3 or 4 learned gaits) uses every point; the affine-map argument
+    # above holds for any neighbour set whose directions span the plane, and 3 non-collinear
+    # points do
+    full, m = _affine_library()
+    pts = [full.points[i] for i in (0, 5, 10, 7)[:n_points]]
+    lib = library_from_points(pts)
+    c = float(np.mean([p.cadence_steps_per_min for p in pts]))
+    s = float(np.mean([p.step_length_m for p in pts]))   # the centroid lies inside their hull
+    r = lib.interpolate(c, s, method=method)
+    assert len(r.neighbour_rows) == n_points and r.direction_rank == 2
+    assert r.parameters.to_library_vector() == pytest.approx(m(c, s), abs=1e-9)
+
+
+def test_a_two_point_library_cannot_interpolate():
+    full, _ = _affine_library()
+    lib = library_from_points(full.points[:2])
+    with pytest.raises(LibraryFileError, match="at least 3 basis points"):
+        lib.interpolate(100.0, 0.7, method="original", allow_extrapolation=True)
+
+
 def test_paper_method_measures_distance_in_raw_units_and_original_in_normalized_units():
     # Target (110, 0.75); A is 1 step/min away in cadence, B 0.05 m in step length.
     # Raw distances: A 1.0, B 0.05 -> B nearest. Normalized (cadence / 44, step length / 0.3):
