@@ -126,7 +126,8 @@ class GraphLauncher:
             "supraspinal": {**common, "gains": list(ps.planner.to_vector()),
                             "planner_constants_json": json.dumps(ps.planner.constants),
                             "spinal_parameters": str(spinal_file), "form": self.spinal_form,
-                            "control_json": ps.control.to_json(), "peers": ["plant", "spinal_cord"]},
+                            "control_json": ps.control.to_json(), "library": ps.library,
+                            "peers": ["plant", "spinal_cord"]},
         }
 
     def start(self) -> None:

@@ -35,6 +35,9 @@ class ParameterSet:
     control: ControlParameters
     name: str = "reference"
     provenance: dict = field(default_factory=dict)
+    # the gait library learned for this body (spinal parameters + gains): the file target gait
+    # commands interpolate in; absolute once loaded, "" = none (the original model's library)
+    library: str = ""
 
     # ---------------------------------------------------------------- layout
     @staticmethod
@@ -54,7 +57,7 @@ class ParameterSet:
             raise ParameterSetError(f"parameter vector: expected {n_s + n_g + len(FIELD_NAMES)} values, got {v.size}")
         return ParameterSet(spinal=self.spinal.from_vector(v[:n_s]), planner=self.planner.from_vector(v[n_s:n_s + n_g]),
                             control=ControlParameters(**dict(zip(FIELD_NAMES, v[n_s + n_g:]))), name=self.name,
-                            provenance=dict(self.provenance))
+                            provenance=dict(self.provenance), library=self.library)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         lo_s, hi_s = self.spinal.bounds()
@@ -63,6 +66,12 @@ class ParameterSet:
         lo_c = np.array([spec[n].low for n in FIELD_NAMES])
         hi_c = np.array([spec[n].high for n in FIELD_NAMES])
         return np.concatenate([lo_s, lo_g, lo_c]), np.concatenate([hi_s, hi_g, hi_c])
+
+    def gait_library(self):
+        """The GaitLibrary target commands use with this set: its own, else the shipped default."""
+        from flexgait_supraspinal.library import GaitLibrary
+
+        return GaitLibrary.load(self.library or None)
 
     def same_body_and_gains(self, other: "ParameterSet", rtol: float = 1e-9) -> bool:
         """Whether ``other`` differs from this set in its control section only (the part a gait
@@ -104,8 +113,15 @@ class ParameterSet:
             raise
         except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError) as exc:
             raise ParameterSetError(f"cannot read parameter set {p}: {exc}") from exc
+        library = ""
+        if raw.get("library"):
+            lp = pathlib.Path(str(raw["library"]))
+            lp = lp if lp.is_absolute() else (p.parent / lp)
+            if not lp.is_file():
+                raise ParameterSetError(f"{p}: its gait library {raw['library']} is not there (looked for {lp})")
+            library = str(lp.resolve())
         return cls(spinal=spinal, planner=planner, control=control, name=str(raw.get("name", p.stem)),
-                   provenance=dict(raw.get("provenance", {})))
+                   provenance=dict(raw.get("provenance", {})), library=library)
 
     def save(self, path: str | pathlib.Path, **provenance) -> pathlib.Path:
         p = pathlib.Path(path)
@@ -114,6 +130,10 @@ class ParameterSet:
                 "spinal": {n: float(v) for n, v in zip(self.spinal.names, self.spinal.to_vector())},
                 "gains": {n: float(v) for n, v in zip(GAIN_NAMES, self.planner.to_vector())},
                 "control": self.control.to_dict()}
+        if self.library:
+            lp = pathlib.Path(self.library)
+            # next to the file: relative, so that a folder of sets and their library moves as one
+            data["library"] = lp.name if lp.parent.resolve() == p.parent.resolve() else str(lp)
         p.parent.mkdir(parents=True, exist_ok=True)
         p.write_text("# flexgait walking parameter set (flexgait_bringup.parameter_set)\n" + yaml.safe_dump(data, sort_keys=False))
         return p

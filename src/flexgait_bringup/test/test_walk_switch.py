@@ -61,3 +61,38 @@ def test_switch_to_a_missing_set_is_refused():
 def test_switch_to_time_outside_the_run_is_refused():
     p = _walk("--duration", "2", "--switch-to", "5", "self_selected")
     assert p.returncode == 2 and "--switch-to" in p.stderr
+
+
+def _library(*args, timeout=300):
+    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "library", "build", *args]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+
+
+def test_library_build_measures_each_set(tmp_path):
+    from flexgait_supraspinal.library import load_library
+
+    from flexgait_bringup.parameter_set import shipped_path
+
+    raw = yaml.safe_load(shipped_path("self_selected").read_text())
+    raw["control"]["swing_duration_s"] *= 1.05
+    raw["name"] = "longer_swing"
+    f = tmp_path / "longer_swing.yaml"
+    f.write_text(yaml.safe_dump(raw))
+    out = tmp_path / "lib.csv"
+    p = _library("self_selected", str(f), "--out", str(out), "--duration", "12")
+    assert p.returncode == 0, p.stderr
+    lib = load_library(out)
+    assert len(lib) == 2 and [pt.source for pt in lib.points] == ["set:self_selected", "set:longer_swing"]
+    # each row carries its set's control parameters unchanged
+    assert lib.points[0].parameters == ParameterSet.load("self_selected").control
+    # a longer swing (5 %) at an unchanged stance gives fewer steps per minute
+    assert lib.points[1].cadence_steps_per_min < lib.points[0].cadence_steps_per_min
+
+
+def test_library_build_refuses_a_falling_set_and_mixed_bodies(tmp_path):
+    p = _library("reference", "--out", str(tmp_path / "a.csv"), "--duration", "12")
+    # the original parameters fall within seconds in this implementation (docs/MODEL.md)
+    assert p.returncode == 2 and "falls at" in p.stderr and "reference" in p.stderr
+    p = _library("self_selected", "reference", "--out", str(tmp_path / "b.csv"))
+    assert p.returncode == 2 and "one body" in p.stderr
+    assert not (tmp_path / "a.csv").exists() and not (tmp_path / "b.csv").exists()

@@ -3,6 +3,7 @@
   flexgait library interpolate --cadence C --step-length S [--library FILE]
                                [--method original|paper|nearest] [--allow-extrapolation] [--json]
   flexgait library show [--library FILE] [--json]
+  flexgait library build SET [SET ...] --out FILE [--duration 20]
 
 A refused target (not a finite positive number, or outside the library's covered region
 without --allow-extrapolation) or an unreadable library exits with code 2 and the reason on
@@ -34,12 +35,22 @@ def add_arguments(p) -> None:
     sp = sub.add_parser("show", help="summary of a library: points, ranges, how many in the human region")
     sp.add_argument("--library", default=None, metavar="FILE", help="library CSV (default: the shipped one)")
     sp.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    bp = sub.add_parser("build", help="a library of walking parameter sets of one body, each measured in a walk",
+                        description="Walk each parameter set in-process, measure its gait (the original measures "
+                                    "at the end of the walk) and write one library row per set. All sets must "
+                                    "share spinal parameters and gains: a library belongs to one body.")
+    bp.add_argument("sets", nargs="+", metavar="SET", help="parameter sets (shipped names or .yaml paths)")
+    bp.add_argument("--out", required=True, metavar="FILE", help="library CSV to write")
+    bp.add_argument("--duration", type=float, default=20.0, help="simulated seconds per walk (default 20, "
+                    "the optimization's; the gait is measured over its last 10 s)")
 
 
 def main(args) -> int:
     from flexgait_supraspinal.control_parameters import FIELDS, GaitRequestError
     from flexgait_supraspinal.library import LibraryFileError, load_library
 
+    if args.action == "build":
+        return _build(args)
     try:
         lib = load_library(args.library)
         if args.action == "show":
@@ -87,4 +98,54 @@ def _show(lib, as_json: bool) -> int:
     print("sources")
     for src, n in s["sources"].items():
         print(f"  {n:4d}  {src}")
+    return 0
+
+
+def _build(args) -> int:
+    import datetime
+    import math
+
+    from flexgait_supraspinal.library import BasisPoint, library_from_points
+
+    from ..inprocess import InProcessRunner
+    from ..parameter_set import ParameterSet, ParameterSetError
+    from ..report import code_version
+
+    if not (math.isfinite(args.duration) and args.duration >= 11.0):
+        print(f"flexgait library build: --duration {args.duration} is not allowed (at least 11 s: the gait is "
+              f"measured over the last 10 s)", file=sys.stderr)
+        return EXIT_REFUSED
+    try:
+        sets = [ParameterSet.load(n) for n in args.sets]
+    except ParameterSetError as e:
+        print(f"flexgait library build: {e}", file=sys.stderr)
+        return EXIT_REFUSED
+    for n, ps in zip(args.sets[1:], sets[1:]):
+        if not sets[0].same_body_and_gains(ps):
+            print(f"flexgait library build: {n} has other spinal parameters or gains than {args.sets[0]}; a "
+                  f"library holds the gaits of one body", file=sys.stderr)
+            return EXIT_REFUSED
+    runner = InProcessRunner(sets[0])
+    version, today = code_version(), datetime.date.today().isoformat()
+    points = []
+    for n, ps in zip(args.sets, sets):
+        runner.set_parameters(ps)
+        res = runner.run(args.duration)
+        if res.fell:
+            print(f"flexgait library build: {n} falls at {res.fall_time_s:.2f} s; a library point must walk",
+                  file=sys.stderr)
+            return EXIT_REFUSED
+        m = res.measures
+        tgt = ps.provenance.get("target") or {}
+        note = (f"optimized for {tgt.get('cadence_steps_per_min'):g} steps/min, {tgt.get('step_length_m'):g} m"
+                if tgt.get("cadence_steps_per_min") else str(ps.provenance.get("stage", "")))
+        points.append(BasisPoint(ps.control, m.cadence_steps_per_min, m.mean_step_length_m, source=f"set:{ps.name}",
+                                 measurement=f"flexgait in-process {args.duration:g} s walk, original measures "
+                                             f"(10 s moving averages) at its end, code {version}",
+                                 date=today, notes=note))
+        print(f"{ps.name:<28} cadence {m.cadence_steps_per_min:7.2f} steps/min  step length "
+              f"{m.mean_step_length_m:.3f} m  speed {m.mean_speed_m_s:.3f} m/s")
+    lib = library_from_points(points)
+    out = lib.write(args.out)
+    print(f"wrote {out} ({len(points)} points)")
     return 0

@@ -54,6 +54,7 @@ def main(args) -> int:
     from flexgait_sim.params import ModelFileError, load_model
     from flexgait_supraspinal.control_parameters import GaitRequestError
     from flexgait_supraspinal.gait_commands import GaitRequest, resolve
+    from flexgait_supraspinal.library import LibraryFileError
 
     from .. import report
     from ..parameter_set import ParameterSet, ParameterSetError
@@ -67,17 +68,20 @@ def main(args) -> int:
         return _fail(str(exc))
     schedule = []
     try:
+        library = ps.gait_library() if (args.gait or args.switch) else None
         if args.gait:
-            res = resolve(GaitRequest(cadence_steps_per_min=args.gait[0], step_length_m=args.gait[1]))
+            res = resolve(GaitRequest(cadence_steps_per_min=args.gait[0], step_length_m=args.gait[1]), library)
             ps.control = res.control
         for t, c, s in sorted(args.switch):
             if not (math.isfinite(t) and 0 <= t < args.duration):
                 return _fail(f"--switch: time {t} is not inside the run (0 to {args.duration} s)")
-            res = resolve(GaitRequest(cadence_steps_per_min=c, step_length_m=s),
+            res = resolve(GaitRequest(cadence_steps_per_min=c, step_length_m=s), library,
                           keep_initial_speed=ps.control.initial_speed_m_s)
             schedule.append({"t_s": t, "cadence": c, "step_length": s, "control": res.control, "source": res.source})
     except GaitRequestError as exc:
         return _fail(f"gait target refused ({exc.field}): {exc.reason}")
+    except LibraryFileError as exc:
+        return _fail(f"gait library: {exc}")
     for t_text, name in args.switch_to:
         try:
             t = float(t_text)
