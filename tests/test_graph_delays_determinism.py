@@ -111,12 +111,13 @@ def test_ascending_delay(graph, baseline):
 
 
 def test_descending_delay(graph, baseline):
-    """A step in the stretch-reflex threshold of the stance VAS (lower threshold: more drive)
-    changes the spinal cord's output one descending delay later."""
+    """A step in the stretch-reflex threshold of the stance VAS changes the spinal cord's output
+    one descending delay later. The step raises the threshold (less drive): the stance VAS of the
+    walking set is saturated (stimulation 1.0) around T0, where more drive would change nothing."""
     pw = Pathways.load()
     base = Streams(baseline[0].bag)
     idx = base.dl.threshold.start + base.dl.layout.muscle("VAS_l")
-    pert = _perturbed(graph, "desc", "supraspinal", idx, -0.05)
+    pert = _perturbed(graph, "desc", "supraspinal", idx, +0.05)
     assert first_difference(base.array("/descending"), pert.array("/descending")) == T0
     de = first_difference(base.array("/efferent"), pert.array("/efferent"))
     assert de == T0 + pw.descending_ticks
@@ -125,11 +126,12 @@ def test_descending_delay(graph, baseline):
 def test_efferent_delay(graph, baseline):
     """A step in the stimulation of VAS_l generated at T0 is applied by the plant at T0 + efferent
     delay, over the step to the next tick: the first afferent sample that differs is
-    T0 + efferent delay + 1 (a sample holds the state at the start of its tick)."""
+    T0 + efferent delay + 1 (a sample holds the state at the start of its tick). The step is
+    downwards: VAS_l is saturated at 1.0 around T0, and the plant clips stimulation to [0, 1]."""
     pw = Pathways.load()
     base = Streams(baseline[0].bag)
     idx = base.al.layout.muscle("VAS_l")
-    pert = _perturbed(graph, "eff", "spinal_cord", idx, 0.3)
+    pert = _perturbed(graph, "eff", "spinal_cord", idx, -0.3)
     assert first_difference(base.array("/efferent"), pert.array("/efferent")) == T0
     da = first_difference(base.array("/afferent"), pert.array("/afferent"))
     assert da == T0 + pw.efferent_ticks + 1
