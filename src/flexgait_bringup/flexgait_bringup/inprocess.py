@@ -54,14 +54,9 @@ class RunResult:
 
     def summary(self, window_s: float = 10.0) -> dict:
         m = self.measures
-        t0 = max(0.0, self.duration_s - window_s)
-        w = m.window_stats(t0, self.duration_s)
         return {"fell": self.fell, "fall_time_s": self.fall_time_s if self.fell else None,
-                "fall_reason": self.fall_reason, "duration_s": self.duration_s, "distance_m": self.distance_m,
-                "cadence_steps_per_min": w["cadence_steps_per_min"], "step_length_m": w["step_length_m"],
-                "speed_m_s": w["speed_m_s"], "steps": len(m.steps),
-                "original_measures": {"mean_speed_m_s": m.mean_speed_m_s, "mean_step_length_m": m.mean_step_length_m,
-                                      "cadence_steps_per_min": m.cadence_steps_per_min, "d_steady": m.d_steady},
+                "fall_reason": self.fall_reason, "duration_s": self.duration_s,
+                **m.summary(self.duration_s, window_s), "steps": len(m.steps),
                 "wall_s": self.wall_s, "realtime_factor": self.realtime_factor}
 
 

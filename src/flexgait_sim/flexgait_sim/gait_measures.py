@@ -89,6 +89,7 @@ class GaitMeasures:
         self.x = 0.0
         self.t = 0.0
         self._xy: list[tuple[float, float]] = []     # trunk (x, y) every SAMPLE_PERIOD_S
+        self.recontacts: list[tuple[float, int]] = []  # (t, leg): a strike of the foot that struck last
 
     @property
     def n_steps(self) -> int:
@@ -147,13 +148,18 @@ class GaitMeasures:
             self._n_l = min(max(self._n_l, 0), self._n_r) + 1
         else:
             self._n_r = (self._n_l - 1 if self._n_r > self._n_l - 1 else max(self._n_r, 0)) + 1
-        sl = abs(float((np.asarray(points["heel_l"]) - np.asarray(points["heel_r"])) @ fwd))
-        x = float(points["trunk_ref"][0])
-        st = t_s - self._last_strike_t if self._last_strike_t is not None else float("nan")
-        sp = (x - self._last_strike_x) / st if self._last_strike_t is not None and st > 0 else float("nan")
-        self.steps.append(StepRecord(t_s=t_s, leg=leg, index=len(self.steps) + 1, step_length_m=sl,
-                                     step_time_s=st, speed_m_s=sp, x_m=x))
-        self._last_strike_t, self._last_strike_x = t_s, x
+        if self.steps and self.steps[-1].leg == leg:
+            # the same foot down again (a stumble, a foot that bounced off for longer than the
+            # debounce): not a step. The original counter above ignores it too.
+            self.recontacts.append((t_s, leg))
+        else:
+            sl = abs(float((np.asarray(points["heel_l"]) - np.asarray(points["heel_r"])) @ fwd))
+            x = float(points["trunk_ref"][0])
+            st = t_s - self._last_strike_t if self._last_strike_t is not None else float("nan")
+            sp = (x - self._last_strike_x) / st if self._last_strike_t is not None and st > 0 else float("nan")
+            self.steps.append(StepRecord(t_s=t_s, leg=leg, index=len(self.steps) + 1, step_length_m=sl,
+                                         step_time_s=st, speed_m_s=sp, x_m=x))
+            self._last_strike_t, self._last_strike_x = t_s, x
         self._steadiness_snapshot(points, leg)
 
     def _steadiness_snapshot(self, points, leg) -> None:
@@ -218,6 +224,20 @@ class GaitMeasures:
         """Largest |direction of travel| over any ``window_s`` window (nan if none)."""
         d = self.travel_directions_rad(window_s)
         return float(np.max(np.abs(d))) if d.size else float("nan")
+
+    def summary(self, t_end_s: float, window_s: float = 10.0) -> dict:
+        """The run summary both runners report: distance, the per-step means over the last
+        ``window_s`` (cadence, step length, x speed), the original measures, the heading drift."""
+        w = self.window_stats(max(0.0, t_end_s - window_s), t_end_s)
+        turn = self.max_travel_deviation_rad()
+        return {"distance_m": self.distance_m, "cadence_steps_per_min": w["cadence_steps_per_min"],
+                "step_length_m": w["step_length_m"], "speed_m_s": w["speed_m_s"],
+                "original_measures": {"mean_speed_m_s": self.mean_speed_m_s,
+                                      "mean_step_length_m": self.mean_step_length_m,
+                                      "cadence_steps_per_min": self.cadence_steps_per_min,
+                                      "d_steady": self.d_steady},
+                "max_turn_deg": math.degrees(turn) if math.isfinite(turn) else None,
+                "recontacts": len(self.recontacts)}
 
     def window_stats(self, t_from: float, t_to: float | None = None) -> dict:
         """Per-step means over heel strikes in [t_from, t_to]: cadence, step length, speed."""

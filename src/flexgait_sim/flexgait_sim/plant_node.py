@@ -170,11 +170,9 @@ class PlantNode(ModelNode):
             return
         m = self.measures
         t_end = self.next_tick * self.tick_s
-        w = m.window_stats(max(0.0, t_end - 10.0), t_end)
         out = {"fell": self.fall_tick is not None, "fall_time_s": None if self.fall_tick is None else self.fall_tick * self.tick_s,
-               "fall_reason": self.plant.fallen, "duration_s": t_end, "distance_m": m.distance_m,
-               "cadence_steps_per_min": w["cadence_steps_per_min"], "step_length_m": w["step_length_m"],
-               "speed_m_s": w["speed_m_s"], "steps": [vars(s) for s in m.steps],
+               "fall_reason": self.plant.fallen, "duration_s": t_end, **m.summary(t_end),
+               "steps": [vars(s) for s in m.steps],
                "stop_reason": getattr(self, "stop_reason", None),
                "wall_s": None if self.wall0 is None else time.monotonic() - self.wall0}
         pathlib.Path(self.summary_path).write_text(json.dumps(out, default=float))

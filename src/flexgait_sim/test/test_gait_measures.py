@@ -139,11 +139,16 @@ def test_contact_chatter_shorter_than_the_debounce_is_merged():
     assert [s.leg for s in m.steps] == [s.leg for s in base.steps]
 
 
-def test_contact_gap_longer_than_the_debounce_is_a_step():
+def test_a_same_foot_recontact_is_not_a_step():
+    # a 60 ms lift of the right foot in mid-stance is a real lift-off and touch-down (longer than
+    # the debounce), but the same foot strikes twice in a row: a re-contact, not a step; step
+    # times and lengths stay those of the walker
     base = walk(Walker(s=0.7, c=110.0), 6.0)
     w = Walker(s=0.7, c=110.0, chatter=(3 * 60.0 / 110.0 + 0.2, 2 * DEBOUNCE_S))
     m = walk(w, 6.0)
-    assert len(m.steps) == len(base.steps) + 1
+    assert len(m.recontacts) == 1 and m.recontacts[0][1] == 1
+    assert [(s.leg, s.t_s) for s in m.steps] == [(s.leg, s.t_s) for s in base.steps]
+    assert m.summary(6.0)["recontacts"] == 1
 
 
 @pytest.mark.parametrize("theta_deg", [0.0, 20.0, -60.0])
