@@ -251,11 +251,13 @@ class Supraspinal:
         self._configure_constants()
         self.command = self.dl.empty()
         self._pending_control: ControlParameters | None = None
+        self._ramp = None                   # (from, to, start tick) while a gait transition runs
         self.control_applied_tick = 0
 
     def _configure_constants(self) -> None:
         c = self.planner.constants
         self.period_ticks = max(1, int(round(float(c["planner_period_s"]) / self.tick_s)))
+        self.transition_ticks = max(0, int(round(float(c.get("gait_transition_s", 0.0)) / self.tick_s)))
         self.dt_plan = self.period_ticks * self.tick_s
         self.freeze = float(c["minjerk_freeze_s"])
         self.acc_limit = float(c["acceleration_limit_rad_s2"])
@@ -309,6 +311,7 @@ class Supraspinal:
         self.stimulation_desired = np.zeros(self.layout.n_muscles)
         self.qdd_des = np.zeros(4)
         self._pending_control = None
+        self._ramp = None
         self._targets_cache = None
         self.control_applied_tick = 0
         self.command = self._plan(0, a, switched=True, first=True)
@@ -317,8 +320,30 @@ class Supraspinal:
         return self.command.copy()
 
     def set_control(self, control: ControlParameters) -> None:
-        """Switch to a new control-parameter set at the next step, whatever the gait phase."""
+        """Switch to a new control-parameter set from the next step, whatever the gait phase.
+
+        With the constant ``gait_transition_s`` > 0 the set in force moves linearly from the old
+        to the new one over that time (every field; updated at each heavy tick), instead of
+        jumping: a jump from one learned gait to a distant one makes the model fall or veer where
+        the same pair blended over 2 s walks on (docs/PLANNER.md). A command during a transition
+        starts a new one from the blend in force.
+        """
         self._pending_control = control
+
+    @property
+    def control_target(self) -> ControlParameters:
+        """The set the planner is moving to (the set in force when no transition runs)."""
+        return self._ramp[1] if self._ramp is not None else self.control
+
+    def _advance_transition(self, tick: int) -> None:
+        src, dst, start = self._ramp
+        u = min(1.0, (tick - start + self.period_ticks) / self.transition_ticks)
+        if u >= 1.0:
+            self.control, self._ramp = dst, None
+        else:
+            a, b = src.to_dict(), dst.to_dict()
+            self.control = ControlParameters.from_dict({k: (1.0 - u) * a[k] + u * b[k] for k in a})
+        self._targets_cache = None
 
     def push_afferent(self, tick: int, sample) -> None:
         self.ascending.push(tick, sample)
@@ -333,10 +358,16 @@ class Supraspinal:
     def step(self, tick: int) -> np.ndarray:
         """The descending command generated at ``tick`` (a view of the planner's buffer)."""
         if self._pending_control is not None:
-            self.control = self._pending_control
+            if self.transition_ticks > 0:
+                self._ramp = (self.control, self._pending_control, tick)
+                self._advance_transition(tick)
+            else:
+                self.control = self._pending_control
+                self._targets_cache = None
             self._pending_control = None
             self.control_applied_tick = tick
-            self._targets_cache = None
+        elif self._ramp is not None and tick % self.period_ticks == 0:
+            self._advance_transition(tick)
         a = self.ascending.read(tick, self._a_buf)
         t = tick * self.tick_s
         ci = self._ci

@@ -155,7 +155,7 @@ class SupraspinalNode(ModelNode):
         src, tc, ts, rows, cid = self._active_source
         m = ActiveGait()
         m.header.stamp = stamp_of_tick(tick, self.aff.tns)
-        self.planner.control.fill_msg(m.parameters)
+        self.planner.control_target.fill_msg(m.parameters)
         m.source = src
         m.target_cadence_steps_per_min = tc
         m.target_step_length_m = ts
