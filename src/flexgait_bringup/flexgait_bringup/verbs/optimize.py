@@ -51,6 +51,7 @@ def main(args) -> int:
     from ..report import code_version
     from .walk import default_parameter_set
 
+    version = code_version()      # the code the run started with (the tree may change while it runs)
     out = pathlib.Path(args.out)
     if out.suffix not in (".yaml", ".yml"):
         print("flexgait optimize: --out must name a .yaml file", file=sys.stderr)
@@ -109,7 +110,7 @@ def main(args) -> int:
         r = st.best_result
         ps.save(out, stage=args.stage, cost=st.best_cost, measures=r.to_dict() if hasattr(r, "to_dict") else None,
                 seed=args.seed, evaluations=st.evaluations, generations=len(st.history), wall_s=st.wall_s,
-                cores=backend.workers, backend=backend.name, code_version=code_version(),
+                cores=backend.workers, backend=backend.name, code_version=version,
                 check=(checks[st.best_z.tobytes()].to_dict() if st.best_z.tobytes() in checks else None),
                 rejected_by_check=st.rejected,
                 started_from=str(args.start or "default"), sigma0=args.sigma,

@@ -1,0 +1,57 @@
+"""The shipped walking parameter sets still do what their provenance says.
+
+Each set records the cost and measures of its 20 s evaluation when it was found. The model is
+deterministic, so the same code must give the same numbers to the last bit; a change anywhere in
+plant, spinal cord, planner or measures that alters a trajectory shows up here first (and then
+the sets must be re-validated, or re-optimized, and their files updated).
+"""
+from __future__ import annotations
+
+import math
+import pathlib
+
+import pytest
+import yaml
+
+from flexgait_bringup.optimize.evaluation import EvalConfig, evaluate
+from flexgait_bringup.parameter_set import ParameterSet, shipped_path
+
+SETS = sorted(p.stem for p in shipped_path("x").parent.glob("*.yaml"))
+
+
+def test_the_self_selected_set_is_shipped():
+    assert "self_selected" in SETS
+
+
+@pytest.mark.parametrize("name", SETS)
+def test_a_shipped_set_reproduces_its_recorded_evaluation(name):
+    raw = yaml.safe_load(shipped_path(name).read_text())
+    prov = raw["provenance"]
+    recorded = prov.get("measures_20s") or prov.get("measures")
+    assert recorded, f"{name}: no recorded 20 s measures in its provenance"
+    ps = ParameterSet.load(name)
+    stage = prov.get("stage", "self-selected")
+    tgt = prov.get("target") or {}
+    cfg = EvalConfig(stage=stage, duration_s=20.0,
+                     cadence_target=float(tgt.get("cadence_steps_per_min") or math.nan),
+                     step_length_target=float(tgt.get("step_length_m") or math.nan))
+    r = evaluate(ps.to_vector(), cfg, ps)
+    assert not r.fell
+    for key in ("cost", "x_fall_m", "speed_m_s", "cadence_steps_per_min", "step_length_m", "d_steady"):
+        assert getattr(r, key) == recorded[key], key
+
+
+@pytest.mark.parametrize("name", SETS)
+def test_a_shipped_set_names_a_library_it_belongs_to(name):
+    ps = ParameterSet.load(name)
+    if not ps.library:
+        pytest.skip(f"{name} names no gait library")
+    from flexgait_supraspinal.library import GaitLibrary
+
+    lib = GaitLibrary.load(ps.library)
+    # the library's rows are sets of this body: the set's own control parameters are one of them
+    # when the set was built into it
+    sources = {p.source for p in lib.points}
+    assert f"set:{ps.name}" in sources
+    row = [p for p in lib.points if p.source == f"set:{ps.name}"][0]
+    assert row.parameters == ps.control
