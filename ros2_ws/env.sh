@@ -8,6 +8,9 @@ if [ ! -f "$_fg_ws/install/setup.sh" ]; then
   unset _fg_ws
   return 1 2>/dev/null || exit 1
 fi
+# colcon's and ament's setup scripts read unset variables: sourced from a `set -u` shell (a
+# strict script, ros2_ws/setup.sh itself) they would abort it, so nounset is off while they run
+case $- in *u*) _fg_nounset=1; set +u ;; *) _fg_nounset= ;; esac
 export FLEXGAIT_WS="$_fg_ws"
 export FLEXGAIT_ROOT="$(cd "$_fg_ws/.." && pwd)"
 # the venv (ROS wheels and every pinned tool) is the underlay; install/setup.sh chains it
@@ -28,4 +31,5 @@ export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-42}"
 # compiled model kernels (numba) cache next to the sources
 export FLEXGAIT_NUMBA_CACHE="${FLEXGAIT_NUMBA_CACHE:-$_fg_ws/.numba_cache}"
 export MUJOCO_GL="${MUJOCO_GL:-egl}"
-unset _fg_ws _fg_d
+[ -n "$_fg_nounset" ] && set -u
+unset _fg_ws _fg_d _fg_nounset
