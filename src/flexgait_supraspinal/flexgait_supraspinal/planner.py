@@ -342,7 +342,8 @@ class Supraspinal:
             self.control, self._ramp = dst, None
         else:
             a, b = src.to_dict(), dst.to_dict()
-            self.control = ControlParameters.from_dict({k: (1.0 - u) * a[k] + u * b[k] for k in a})
+            # a + u (b - a): a field the two sets share stays exactly what it was
+            self.control = ControlParameters.from_dict({k: a[k] + u * (b[k] - a[k]) for k in a})
         self._targets_cache = None
 
     def push_afferent(self, tick: int, sample) -> None:
