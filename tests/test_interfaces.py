@@ -2,8 +2,10 @@
 import ast
 import json
 import math
+import os
 import pathlib
 import subprocess
+import sys
 import time
 
 import pytest
@@ -150,3 +152,22 @@ def test_colcon_lists_the_five_packages_with_their_dependencies():
     sup = subprocess.run(["colcon", "info", "flexgait_supraspinal"], cwd=ROOT, capture_output=True, text=True,
                          timeout=60).stdout
     assert "flexgait_spinal" in sup and "flexgait_sim" in sup and "flexgait_bringup" not in sup.split("dependencies")[1]
+
+
+def test_a_plain_colcon_install_carries_every_data_file(tmp_path):
+    """A user with a full ROS 2 install builds without --symlink-install: every parameter file,
+    library, network and model of the Python packages must then be copied into the install."""
+    env = {k: v for k, v in os.environ.items() if k != "COLCON_DEFAULTS_FILE"}
+    b = subprocess.run(["colcon", "--log-base", str(tmp_path / "log"), "build", "--base-paths", "src",
+                        "--build-base", str(tmp_path / "build"), "--install-base", str(tmp_path / "install"),
+                        "--packages-skip", "flexgait_msgs"], cwd=ROOT, capture_output=True, text=True, timeout=300,
+                       env=env)
+    assert b.returncode == 0, b.stdout + b.stderr
+    data = [p for p in (ROOT / "src").glob("flexgait_*/flexgait_*/**/*")
+            if p.is_file() and p.suffix in (".yaml", ".csv", ".npz", ".json") and "test" not in p.parts]
+    assert len(data) >= 10
+    for p in data:
+        rel = p.relative_to(ROOT / "src" / p.relative_to(ROOT / "src").parts[0])
+        installed = tmp_path / "install" / p.relative_to(ROOT / "src").parts[0] / "lib" / \
+            f"python{sys.version_info.major}.{sys.version_info.minor}" / "site-packages" / rel
+        assert installed.is_file() and not installed.is_symlink(), f"{rel} is not installed"

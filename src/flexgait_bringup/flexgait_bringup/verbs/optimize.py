@@ -107,6 +107,7 @@ def main(args) -> int:
             return
         ps = objective.parameter_set(st.best_z)
         ps.name = out.stem
+        ps.provenance = {}     # the starting set's provenance describes the start, not this result
         r = st.best_result
         ps.save(out, stage=args.stage, cost=st.best_cost, measures=r.to_dict() if hasattr(r, "to_dict") else None,
                 seed=args.seed, evaluations=st.evaluations, generations=len(st.history), wall_s=st.wall_s,

@@ -1,5 +1,6 @@
 # flexgait walking parameter set (flexgait_bringup.parameter_set)
 name: self_selected
+library: self_selected.library.csv   # the gait library of this body (flexgait library build)
 provenance:
   what: 'the self-selected walking set: all 43 parameters (27 spinal, 8 balance gains,
     8 control) plus the initial speed, found by CMA-ES on eq. 14 (20 s walks)'
