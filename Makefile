@@ -12,8 +12,11 @@ setup:
 walk: setup
 	$(ENV) flexgait walk --duration 30 --switch 15 $(SWITCH_CADENCE) $(SWITCH_STEP_LENGTH) --video
 
-SWITCH_CADENCE ?= 115
-SWITCH_STEP_LENGTH ?= 0.75
+# a gait inside the self-selected body's library that no optimization learned (interpolated
+# from its four sets; docs/GAIT_LIBRARY.md); it walks on after the switch (docs/OPTIMIZATION.md
+# says how often switches succeed in general)
+SWITCH_CADENCE ?= 110
+SWITCH_STEP_LENGTH ?= 0.68
 
 test: setup
 	$(ENV) python -m pytest -q -m "not slow"

@@ -162,7 +162,11 @@ def _run_graph(args, ps, model, bag_dir, run_id, manifest, schedule):
         except FileNotFoundError as exc:
             print(f"flexgait walk: {exc}", file=sys.stderr)
             return None
-        launcher.send_schedule([{"t_s": c["t_s"], "parameters": c["control"]} for c in schedule])
+        # library targets go out as targets, so the planner resolves them in its library (the same
+        # one, giving the same set) and reports them in /gait/active; sets go out as parameters
+        launcher.send_schedule([{"t_s": c["t_s"], "cadence": c["cadence"], "step_length": c["step_length"]}
+                                if c["source"].startswith("library") else {"t_s": c["t_s"], "parameters": c["control"]}
+                                for c in schedule])
         res = launcher.wait(timeout_s=args.timeout)
     bag = res.bag
     if not res.ok:
@@ -207,8 +211,12 @@ def _run_inprocess(args, ps, model, bag_dir, run_id, manifest, schedule):
         for i, c in enumerate(schedule, 1):
             m = GaitCommand()
             m.command_id, m.source, m.apply_at_s = i, "schedule", float(c["t_s"])
-            m.mode = GaitCommand.MODE_PARAMETERS
-            c["control"].fill_msg(m.parameters)
+            if c["source"].startswith("library"):     # as the graph sends it (see _run_graph)
+                m.mode = GaitCommand.MODE_TARGET
+                m.cadence_steps_per_min, m.step_length_m = float(c["cadence"]), float(c["step_length"])
+            else:
+                m.mode = GaitCommand.MODE_PARAMETERS
+                c["control"].fill_msg(m.parameters)
             rec.write_message("/gait_command", m, 0)
         rec.active_gait(0, ps.control, "library target" if args.gait else "default", start_target)
 

@@ -1,0 +1,39 @@
+"""A live gait switch in the node graph: the planner resolves a target gait in the body's own
+library, reports it on /gait/active, the model walks on, and the graph's run equals the
+in-process runner's."""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+from flexgait_bringup.recording import BagReader
+
+# 110 steps/min, 0.68 m: inside the self-selected body's library (its convex hull), learned by
+# no optimization run; the switch at 5 s comes while the self-selected gait is still settling
+SWITCH = ["--switch", "5", "110", "0.68"]
+
+
+def _walk(tmp_path, runner, record):
+    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "walk", "--runner", runner, "--duration", "20", "--json",
+           *SWITCH] + (["--record", str(tmp_path / runner)] if record else ["--no-record"])
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=240)
+    assert p.returncode == 0, p.stderr[-3000:]
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def test_graph_switches_to_a_library_target_and_walks_on(tmp_path):
+    g = _walk(tmp_path, "graph", record=True)
+    i = _walk(tmp_path, "inprocess", record=False)
+    assert g["fell"] is False and i["fell"] is False
+    # one model, two runners: the same switch gives the same walk to the last bit
+    assert g["distance_m"] == i["distance_m"]
+    # /gait/active announces the switch with its target, at the commanded simulated time
+    msgs = [m for _, _, m in BagReader(g["bag"]).messages(topics=["/gait/active"])]
+    switched = [m for m in msgs if math.isfinite(m.target_cadence_steps_per_min)]
+    assert switched, "no /gait/active with a target"
+    m = switched[-1]
+    assert (m.target_cadence_steps_per_min, m.target_step_length_m) == (110.0, 0.68)
+    assert "library" in m.source and len(m.neighbour_rows) == 4
+    assert abs(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 - 5.0) < 1e-9
