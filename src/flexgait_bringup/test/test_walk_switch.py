@@ -96,3 +96,16 @@ def test_library_build_refuses_a_falling_set_and_mixed_bodies(tmp_path):
     p = _library("self_selected", "reference", "--out", str(tmp_path / "b.csv"))
     assert p.returncode == 2 and "one body" in p.stderr
     assert not (tmp_path / "a.csv").exists() and not (tmp_path / "b.csv").exists()
+
+
+def test_switch_robustness_experiment_counts_walks_and_falls():
+    from flexgait_bringup.experiments.switch_robustness import run
+
+    ss = ParameterSet.load("self_selected")
+    ref = ParameterSet.load("reference")
+    # switching the self-selected gait to itself walks on (3 s runs)
+    rows = run(ss, ss, [1.0], [0.0, 2.0], duration_s=3.0)
+    assert [r["ok"] for r in rows] == [True, True] and all(r["end_s"] == 3.0 for r in rows)
+    # the reference set falls within 4 s in this implementation: a run that falls is not ok
+    rows = run(ref, ref, [1.0], [0.0], duration_s=6.0)
+    assert rows[0]["fell"] and not rows[0]["ok"] and rows[0]["end_s"] < 6.0

@@ -1,0 +1,1 @@
+"""Experiments: scripted studies on the in-process runner (each module runs with ``python -m``)."""
