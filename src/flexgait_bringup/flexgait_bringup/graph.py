@@ -117,29 +117,39 @@ class GraphLauncher:
         manifest_path = self.run_dir / "manifest.json"
         manifest_path.write_text(json.dumps(self.manifest, default=str))
         return {
-            "recorder": {"bag_dir": str(self.bag_dir), "run_id": self.run_id, "manifest_path": str(manifest_path)},
+            "recorder": {"bag_dir": str(self.bag_dir), "run_id": self.run_id, "manifest_path": str(manifest_path),
+                         "stop_with": peers},
             "plant": {**common, "pace": self.pace, "initial_speed_m_s": ps.control.initial_speed_m_s,
                       "seed": int(self.seed), "summary_path": str(self.summary_path),
                       "peers": [p for p in peers if p != "plant"] + (["recorder"] if self.record else [])},
             "spinal_cord": {**common, "parameters": str(spinal_file), "form": self.spinal_form,
-                            "peers": ["plant", "supraspinal"]},
+                            "peers": ["plant", "supraspinal"], "stop_with": ["plant"]},
             "supraspinal": {**common, "gains": list(ps.planner.to_vector()),
                             "planner_constants_json": json.dumps(ps.planner.constants),
                             "spinal_parameters": str(spinal_file), "form": self.spinal_form,
                             "control_json": ps.control.to_json(), "library": ps.library,
-                            "peers": ["plant", "spinal_cord"]},
+                            "peers": ["plant", "spinal_cord"], "stop_with": ["plant"]},
         }
 
-    def start(self) -> None:
+    def write_params_files(self) -> dict[str, pathlib.Path]:
+        """One ROS 2 parameter file per node (``<node>.params.yaml`` in the run folder), what each
+        node gets with ``--ros-args --params-file``; also for ``ros2 run`` by hand."""
         params = self._node_params()
-        order = ["recorder", "supraspinal", "spinal_cord", "plant"] if self.record else \
+        names = ["recorder", "supraspinal", "spinal_cord", "plant"] if self.record else \
             ["supraspinal", "spinal_cord", "plant"]
-        for name in order:
+        out = {}
+        for name in names:
+            pfile = self.run_dir / f"{name}.params.yaml"
+            pfile.write_text(_params_yaml(name, {**params[name], **self.node_overrides.get(name, {})}))
+            out[name] = pfile
+        return out
+
+    def start(self) -> None:
+        files = self.write_params_files()
+        for name, pfile in files.items():
             pkg, exe = NODES[name]
             log = open(self.run_dir / "logs" / f"{name}.log", "wb")
             self.logs[name] = log
-            pfile = self.run_dir / f"{name}.params.yaml"
-            pfile.write_text(_params_yaml(name, {**params[name], **self.node_overrides.get(name, {})}))
             cmd = [executable(pkg, exe), "--ros-args", "--params-file", str(pfile)]
             self.procs[name] = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=os.environ.copy(),
                                                 start_new_session=True)
@@ -190,8 +200,15 @@ class GraphLauncher:
                 if plant is not None and plant.poll() is not None:
                     if plant.returncode != 0:
                         ok, message = False, _death("plant", plant.returncode)
+                    else:
+                        # the others stop with the plant (stop_with) and the recorder after them,
+                        # finalizing its bag; give them a moment before stop() interrupts them
+                        t_end = time.monotonic()
+                        while time.monotonic() - t_end < 3.0 and any(p.poll() is None for p in self.procs.values()):
+                            time.sleep(0.02)
                     break
-                dead = [n for n, p in self.procs.items() if n != "plant" and p.poll() is not None]
+                # exit code 0 is a node whose run is over (it stops with the plant), not a death
+                dead = [n for n, p in self.procs.items() if n != "plant" and p.poll() not in (None, 0)]
                 if dead:
                     ok, message = False, _death(dead[0], self.procs[dead[0]].returncode)
                     break

@@ -40,6 +40,7 @@ def test_switch_to_another_control_set_changes_the_run(tmp_path):
     other["swing_duration_s"] *= 1.05
     raw["control"] = other
     raw["name"] = "longer_swing"
+    raw["library"] = str(shipped_path("self_selected").parent / raw["library"])   # the copy lives elsewhere
     f = tmp_path / "longer_swing.yaml"
     f.write_text(yaml.safe_dump(raw))
     plain = _summary(_walk("--duration", "4"))
@@ -76,6 +77,7 @@ def test_library_build_measures_each_set(tmp_path):
     raw = yaml.safe_load(shipped_path("self_selected").read_text())
     raw["control"]["swing_duration_s"] *= 1.05
     raw["name"] = "longer_swing"
+    raw["library"] = str(shipped_path("self_selected").parent / raw["library"])
     f = tmp_path / "longer_swing.yaml"
     f.write_text(yaml.safe_dump(raw))
     out = tmp_path / "lib.csv"

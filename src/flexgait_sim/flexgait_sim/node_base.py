@@ -39,6 +39,9 @@ class ModelNode(Node):
         super().__init__(name, **kwargs)
         self.declare_parameter("duration_s", 0.0)
         self.declare_parameter("peers", [""])
+        # finish once every node named here reports done (the plant ends a run with a duration;
+        # without this a node started by hand with `ros2 run` would wait for Ctrl-C)
+        self.declare_parameter("stop_with", [""])
         self.declare_parameter("heartbeat_timeout_s", 1.0)
         self.declare_parameter("recorded", False)
         # fault injection for tests of the conduction delays: add test_perturb_delta to channel
@@ -49,6 +52,7 @@ class ModelNode(Node):
         self.declare_parameter("test_perturb_delta", 0.0)
         self.duration_s = float(self.get_parameter("duration_s").value)
         self.peers = [p for p in self.get_parameter("peers").value if p]
+        self.stop_with = [p for p in self.get_parameter("stop_with").value if p]
         self.heartbeat = HeartbeatMonitor(self, name, timeout_s=float(self.get_parameter("heartbeat_timeout_s").value),
                                           on_lost=self._peer_lost)
         self.recorded = bool(self.get_parameter("recorded").value)
@@ -100,6 +104,13 @@ class ModelNode(Node):
             idle = 0 if worked else idle + 1
             if self.failed:
                 break
+            if not worked and self.stop_with and all(
+                    self.heartbeat.peer_state.get(p) == self.heartbeat.msg_type.STATE_DONE for p in self.stop_with):
+                self.done = True
+                self.stop_reason = f"{', '.join(self.stop_with)} done"
+                self.get_logger().info(f"{self.get_name()}: run over ({self.stop_reason})")
+        if not self.failed:
+            self.heartbeat.state = self.heartbeat.msg_type.STATE_DONE
         # keep answering (heartbeats, latched topics) for a moment so that peers see the end
         end = time.monotonic() + 0.3
         while rclpy.ok() and time.monotonic() < end:

@@ -3,6 +3,7 @@ of each node, or a launch file, would do). Ctrl-C stops every child cleanly (the
 finalizes its bag).
 
     flexgait graph up --pace realtime            # then, in another shell: flexgait gait set ...
+    flexgait graph params --out DIR              # the nodes' parameter files, for `ros2 run` by hand
 """
 from __future__ import annotations
 
@@ -24,6 +25,13 @@ def add_arguments(p) -> None:
     up.add_argument("--no-record", action="store_true")
     up.add_argument("--seed", type=int, default=0)
     up.add_argument("--model", default="human_3d")
+    pp = sub.add_parser("params", help="write each node's ROS 2 parameter file (for ros2 run ... --params-file)")
+    pp.add_argument("--out", required=True, metavar="DIR")
+    pp.add_argument("--params", default=None, help="walking parameter set (default: the shipped one)")
+    pp.add_argument("--pace", choices=["realtime", "fast"], default="realtime")
+    pp.add_argument("--duration", type=float, default=0.0, help="simulated seconds (0 = until stopped)")
+    pp.add_argument("--record", default=None, metavar="DIR", help="bag directory (default bags/)")
+    pp.add_argument("--model", default="human_3d")
 
 
 def main(args) -> int:
@@ -34,8 +42,14 @@ def main(args) -> int:
     from ..parameter_set import ParameterSet
     from .walk import default_parameter_set
 
-    ps = ParameterSet.load(args.params or default_parameter_set())
-    model = load_model(args.model)
+    try:
+        ps = ParameterSet.load(args.params or default_parameter_set())
+        model = load_model(args.model)
+    except ValueError as exc:      # ParameterSetError, ModelFileError
+        print(f"flexgait graph: {exc}", file=sys.stderr)
+        return 2
+    if args.action == "params":
+        return _write_params(args, ps, model)
     root = pathlib.Path(os.environ.get("FLEXGAIT_ROOT", pathlib.Path.cwd()))
     bag_dir = pathlib.Path(args.record) if args.record else root / "bags"
     run_id = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ") + "-" + secrets.token_hex(2)
@@ -51,3 +65,20 @@ def main(args) -> int:
     res = launcher.wait()
     print(f"flexgait graph: {res.message}; exit codes {res.exit_codes}")
     return 0 if res.ok or res.message.startswith("interrupted") else 1
+
+
+def _write_params(args, ps, model) -> int:
+    from ..graph import GraphLauncher
+
+    out = pathlib.Path(args.out)
+    root = pathlib.Path(os.environ.get("FLEXGAIT_ROOT", pathlib.Path.cwd()))
+    bag_dir = pathlib.Path(args.record) if args.record else root / "bags"
+    run_id = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ") + "-" + secrets.token_hex(2)
+    launcher = GraphLauncher(out, ps, duration_s=args.duration, pace=args.pace, record=True, bag_dir=bag_dir,
+                             run_id=run_id, model=str(model.path))
+    files = launcher.write_params_files()
+    pkgs = {"plant": "flexgait_sim plant", "spinal_cord": "flexgait_spinal spinal_cord",
+            "supraspinal": "flexgait_supraspinal supraspinal", "recorder": "flexgait_bringup recorder"}
+    for name in ("recorder", "supraspinal", "spinal_cord", "plant"):
+        print(f"ros2 run {pkgs[name]} --ros-args --params-file {files[name]}")
+    return 0
