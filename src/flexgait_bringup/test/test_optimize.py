@@ -238,6 +238,57 @@ def test_walk_evaluation_is_deterministic():
     assert not a.fell and a.sim_s == pytest.approx(2.0)
 
 
+def _switch_objective(duration_s, switch_at_s, frozen=("control.initial_speed_m_s",)):
+    from flexgait_bringup.optimize.evaluation import EvalConfig
+    from flexgait_bringup.optimize.layout import StageLayout
+    from flexgait_bringup.optimize.objective import WalkObjective
+    from flexgait_bringup.parameter_set import ParameterSet
+
+    start = ParameterSet.load("self_selected")
+    layout = StageLayout.build("target", start, frozen=frozen)
+    cfg = EvalConfig(stage="target", duration_s=duration_s, cadence_target=CAD_T, step_length_target=SL_T,
+                     switch_from="self_selected" if switch_at_s else "", switch_at_s=tuple(switch_at_s))
+    return WalkObjective(cfg, start, layout), layout.normalize(start.to_vector())
+
+
+def test_switch_in_evaluation_of_the_set_in_force_is_the_plain_walk():
+    # switching the self-selected gait to itself changes nothing (the transition blends
+    # a + u (b - a) with b = a, bit-exact): a switch at 1 s plus 2 s after it is the plain 3 s walk
+    switched, z = _switch_objective(2.0, [1.0])
+    plain, _ = _switch_objective(3.0, [])
+    a, b = switched(z), plain(z)
+    assert a.switch_at_s == 1.0 and a.sim_s == pytest.approx(3.0)
+    np.testing.assert_equal(a.to_dict() | {"wall_s": 0, "switch_at_s": 0},
+                            b.to_dict() | {"wall_s": 0, "switch_at_s": 0})
+
+
+def test_switch_in_evaluation_costs_its_worst_switch():
+    # a swing 15 % longer than the gait in force, switched in at 1 s or at 1.5 s: the two runs
+    # differ, and the evaluation is the costlier of the two single-switch evaluations
+    both, z = _switch_objective(1.5, [1.0, 1.5])
+    i = both.layout.free_names.index("control.swing_duration_s")
+    z = z.copy()
+    z[i] += 0.15 * both.base.control.swing_duration_s / (both.layout.upper[i] - both.layout.lower[i])
+    r = both(z)
+    singles = [_switch_objective(1.5, [t])[0](z) for t in (1.0, 1.5)]
+    assert singles[0].to_dict()["x_fall_m"] != singles[1].to_dict()["x_fall_m"]
+    worst = max(singles, key=lambda s: s.cost)
+    assert r.cost == worst.cost and r.switch_at_s == worst.switch_at_s
+    assert r.sim_s == pytest.approx(2.5 + 3.0)
+
+
+def test_a_frozen_parameter_leaves_the_search():
+    from flexgait_bringup.optimize.layout import StageLayout
+    from flexgait_bringup.parameter_set import ParameterSet
+
+    start = ParameterSet.load("self_selected")
+    assert "control.initial_speed_m_s" in StageLayout.build("target", start).free_names
+    frozen = StageLayout.build("target", start, frozen=("control.initial_speed_m_s",))
+    assert "control.initial_speed_m_s" not in frozen.free_names and len(frozen.free) == 8
+    with pytest.raises(ValueError, match="control.no_such"):
+        StageLayout.build("target", start, frozen=("control.no_such",))
+
+
 def test_optimize_cli_writes_a_parameter_set_with_provenance(tmp_path):
     out = tmp_path / "t.yaml"
     cmd = [sys.executable, "-m", "flexgait_bringup.cli", "optimize", "--stage", "target", "--cadence", "115",
@@ -263,6 +314,11 @@ def test_optimize_cli_writes_a_parameter_set_with_provenance(tmp_path):
     (["--stage", "target", "--cadence", "-5", "--step-length", "0.7"], "--cadence"),
     (["--stage", "target", "--cadence", "100", "--step-length", "nan"], "--step-length"),
     (["--stage", "self-selected", "--from", "/nonexistent/set.yaml"], "/nonexistent/set.yaml"),
+    (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--switch-from", "self_selected",
+      "--switch-at", "9,nan"], "--switch-at"),
+    (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--switch-from", "/nonexistent/from.yaml"],
+     "/nonexistent/from.yaml"),
+    (["--stage", "self-selected", "--switch-from", "self_selected"], "--switch-from needs stage target"),
 ])
 def test_optimize_cli_rejects_bad_input(tmp_path, args, needle):
     cmd = [sys.executable, "-m", "flexgait_bringup.cli", "optimize", *args, "--out", str(tmp_path / "x.yaml")]

@@ -1,7 +1,12 @@
 """One evaluation: a 20 s in-process walk for a parameter vector, its measures and its cost.
 
 Deterministic: the same vector gives the same cost on any machine with the same code (the model
-has no noise source; the seed is recorded for provenance). Workers keep one runner each and swap
+has no noise source; the seed is recorded for provenance).
+
+A switch-in evaluation (``switch_from`` set) asks what a live gait switch needs: the model walks
+with the ``switch_from`` set, the gait command switches it to the candidate's control set at each
+of ``switch_at_s``, and each run goes on for ``duration_s`` after its switch; the measures are
+those of each run's last 10 s and the evaluation costs as much as its worst switch. Workers keep one runner each and swap
 parameters into it, so an evaluation costs the simulation, not the model construction.
 """
 from __future__ import annotations
@@ -30,6 +35,8 @@ class EvalConfig:
     model: str = "human_3d"
     sagittal: bool = False
     spinal_form: str = "original"
+    switch_from: str = ""            # parameter set walked before the switch ("" = walk from rest)
+    switch_at_s: tuple = ()          # switch times [s] of a switch-in evaluation
 
 
 @dataclass
@@ -47,6 +54,8 @@ class EvalResult:
     error: str = ""
     # largest direction of travel off +x over any 10 s window [deg] (GaitMeasures; nan if shorter)
     max_turn_deg: float = float("nan")
+    # switch-in evaluation: the switch time of the run reported (the worst one)
+    switch_at_s: float = float("nan")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -64,8 +73,25 @@ def _runner(cfg: EvalConfig, base: ParameterSet) -> InProcessRunner:
     return r
 
 
+_FROM_SETS: dict = {}
+
+
+def _switch_from_set(cfg: EvalConfig, base: ParameterSet) -> ParameterSet:
+    ps = _FROM_SETS.get(cfg.switch_from)
+    if ps is None:
+        ps = ParameterSet.load(cfg.switch_from)
+        if not ps.same_body_and_gains(base):
+            raise ValueError(f"switch_from: {cfg.switch_from} has another body, spinal or planner section than the "
+                             f"optimized set; a live switch changes the control section only")
+        _FROM_SETS[cfg.switch_from] = ps
+    return ps
+
+
 def evaluate(full_vector, cfg: EvalConfig, base: ParameterSet) -> EvalResult:
-    """Simulate ``cfg.duration_s`` with the parameter set ``base.from_vector(full_vector)``."""
+    """Simulate ``cfg.duration_s`` with the parameter set ``base.from_vector(full_vector)``
+    (or, for a switch-in evaluation, each switch into its control set; the worst one counts)."""
+    if cfg.switch_from:
+        return _evaluate_switch_in(full_vector, cfg, base)
     t0 = time.perf_counter()
     try:
         ps = base.from_vector(np.asarray(full_vector, float))
@@ -81,6 +107,44 @@ def evaluate(full_vector, cfg: EvalConfig, base: ParameterSet) -> EvalResult:
         return EvalResult(cost=1000.0, fell=True, fall_time_s=0.0, x_fall_m=0.0, speed_m_s=float("nan"),
                           cadence_steps_per_min=float("nan"), step_length_m=float("nan"), d_steady=float("inf"),
                           sim_s=0.0, wall_s=time.perf_counter() - t0, error=f"{type(exc).__name__}: {exc}")
+    return _result(res, cfg, t0)
+
+
+def _evaluate_switch_in(full_vector, cfg: EvalConfig, base: ParameterSet) -> EvalResult:
+    from ..inprocess import ScheduledCommand
+
+    t0 = time.perf_counter()
+    start = _switch_from_set(cfg, base)
+    try:
+        ps = base.from_vector(np.asarray(full_vector, float))
+    except ValueError as exc:
+        return EvalResult(cost=1000.0, fell=True, fall_time_s=0.0, x_fall_m=0.0, speed_m_s=float("nan"),
+                          cadence_steps_per_min=float("nan"), step_length_m=float("nan"), d_steady=float("inf"),
+                          sim_s=0.0, wall_s=time.perf_counter() - t0, error=str(exc))
+    # the initial speed acts at t = 0 only: the walk before the switch is the start set's own
+    control = ps.control.replace(initial_speed_m_s=start.control.initial_speed_m_s)
+    r = _runner(cfg, base)
+    r.set_parameters(start)
+    worst, sim_s = None, 0.0
+    for t_switch in cfg.switch_at_s:
+        try:
+            res = r.run(float(t_switch) + cfg.duration_s, [ScheduledCommand(float(t_switch), control, "candidate")])
+        except (ValueError, FloatingPointError, RuntimeError) as exc:
+            return EvalResult(cost=1000.0, fell=True, fall_time_s=0.0, x_fall_m=0.0, speed_m_s=float("nan"),
+                              cadence_steps_per_min=float("nan"), step_length_m=float("nan"), d_steady=float("inf"),
+                              sim_s=sim_s, wall_s=time.perf_counter() - t0, error=f"{type(exc).__name__}: {exc}",
+                              switch_at_s=float(t_switch))
+        sim_s += res.duration_s
+        one = _result(res, cfg, t0)
+        one.switch_at_s = float(t_switch)
+        if worst is None or one.cost > worst.cost:
+            worst = one
+    worst.sim_s, worst.wall_s = sim_s, time.perf_counter() - t0
+    return worst
+
+
+def _result(res, cfg: EvalConfig, t0: float) -> EvalResult:
+    """Eq. 14 or 15 on a finished run's measures."""
     m = res.measures
     # the original measures: 10 s moving averages evaluated at the end of the run (section 6.1)
     speed, cad, sl = m.mean_speed_m_s, m.cadence_steps_per_min, m.mean_step_length_m

@@ -47,7 +47,9 @@ class StageLayout:
     upper: np.ndarray
 
     @classmethod
-    def build(cls, stage: str, start: ParameterSet) -> "StageLayout":
+    def build(cls, stage: str, start: ParameterSet, frozen: tuple = ()) -> "StageLayout":
+        """``frozen``: full-vector names kept at the starting set's values (a switch-in
+        optimization freezes ``control.initial_speed_m_s``, which acts at t = 0 only)."""
         if stage not in STAGES:
             raise ValueError(f"stage: '{stage}' is not one of {', '.join(STAGES)}")
         names = ParameterSet.names(start.spinal)
@@ -59,6 +61,10 @@ class StageLayout:
             free = np.arange(len(names))
         else:
             free = np.arange(len(names) - nc, len(names))
+        unknown = [n for n in frozen if n not in names]
+        if unknown:
+            raise ValueError(f"frozen: {', '.join(unknown)} not among the parameter names")
+        free = np.array([i for i in free if names[i] not in frozen], dtype=int)
         x0 = start.to_vector()
         lo, hi = lo_all[free].copy(), hi_all[free].copy()
         # the box must hold the starting point

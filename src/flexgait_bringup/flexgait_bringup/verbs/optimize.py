@@ -34,6 +34,11 @@ def add_arguments(p) -> None:
                    help="the check also refuses a walk whose direction of travel over any 10 s leaves +x by "
                         "more than this (default 45 deg): eqs. 14-15 measure speed along the body's heading, "
                         "so a model that walks in circles would otherwise pass")
+    p.add_argument("--switch-from", default=None, metavar="SET",
+                   help="stage target: switch-in evaluations; walk with SET, switch to the candidate at each "
+                        "--switch-at time, measure --duration s after each switch; the worst switch counts")
+    p.add_argument("--switch-at", default="9,13,17", metavar="T1,T2,...",
+                   help="switch times [s] of the switch-in evaluations (default 9,13,17)")
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
     p.add_argument("--target-cost", type=float, default=None, help="stop once the best cost is at or below this")
     p.add_argument("--model", default="human_3d")
@@ -67,10 +72,32 @@ def main(args) -> int:
     except ParameterSetError as exc:
         print(f"flexgait optimize: {exc}", file=sys.stderr)
         return 2
+    switch_at: tuple = ()
+    frozen: tuple = ()
+    if args.switch_from:
+        try:
+            switch_at = tuple(float(x) for x in args.switch_at.split(","))
+            if not switch_at or not all(math.isfinite(t) and t > 0 for t in switch_at):
+                raise ValueError
+        except ValueError:
+            print(f"flexgait optimize: --switch-at: '{args.switch_at}' is not allowed (comma-separated times > 0 s)",
+                  file=sys.stderr)
+            return 2
+        try:
+            frm = ParameterSet.load(args.switch_from)
+        except ParameterSetError as exc:
+            print(f"flexgait optimize: --switch-from: {exc}", file=sys.stderr)
+            return 2
+        if args.stage != "target" or not frm.same_body_and_gains(start):
+            print("flexgait optimize: --switch-from needs stage target and a set with the same body, spinal and "
+                  "planner sections as --from (a live switch changes the control section only)", file=sys.stderr)
+            return 2
+        frozen = ("control.initial_speed_m_s",)
     cfg = EvalConfig(stage=args.stage, duration_s=args.duration, model=args.model, sagittal=args.sagittal,
                      cadence_target=args.cadence if args.cadence else float("nan"),
-                     step_length_target=args.step_length if args.step_length else float("nan"))
-    layout = StageLayout.build(args.stage, start)
+                     step_length_target=args.step_length if args.step_length else float("nan"),
+                     switch_from=str(args.switch_from or ""), switch_at_s=switch_at)
+    layout = StageLayout.build(args.stage, start, frozen=frozen)
     objective = WalkObjective(cfg, start, layout)
     if not (math.isfinite(args.check_duration) and args.check_duration >= 0):
         print(f"flexgait optimize: --check-duration: {args.check_duration} is not allowed (seconds >= 0)",
@@ -79,7 +106,9 @@ def main(args) -> int:
     checks: dict = {}
     accept = None
     if args.check_duration > 0:
-        check_objective = WalkObjective(dataclasses.replace(cfg, duration_s=args.check_duration), start, layout)
+        # a switch-in optimization checks the first switch: check_duration s of walking after it
+        check_objective = WalkObjective(dataclasses.replace(cfg, duration_s=args.check_duration,
+                                                            switch_at_s=cfg.switch_at_s[:1]), start, layout)
 
         def accept(z, result):
             if result.fell:      # a fall in the evaluation is a fall; nothing to check
@@ -116,7 +145,8 @@ def main(args) -> int:
                 rejected_by_check=st.rejected,
                 started_from=str(args.start or "default"), sigma0=args.sigma,
                 target={"cadence_steps_per_min": args.cadence, "step_length_m": args.step_length}
-                if args.stage == "target" else None, sagittal=args.sagittal)
+                if args.stage == "target" else None, sagittal=args.sagittal,
+                switch_in={"from": str(args.switch_from), "at_s": list(switch_at)} if args.switch_from else None)
         hist_path.write_text(json.dumps([vars(h) for h in st.history]))
 
     t0 = time.time()
