@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..inprocess import InProcessRunner
+from ..inprocess import InProcessRunner, ScheduledCommand
 from ..parameter_set import ParameterSet
 from .costs import Measures, cost_self_selected, cost_target
 
@@ -64,6 +64,14 @@ class EvalResult:
 _RUNNERS: dict = {}
 
 
+def _broken(t0: float, error: str, sim_s: float = 0.0, switch_at_s: float = float("nan")) -> EvalResult:
+    """A parameter vector outside a validation range or a numerically broken run: as bad as
+    falling at once (cost c0, no distance)."""
+    return EvalResult(cost=1000.0, fell=True, fall_time_s=0.0, x_fall_m=0.0, speed_m_s=float("nan"),
+                      cadence_steps_per_min=float("nan"), step_length_m=float("nan"), d_steady=float("inf"),
+                      sim_s=sim_s, wall_s=time.perf_counter() - t0, error=error, switch_at_s=switch_at_s)
+
+
 def _runner(cfg: EvalConfig, base: ParameterSet) -> InProcessRunner:
     key = (cfg.model, cfg.sagittal, cfg.spinal_form, os.getpid())
     r = _RUNNERS.get(key)
@@ -96,31 +104,23 @@ def evaluate(full_vector, cfg: EvalConfig, base: ParameterSet) -> EvalResult:
     try:
         ps = base.from_vector(np.asarray(full_vector, float))
     except ValueError as exc:   # outside a validation range: as bad as falling at once
-        return EvalResult(cost=1000.0, fell=True, fall_time_s=0.0, x_fall_m=0.0, speed_m_s=float("nan"),
-                          cadence_steps_per_min=float("nan"), step_length_m=float("nan"), d_steady=float("inf"),
-                          sim_s=0.0, wall_s=time.perf_counter() - t0, error=str(exc))
+        return _broken(t0, str(exc))
     r = _runner(cfg, base)
     r.set_parameters(ps)
     try:
         res = r.run(cfg.duration_s)
     except (ValueError, FloatingPointError, RuntimeError) as exc:   # a numerically broken run falls
-        return EvalResult(cost=1000.0, fell=True, fall_time_s=0.0, x_fall_m=0.0, speed_m_s=float("nan"),
-                          cadence_steps_per_min=float("nan"), step_length_m=float("nan"), d_steady=float("inf"),
-                          sim_s=0.0, wall_s=time.perf_counter() - t0, error=f"{type(exc).__name__}: {exc}")
+        return _broken(t0, f"{type(exc).__name__}: {exc}")
     return _result(res, cfg, t0)
 
 
 def _evaluate_switch_in(full_vector, cfg: EvalConfig, base: ParameterSet) -> EvalResult:
-    from ..inprocess import ScheduledCommand
-
     t0 = time.perf_counter()
     start = _switch_from_set(cfg, base)
     try:
         ps = base.from_vector(np.asarray(full_vector, float))
     except ValueError as exc:
-        return EvalResult(cost=1000.0, fell=True, fall_time_s=0.0, x_fall_m=0.0, speed_m_s=float("nan"),
-                          cadence_steps_per_min=float("nan"), step_length_m=float("nan"), d_steady=float("inf"),
-                          sim_s=0.0, wall_s=time.perf_counter() - t0, error=str(exc))
+        return _broken(t0, str(exc))
     # the initial speed acts at t = 0 only: the walk before the switch is the start set's own
     control = ps.control.replace(initial_speed_m_s=start.control.initial_speed_m_s)
     r = _runner(cfg, base)
@@ -130,10 +130,7 @@ def _evaluate_switch_in(full_vector, cfg: EvalConfig, base: ParameterSet) -> Eva
         try:
             res = r.run(float(t_switch) + cfg.duration_s, [ScheduledCommand(float(t_switch), control, "candidate")])
         except (ValueError, FloatingPointError, RuntimeError) as exc:
-            return EvalResult(cost=1000.0, fell=True, fall_time_s=0.0, x_fall_m=0.0, speed_m_s=float("nan"),
-                              cadence_steps_per_min=float("nan"), step_length_m=float("nan"), d_steady=float("inf"),
-                              sim_s=sim_s, wall_s=time.perf_counter() - t0, error=f"{type(exc).__name__}: {exc}",
-                              switch_at_s=float(t_switch))
+            return _broken(t0, f"{type(exc).__name__}: {exc}", sim_s=sim_s, switch_at_s=float(t_switch))
         sim_s += res.duration_s
         one = _result(res, cfg, t0)
         one.switch_at_s = float(t_switch)
