@@ -1,9 +1,12 @@
 """Reports of a walk: the run manifest, the per-stride table, the summary, the stride figure."""
 from __future__ import annotations
 
+import datetime
 import json
 import math
+import os
 import pathlib
+import secrets
 import subprocess
 
 
@@ -14,6 +17,18 @@ def json_default(x):
         return float(x)
     except (TypeError, ValueError):
         return str(x)
+
+
+def new_run_id() -> str:
+    """A run's id: its UTC start time and 4 random hex digits (two runs in one second differ)."""
+    return datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ") + "-" + secrets.token_hex(2)
+
+
+def bag_folder(record: str | None) -> pathlib.Path:
+    """Where a run's bag goes: ``--record DIR``, else ``bags/`` of the project (FLEXGAIT_ROOT or cwd)."""
+    if record:
+        return pathlib.Path(record)
+    return pathlib.Path(os.environ.get("FLEXGAIT_ROOT", pathlib.Path.cwd())) / "bags"
 
 
 def code_version() -> str:

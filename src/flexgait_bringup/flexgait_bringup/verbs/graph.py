@@ -7,10 +7,7 @@ finalizes its bag).
 """
 from __future__ import annotations
 
-import datetime
-import os
 import pathlib
-import secrets
 import sys
 import tempfile
 
@@ -50,9 +47,7 @@ def main(args) -> int:
         return 2
     if args.action == "params":
         return _write_params(args, ps, model)
-    root = pathlib.Path(os.environ.get("FLEXGAIT_ROOT", pathlib.Path.cwd()))
-    bag_dir = pathlib.Path(args.record) if args.record else root / "bags"
-    run_id = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ") + "-" + secrets.token_hex(2)
+    bag_dir, run_id = report.bag_folder(args.record), report.new_run_id()
     args.runner = "graph"
     manifest = report.run_manifest(ps, model, args, run_id, [])
     work = pathlib.Path(tempfile.mkdtemp(prefix=f"flexgait-{run_id}-"))
@@ -68,17 +63,13 @@ def main(args) -> int:
 
 
 def _write_params(args, ps, model) -> int:
-    from ..graph import GraphLauncher
+    from .. import report
+    from ..graph import NODES, GraphLauncher
 
-    out = pathlib.Path(args.out)
-    root = pathlib.Path(os.environ.get("FLEXGAIT_ROOT", pathlib.Path.cwd()))
-    bag_dir = pathlib.Path(args.record) if args.record else root / "bags"
-    run_id = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ") + "-" + secrets.token_hex(2)
-    launcher = GraphLauncher(out, ps, duration_s=args.duration, pace=args.pace, record=True, bag_dir=bag_dir,
-                             run_id=run_id, model=str(model.path))
-    files = launcher.write_params_files()
-    pkgs = {"plant": "flexgait_sim plant", "spinal_cord": "flexgait_spinal spinal_cord",
-            "supraspinal": "flexgait_supraspinal supraspinal", "recorder": "flexgait_bringup recorder"}
-    for name in ("recorder", "supraspinal", "spinal_cord", "plant"):
-        print(f"ros2 run {pkgs[name]} --ros-args --params-file {files[name]}")
+    launcher = GraphLauncher(pathlib.Path(args.out), ps, duration_s=args.duration, pace=args.pace, record=True,
+                             bag_dir=report.bag_folder(args.record), run_id=report.new_run_id(),
+                             model=str(model.path))
+    for name, pfile in launcher.write_params_files().items():    # in start order: recorder first
+        pkg, exe = NODES[name]
+        print(f"ros2 run {pkg} {exe} --ros-args --params-file {pfile}")
     return 0

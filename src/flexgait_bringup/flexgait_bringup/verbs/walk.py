@@ -6,12 +6,9 @@ scheduled gait switches, record the run, and report per stride and in summary.
 """
 from __future__ import annotations
 
-import datetime
 import json
 import math
-import os
 import pathlib
-import secrets
 import sys
 
 
@@ -105,10 +102,8 @@ def main(args) -> int:
                          "control": other.control.replace(initial_speed_m_s=ps.control.initial_speed_m_s),
                          "source": f"set:{other.name}"})
     schedule.sort(key=lambda c: c["t_s"])
-    root = pathlib.Path(os.environ.get("FLEXGAIT_ROOT", pathlib.Path.cwd()))
-    bag_dir = pathlib.Path(args.record) if args.record else root / "bags"
-    run_id = args.run_id or (datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%SZ") + "-"
-                             + secrets.token_hex(2))
+    bag_dir = report.bag_folder(args.record)
+    run_id = args.run_id or report.new_run_id()
     manifest = report.run_manifest(ps, model, args, run_id, schedule)
     if args.runner == "graph":
         result = _run_graph(args, ps, model, bag_dir, run_id, manifest, schedule)

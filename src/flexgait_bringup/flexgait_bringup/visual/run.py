@@ -66,23 +66,21 @@ class Run:
 
     def command_at(self, t: float) -> dict | None:
         """The /gait/active entry in force at time t (the last one stamped at or before t)."""
-        cur = None
-        for a in self.active:
-            if a["t"] <= t + 1e-9:
-                cur = a
-            else:
-                break
-        return cur
+        return _last_stamped(self.active, t)
 
     def last_metrics_at(self, t: float) -> dict | None:
         """The last /gait/metrics entry stamped at or before t."""
-        cur = None
-        for m in self.metrics:
-            if m["t"] <= t + 1e-9:
-                cur = m
-            else:
-                break
-        return cur
+        return _last_stamped(self.metrics, t)
+
+
+def _last_stamped(entries: list, t: float) -> dict | None:
+    """The last of time-ordered entries (dicts with "t") stamped at or before t, or None."""
+    cur = None
+    for e in entries:
+        if e["t"] > t + 1e-9:
+            break
+        cur = e
+    return cur
 
 
 def _stamp_s(header) -> float:
