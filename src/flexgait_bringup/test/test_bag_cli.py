@@ -194,8 +194,9 @@ def test_play_republishes_in_order_with_the_recorded_spacing(small_bag):
                              1000, raw=True)
     node.create_subscription(Clock, "/clock", lambda m: clocks.append(m.clock.sec * 10 ** 9 + m.clock.nanosec), 1000)
     late = None
+    # --delay: time for DDS discovery to match our subscriber before the first (volatile) message
     proc = subprocess.Popen([sys.executable, "-m", "flexgait_bringup.cli", "bag", "play", str(small_bag),
-                             "--rate", "2", "--delay", "1.0"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             "--rate", "2", "--delay", "2.0"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True, env=os.environ.copy())
     try:
         deadline = time.monotonic() + 30

@@ -222,6 +222,12 @@ def _play(reader, args) -> int:
             how = "stopped" if stats.stopped else "done"
             print(f"{how}: {stats.published} messages, {stats.clock_published} /clock, {stats.loops} "
                   f"pass(es), at most {stats.max_lateness_s * 1e3:.1f} ms behind schedule", flush=True)
+        # a reliable writer torn down at once can drop its last samples before a subscriber has
+        # acknowledged them: wait (at most 2 s in all) until every reader has them
+        from rclpy.duration import Duration
+        ack_deadline = time.monotonic() + 2.0
+        for pub in [*pubs.values(), *([clock_pub] if clock_on else [])]:
+            pub.wait_for_all_acked(Duration(seconds=max(0.0, ack_deadline - time.monotonic())))
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
