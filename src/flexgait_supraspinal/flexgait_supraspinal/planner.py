@@ -32,13 +32,15 @@ import numpy as np
 from flexgait_sim.delays import DelayLine, Pathways
 from flexgait_sim.layout import LEFT, RIGHT, Layout
 from flexgait_sim.muscles import C_ECC, C_K, C_N, C_RES, C_W, MuscleSet, force_length, force_velocity
+from flexgait_sim.mujoco_native import (MJ_FULL_M, MJ_FWD_POSITION, MJ_INVERSE, MJ_JAC_SITE, MJ_KINEMATICS, address,
+                                        call_full_m, call_jac_site, call_model_data, function_table)
 from flexgait_sim.params import ModelParams, load_model
 from flexgait_sim.signals import AfferentLayout, DescendingLayout
 from flexgait_spinal.parameters import SpinalParameters
 from flexgait_spinal.stretch_reflex import threshold_from_stimulation
 
 from .control_parameters import ControlParameters
-from .force_sharing import ForceSharing
+from .force_sharing import ForceSharing, ForceSharingError, _leg_forces_network
 from .fsm import GaitStateMachine
 from .internal_model import StanceChain, SwingModel
 from .minjerk import minjerk_step
@@ -221,15 +223,76 @@ def _thresholds(a, O, forces, MP, C, floor, K_l, h, lam_prev, first, dt, cmd, S_
         lam_prev[i] = lam
 
 
+@nb.njit(cache=True)
+def _internal_models(fn, sw, early, first, a, O, jsw, jst, par,
+                     st_m, st_d, st_qpos, st_qadr, st_sign, st_offset, st_ankle, st_foot_xmat,
+                     sw_m, sw_d, sw_qpos, sw_qvel, sw_qacc, sw_qadr, sw_dadr, sw_sign, sw_offset, sw_qfrc_inverse,
+                     ch_m, ch_d, ch_qpos, ch_dof, ch_sign, ch_offset, jacp, jacr, M, com_site,
+                     phi_f, phidot_f, Rhf, targ_f, coef, acc, qdd, bal, tau_st, prop, tau):
+    """Everything of a heavy tick before force sharing, MuJoCo included, in one compiled call:
+    the stance ankle and foot on the stance leg's swing model (kinematics), the balance signals
+    and swing plans (_swing_plan), swing inverse dynamics (section 5.4), the stance chain's
+    Jacobian and mass matrix and the propulsion torques (eqs. 1-3, 5) and their filter.
+    ``fn``: mujoco_native.function_table(); ``*_m``/``*_d``: mjModel/mjData addresses;
+    par[18:21] = [a_x, k_prop, propulsion limit]. Writes ``tau`` (2, 4), internal convention.
+    """
+    st = 1 - sw
+    _pose_leg(st_qpos, a, O, st, st_qadr, st_sign, st_offset)
+    call_model_data(fn[MJ_KINEMATICS], st_m, st_d)
+    _swing_plan(a, O, sw, jsw, jst, early, first, st_ankle, st_foot_xmat, phi_f, phidot_f, Rhf, targ_f, coef, acc,
+                par, qdd, bal, sw_qpos, sw_qvel, sw_qacc, sw_qadr, sw_dadr, sw_sign, sw_offset, ch_qpos, ch_dof,
+                ch_sign, ch_offset)
+    call_model_data(fn[MJ_INVERSE], sw_m, sw_d)
+    for k in range(4):
+        tau[sw, k] = sw_qfrc_inverse[sw_dadr[k]] * sw_sign[k]
+    call_model_data(fn[MJ_FWD_POSITION], ch_m, ch_d)
+    call_jac_site(fn[MJ_JAC_SITE], ch_m, ch_d, jacp, jacr, com_site)
+    call_full_m(fn[MJ_FULL_M], ch_m, ch_d, M)
+    _propulsion_torques(jacp, jacr, M, par[18], ch_dof, ch_sign, tau_st)
+    _propulsion_filter(prop, tau_st, st, par[19], par[20], tau)
+
+
+@nb.njit(cache=True)
+def _heavy_tick_network(fn, sw, early, first, lam_first, dt, a, O, jsw, jst, par,
+                        st_m, st_d, st_qpos, st_qadr, st_sign, st_offset, st_ankle, st_foot_xmat,
+                        sw_m, sw_d, sw_qpos, sw_qvel, sw_qacc, sw_qadr, sw_dadr, sw_sign, sw_offset, sw_qfrc_inverse,
+                        ch_m, ch_d, ch_qpos, ch_dof, ch_sign, ch_offset, jacp, jacr, M, com_site,
+                        phi_f, phidot_f, Rhf, targ_f, coef, acc, qdd, bal, tau_st, prop, tau,
+                        P, I, work, leg_forces, phi_start, forces, MP, C, floor, K_l, h, lam_prev, cmd, S_out):
+    """A whole heavy tick with the force-sharing network (eqs. 1-8) in one compiled call:
+    _internal_models, the network per leg (force_sharing._leg_forces_network), _thresholds.
+    Returns 0, or 1 + leg when that leg's torques or angles were not finite (nothing after
+    force sharing is written then)."""
+    _internal_models(fn, sw, early, first, a, O, jsw, jst, par,
+                     st_m, st_d, st_qpos, st_qadr, st_sign, st_offset, st_ankle, st_foot_xmat,
+                     sw_m, sw_d, sw_qpos, sw_qvel, sw_qacc, sw_qadr, sw_dadr, sw_sign, sw_offset, sw_qfrc_inverse,
+                     ch_m, ch_d, ch_qpos, ch_dof, ch_sign, ch_offset, jacp, jacr, M, com_site,
+                     phi_f, phidot_f, Rhf, targ_f, coef, acc, qdd, bal, tau_st, prop, tau)
+    n = leg_forces.shape[1]
+    for leg in range(2):
+        p0 = phi_start + 4 * leg
+        if _leg_forces_network(tau[leg], a[p0:p0 + 4], P, I, work, leg_forces[leg]):
+            return 1 + leg
+    for leg in range(2):
+        for i in range(n):
+            forces[leg * n + i] = leg_forces[leg, i]
+    _thresholds(a, O, forces, MP, C, floor, K_l, h, lam_prev, lam_first, dt, cmd, S_out)
+    return 0
+
+
 class Supraspinal:
     """State machine, swing and stance planning and the inverse models for both legs."""
 
     def __init__(self, model_params: ModelParams | str | None = None, planner: PlannerParameters | None = None,
                  control: ControlParameters | None = None, pathways: Pathways | None = None,
                  spinal: SpinalParameters | None = None, force_sharing: ForceSharing | None = None,
-                 spinal_form: str = "original"):
+                 spinal_form: str = "original", fused: bool = True):
+        """``fused=False`` runs the network heavy tick as separate calls (MuJoCo through its Python
+        bindings between the kernels) instead of one compiled call; both give identical commands
+        (tests/test_planner_parts.py), the fused one in about half the time."""
         p = model_params if isinstance(model_params, ModelParams) else load_model(model_params or "human_3d")
         self.params = p
+        self.fused = bool(fused)
         self.layout = Layout.from_params(p)
         self.al = AfferentLayout(self.layout)
         self.dl = DescendingLayout(self.layout)
@@ -285,6 +348,42 @@ class Supraspinal:
         self._leg_sl = (self.layout.leg_muscles(LEFT), self.layout.leg_muscles(RIGHT))
         self._alpha_cache = {}
         self._targets_cache = None
+        if hasattr(self, "_phi_f"):       # constants changed after a reset: rebind the kernels' inputs
+            self._bind_kernel_args()
+
+    def _bind_kernel_args(self) -> None:
+        """The heavy-tick kernels' array and address arguments, per swing leg, bound once (the
+        arrays are updated in place; reset() makes new ones and binds again)."""
+        self._fn = function_table()
+        self._model_args = []
+        for sw in (LEFT, RIGHT):
+            st = 1 - sw
+            sm_st, sm_sw, ch = self.swing_models[st], self.swing_models[sw], self.stance_chains[st]
+            d_st, d_sw = sm_st.data, sm_sw.data
+            self._model_args.append((
+                self._O, self._leg_joint_idx[sw], self._leg_joint_idx[st], self._par,
+                address(sm_st.model), address(d_st), d_st.qpos, sm_st.qadr, sm_st.sign, sm_st.offset,
+                d_st.site_xpos[sm_st.site["ankle"]], d_st.xmat[sm_st.foot_body],
+                address(sm_sw.model), address(d_sw), d_sw.qpos, d_sw.qvel, d_sw.qacc, sm_sw.qadr, sm_sw.dadr,
+                sm_sw.sign, sm_sw.offset, d_sw.qfrc_inverse,
+                address(ch.model), address(ch.data), ch.data.qpos, ch.leg_dof, ch.sign, ch.offset, ch.jacp, ch.jacr,
+                ch.M, int(ch.com_site),
+                self._phi_f, self._phidot_f, self._R_heading_f, self._targ_f, self._coef, self._acc, self.qdd_des,
+                self._bal, self._tau_st, self._prop, self.tau))
+        self._network_args = None
+        if self.method == "network" and self.fused:
+            fs = self.force_sharing
+            fs._need_network()
+            for leg in (LEFT, RIGHT):
+                sl = self._leg_sl[leg]
+                if sl.start != leg * self._leg_force_buf.shape[1] or sl.stop - sl.start != self._leg_force_buf.shape[1]:
+                    raise RuntimeError("the fused heavy tick expects each leg's muscles as one block, left first")
+                if self._phi_idx[leg][0] + 3 != self._phi_idx[leg][-1]:
+                    raise RuntimeError("the fused heavy tick expects each leg's joint angles as one block")
+            ms = self.muscles
+            self._network_args = (fs._P, fs._I, fs._sag, self._leg_force_buf, int(self._phi_idx[LEFT][0]), self.forces,
+                                  ms.MP, ms.C, self.hill_floor, self.K_l, self.h, self._lambda_prev, self.command,
+                                  self.stimulation_desired)
 
     # ------------------------------------------------------------------ state
     def reset(self, initial_afferent: np.ndarray) -> np.ndarray:
@@ -305,7 +404,7 @@ class Supraspinal:
         self._lambda_first = True
         self._last_heavy_tick = None
         self._bal = np.zeros(7)
-        self._par = np.zeros(18)
+        self._par = np.zeros(21)
         self.tau = np.zeros((2, 4))           # torques handed to force sharing, per leg
         self.forces = np.zeros(self.layout.n_muscles)
         self.stimulation_desired = np.zeros(self.layout.n_muscles)
@@ -314,6 +413,7 @@ class Supraspinal:
         self._ramp = None
         self._targets_cache = None
         self.control_applied_tick = 0
+        self._bind_kernel_args()
         self.command = self._plan(0, a, switched=True, first=True)
         self._last_heavy_tick = None     # the first step recomputes tick 0 with the real inputs
         self._lambda_first = True
@@ -403,7 +503,6 @@ class Supraspinal:
         self._last_heavy_tick = tick
         fsm = self.fsm
         sw = fsm.swing_leg
-        st = 1 - sw
         early = fsm.early
         if switched:
             # jerk integrators restart at each early/late switch (hip, knee) and each new swing
@@ -412,12 +511,6 @@ class Supraspinal:
             if early:
                 self._acc[ROLL] = 0.0
                 self._acc[ANKLE] = 0.0
-        # ---- stance leg's internal-model kinematics: stance ankle (CoP stand-in) and foot
-        sm_st, sm_sw = self.swing_models[st], self.swing_models[sw]
-        O = self._O
-        d_st = sm_st.data
-        _pose_leg(d_st.qpos, a, O, st, sm_st.qadr, sm_st.sign, sm_st.offset)
-        mujoco.mj_kinematics(sm_st.model, d_st)
         # ---- balance, targets, minimal-jerk plans, inputs of the swing and stance models
         T_sw = cp.swing_duration_s
         t_state = t - fsm.entered_s
@@ -433,34 +526,29 @@ class Supraspinal:
         par[13] = T_sw - (t - fsm.swing_started_s)
         par[14] = 1.0 if (not early and t_state >= late * T_sw - 1e-9) else 0.0
         par[15], par[16], par[17] = self.freeze, self.textbook_flag, self.acc_limit
-        chain = self.stance_chains[st]
-        d_sw = sm_sw.data
-        _swing_plan(a, O, sw, self._leg_joint_idx[sw], self._leg_joint_idx[st], early, first,
-                    d_st.site_xpos[sm_st.site["ankle"]], d_st.xmat[sm_st.foot_body], self._phi_f, self._phidot_f,
-                    self._R_heading_f, self._targ_f, self._coef, self._acc, par, self.qdd_des, self._bal, d_sw.qpos,
-                    d_sw.qvel, d_sw.qacc, sm_sw.qadr, sm_sw.dadr, sm_sw.sign, sm_sw.offset, chain.data.qpos,
-                    chain.leg_dof, chain.sign, chain.offset)
-        # ---- swing inverse dynamics (5.4) and the stance chain (5.5) on MuJoCo
-        mujoco.mj_inverse(sm_sw.model, d_sw)
-        tau = self.tau
-        tau[sw] = d_sw.qfrc_inverse[sm_sw.dadr] * sm_sw.sign
-        mujoco.mj_fwdPosition(chain.model, chain.data)
-        mujoco.mj_jacSite(chain.model, chain.data, chain.jacp, chain.jacr, chain.com_site)
-        mujoco.mj_fullM(chain.model, chain.data, chain.M)
-        _propulsion_torques(chain.jacp, chain.jacr, chain.M, cp.propulsion_m_s2, chain.leg_dof, chain.sign,
-                            self._tau_st)
-        _propulsion_filter(self._prop, self._tau_st, st, k_prop, self.prop_limit, tau)
-        # ---- torques -> forces -> stimulation -> thresholds (eqs. 6-8)
-        fs = self.force_sharing
-        forces = self.forces
-        for leg in (0, 1):
-            fs.leg_forces(tau[leg], a[self._phi_idx[leg]], method=self.method, out=self._leg_force_buf[leg])
-        forces[self._leg_sl[0]] = self._leg_force_buf[0]
-        forces[self._leg_sl[1]] = self._leg_force_buf[1]
+        par[18], par[19], par[20] = cp.propulsion_m_s2, k_prop, self.prop_limit
         cmd = self.command
-        ms = self.muscles
-        _thresholds(a, O, forces, ms.MP, ms.C, self.hill_floor, self.K_l, self.h, self._lambda_prev,
-                    self._lambda_first, dt, cmd, self.stimulation_desired)
+        if self._network_args is not None:
+            # internal models, swing inverse dynamics, propulsion, network force sharing and the
+            # Hill and reflex inversions (eqs. 1-8): one compiled call
+            err = _heavy_tick_network(self._fn, sw, early, first, self._lambda_first, dt, a, *self._model_args[sw],
+                                      *self._network_args)
+            if err:
+                leg = err - 1
+                raise ForceSharingError(f"torques and angles must be finite; got tau={self.tau[leg].tolist()}, "
+                                        f"phi={a[self._phi_idx[leg]].tolist()}")
+        else:
+            _internal_models(self._fn, sw, early, first, a, *self._model_args[sw])
+            # ---- torques -> forces (exact QP) -> stimulation -> thresholds (eqs. 6-8)
+            fs = self.force_sharing
+            forces = self.forces
+            for leg in (0, 1):
+                fs.leg_forces(self.tau[leg], a[self._phi_idx[leg]], method=self.method, out=self._leg_force_buf[leg])
+            forces[self._leg_sl[0]] = self._leg_force_buf[0]
+            forces[self._leg_sl[1]] = self._leg_force_buf[1]
+            ms = self.muscles
+            _thresholds(a, self._O, forces, ms.MP, ms.C, self.hill_floor, self.K_l, self.h, self._lambda_prev,
+                        self._lambda_first, dt, cmd, self.stimulation_desired)
         self._lambda_first = False
         cmd[self._hip_ref_sl] = cp.stance_hip_reference_rad
         cmd[self._phase_sl] = fsm.leg_phases()

@@ -186,3 +186,48 @@ def test_state_machine_follows_a_scripted_contact_sequence():
     assert fsm.state == S1
     fsm.update(0.301, True, True, T)
     assert fsm.state == S2
+
+
+# ----------------------------------------------------------------------------- fused heavy tick
+def _planner_commands(fused: bool, method: str = "network", seconds: float = 1.5):
+    """Descending commands of a planner fed by a walking in-process run's afferent stream."""
+    from flexgait_bringup.inprocess import InProcessRunner
+    from flexgait_bringup.parameter_set import ParameterSet
+    from flexgait_supraspinal.planner import Supraspinal
+    ps = ParameterSet.load("self_selected")
+    runner = InProcessRunner(ps)
+    samples = []
+    runner.run(seconds, on_tick=lambda r, s: samples.append(s.copy()))
+    planner = Supraspinal(runner.model, ps.planner.with_constants(force_sharing=method), ps.control,
+                          runner.pathways, spinal=ps.spinal, fused=fused)
+    s0 = runner.plant.reset(initial_speed=ps.control.initial_speed_m_s).copy()
+    out = [planner.reset(s0)]
+    for k, s in enumerate(samples):
+        out.append(planner.step(k).copy())
+        planner.push_afferent(k, s)
+    return np.array(out)
+
+
+def test_the_fused_heavy_tick_equals_the_separate_calls():
+    """The one-call heavy tick (MuJoCo called from inside the kernel) runs the same kernels on the
+    same inputs in the same order as the separate calls through the Python bindings, so every
+    command of a 1.5 s walk (through swing, stance and both legs' switches) is bit-identical."""
+    fused = _planner_commands(True)
+    separate = _planner_commands(False)
+    assert np.isfinite(fused).all()
+    assert np.array_equal(fused, separate)
+
+
+def test_the_exact_force_sharing_planner_stays_near_the_network():
+    """With the exact QP the planner takes the separate-call path; on the same afferent stream its
+    commands stay finite and its thresholds near the network's. The network's mean force error on
+    planner requests is about 0.01 F_max (docs/FORCE_SHARING.md), so S = F/(F_max f_l f_v) moves
+    by about 0.01 where f_l f_v ~ 1 and lambda = l_ce - S/K_l (K_l = 5 /m) by about 2 mm; where
+    f_l f_v is small the difference grows, so the median is checked (< 5 mm), and that the two
+    methods do differ (the exact path really ran)."""
+    exact = _planner_commands(True, method="exact", seconds=0.5)
+    net = _planner_commands(True, method="network", seconds=0.5)
+    assert np.isfinite(exact).all()
+    n = 22
+    assert np.median(np.abs(exact[:, :n] - net[:, :n])) < 5e-3
+    assert np.any(exact[:, :n] != net[:, :n])

@@ -1,0 +1,115 @@
+"""MuJoCo's C functions called from inside numba kernels.
+
+Each call through the Python bindings costs a Python round trip, and a kernel that must return
+to Python between two MuJoCo calls pays numba's argument unboxing again (about 50 ns per array
+argument). The planner's heavy tick makes five MuJoCo calls between seven kernels; calling
+MuJoCo from inside one kernel makes it one round trip (bench/planner_tick.py).
+
+The functions are those of the very library the ``mujoco`` bindings loaded (same file, so
+``dlopen`` returns the same handle and the same global state). Their addresses and the
+``mjModel*``/``mjData*`` addresses travel as int64 run-time arguments, never as compile-time
+constants, so the kernels stay cacheable across processes (numba ``cache=True``).
+
+Caution: MuJoCo reports a fatal error through ``mju_error``, which the bindings turn into a C++
+exception. Raised inside a kernel, that would abort the process instead of raising in Python. The
+functions used here (kinematics, inverse dynamics, Jacobians, mass matrix on fixed small models)
+only fail that way on an arena overflow, which these models' fixed sizes rule out; warnings
+(``mju_warning``) do not throw.
+"""
+from __future__ import annotations
+
+import ctypes
+import pathlib
+
+import mujoco
+import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
+
+# slots of the function-address table FN (function_table())
+MJ_STEP, MJ_KINEMATICS, MJ_INVERSE, MJ_FWD_POSITION, MJ_JAC_SITE, MJ_FULL_M = range(6)
+_NAMES = ("mj_step", "mj_kinematics", "mj_inverse", "mj_fwdPosition", "mj_jacSite", "mj_fullM")
+
+_table: np.ndarray | None = None
+
+
+def _library() -> ctypes.CDLL:
+    folder = pathlib.Path(mujoco.__file__).parent
+    candidates = sorted(folder.glob(f"libmujoco.so.{mujoco.__version__}")) or sorted(folder.glob("libmujoco*.so*")) \
+        or sorted(folder.glob("libmujoco*.dylib"))
+    if not candidates:
+        raise RuntimeError(f"no libmujoco shared library next to the mujoco bindings in {folder}")
+    return ctypes.CDLL(str(candidates[0]))
+
+
+def function_table() -> np.ndarray:
+    """int64 addresses of the MuJoCo functions, indexed by the MJ_* slots."""
+    global _table
+    if _table is None:
+        lib = _library()
+        _table = np.array([ctypes.cast(getattr(lib, n), ctypes.c_void_p).value for n in _NAMES], dtype=np.int64)
+    return _table
+
+
+def address(obj) -> int:
+    """The C address of an ``MjModel`` or ``MjData``."""
+    return int(obj._address)
+
+
+_VP = ir.IntType(8).as_pointer()
+
+
+@intrinsic
+def call_model_data(typingctx, fn, m, d):
+    """void fn(const mjModel* m, mjData* d): mj_step, mj_kinematics, mj_inverse, mj_fwdPosition."""
+    sig = types.void(types.int64, types.int64, types.int64)
+
+    def codegen(context, builder, signature, args):
+        fa, ma, da = args
+        fnty = ir.FunctionType(ir.VoidType(), [_VP, _VP])
+        builder.call(builder.inttoptr(fa, fnty.as_pointer()), [builder.inttoptr(ma, _VP), builder.inttoptr(da, _VP)])
+        return context.get_dummy_value()
+    return sig, codegen
+
+
+def _data_ptr(context, builder, arrty, value):
+    return context.make_array(arrty)(context, builder, value=value).data
+
+
+@intrinsic
+def call_jac_site(typingctx, fn, m, d, jacp, jacr, site):
+    """mj_jacSite(m, d, jacp (3, nv), jacr (3, nv), site): both C-contiguous float64."""
+    for arr in (jacp, jacr):
+        if not (isinstance(arr, types.Array) and arr.dtype == types.float64 and arr.layout == "C"):
+            return None
+    sig = types.void(types.int64, types.int64, types.int64, jacp, jacr, types.int64)
+
+    def codegen(context, builder, signature, args):
+        fa, ma, da, jp, jr, s = args
+        dp = ir.DoubleType().as_pointer()
+        fnty = ir.FunctionType(ir.VoidType(), [_VP, _VP, dp, dp, ir.IntType(32)])
+        builder.call(builder.inttoptr(fa, fnty.as_pointer()),
+                     [builder.inttoptr(ma, _VP), builder.inttoptr(da, _VP),
+                      _data_ptr(context, builder, signature.args[3], jp),
+                      _data_ptr(context, builder, signature.args[4], jr), builder.trunc(s, ir.IntType(32))])
+        return context.get_dummy_value()
+    return sig, codegen
+
+
+@intrinsic
+def call_full_m(typingctx, fn, m, d, dst):
+    """mj_fullM(m, d, dst (nv, nv)): the dense mass matrix, C-contiguous float64."""
+    if not (isinstance(dst, types.Array) and dst.dtype == types.float64 and dst.layout == "C"):
+        return None
+    sig = types.void(types.int64, types.int64, types.int64, dst)
+
+    def codegen(context, builder, signature, args):
+        fa, ma, da, out = args
+        dp = ir.DoubleType().as_pointer()
+        fnty = ir.FunctionType(ir.VoidType(), [_VP, _VP, dp])
+        builder.call(builder.inttoptr(fa, fnty.as_pointer()),
+                     [builder.inttoptr(ma, _VP), builder.inttoptr(da, _VP),
+                      _data_ptr(context, builder, signature.args[3], out)])
+        return context.get_dummy_value()
+    return sig, codegen
