@@ -38,11 +38,11 @@ DEBOUNCE_S = 0.03
 
 def heading_axes(hip_l, hip_r):
     """Forward and left unit vectors of the heading frame from the hip positions (world z up)."""
-    right = np.array([hip_r[0] - hip_l[0], hip_r[1] - hip_l[1], 0.0])
-    n = math.hypot(right[0], right[1]) or 1.0
-    right /= n
-    fwd = np.array([-right[1], right[0], 0.0])   # up x right
-    return fwd, -right
+    dx = float(hip_r[0] - hip_l[0])
+    dy = float(hip_r[1] - hip_l[1])
+    n = math.hypot(dx, dy) or 1.0
+    r0, r1 = dx / n, dy / n                      # right (horizontal)
+    return np.array((-r1, r0, 0.0)), np.array((-r0, -r1, -0.0))   # forward = up x right, left
 
 
 @dataclass

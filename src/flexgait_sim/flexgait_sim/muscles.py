@@ -123,9 +123,13 @@ def tendon_force_norm(l_se, l_slack, eps_ref):
     return x * x
 
 
-@nb.njit(cache=True)
-def _ce_velocity(A, l_ce, l_mtu, l_opt, l_slack, v_max, C):
-    """CE velocity [m/s], f_l, f_v, f_se and d v_ce / d l_ce at a state (section 3.3 item 6)."""
+@nb.njit(cache=True, inline="always")
+def _ce_velocity(A, l_ce, l_mtu, l_opt, l_slack, v_max, C, with_jacobian=True):
+    """CE velocity [m/s], f_l, f_v, f_se and d v_ce / d l_ce at a state (section 3.3 item 6).
+
+    ``with_jacobian=False`` skips the derivative (returned as 0): inlined with a constant flag the
+    compiler drops that arithmetic, and v, f_l, f_v, f_se are the same expressions either way.
+    """
     w = C[C_W]
     ln = l_ce / l_opt
     # tendon
@@ -135,38 +139,45 @@ def _ce_velocity(A, l_ce, l_mtu, l_opt, l_slack, v_max, C):
     if l_se > l_slack:
         x = (l_se / l_slack - 1.0) / C[C_EPS]
         fse = x * x
-        dfse = -2.0 * x / (C[C_EPS] * l_slack)
+        if with_jacobian:
+            dfse = -2.0 * x / (C[C_EPS] * l_slack)
     # force-length
     u = (ln - 1.0) / w
     au = abs(u)
     lnc = C[C_LNRES]
     fl = math.exp(lnc * au * au * au)
-    dfl = fl * lnc * 3.0 * au * u / (w * l_opt)   # d f_l / d l_ce
+    dfl = 0.0
+    if with_jacobian:
+        dfl = fl * lnc * 3.0 * au * u / (w * l_opt)   # d f_l / d l_ce
     fpe = 0.0
     dfpe = 0.0
     if ln > 1.0:
         fpe = u * u
-        dfpe = 2.0 * u / (w * l_opt)
+        if with_jacobian:
+            dfpe = 2.0 * u / (w * l_opt)
     fbe = 0.0
     dfbe = 0.0
     if ln < 1.0 - w:
         x = (ln - (1.0 - w)) / (0.5 * w)
         fbe = x * x
-        dfbe = 2.0 * x / (0.5 * w * l_opt)
+        if with_jacobian:
+            dfbe = 2.0 * x / (0.5 * w * l_opt)
     num = fse + fbe
     den = A * fl + fpe + _EPS
     fv = num / den
-    dfv = ((dfse + dfbe) * den - num * (A * dfl + dfpe)) / (den * den)
+    dfv = 0.0
+    if with_jacobian:
+        dfv = ((dfse + dfbe) * den - num * (A * dfl + dfpe)) / (den * den)
     N, K, ecc = C[C_N], C[C_K], C[C_ECC]
     if fv <= 1.0:
         q = 1.0 + K * fv
         vn = (fv - 1.0) / q
-        dvn = (1.0 + K) / (q * q)
+        dvn = (1.0 + K) / (q * q) if with_jacobian else 0.0
     elif fv <= N:
         x = (fv - N) / (N - 1.0)
         q = 1.0 - ecc * K * x
         vn = (x + 1.0) / q
-        dvn = (1.0 + ecc * K) / (q * q) / (N - 1.0)
+        dvn = (1.0 + ecc * K) / (q * q) / (N - 1.0) if with_jacobian else 0.0
     else:
         vn = 1.0 + C[C_FLOOR] * (fv - N)
         dvn = C[C_FLOOR]
@@ -174,11 +185,12 @@ def _ce_velocity(A, l_ce, l_mtu, l_opt, l_slack, v_max, C):
 
 
 # ----------------------------------------------------------------------------- geometry
-@nb.njit(cache=True)
-def mtu_geometry(phi, MP, PJ, PM, PP, l_mtu, r_tau):
+@nb.njit(cache=True, inline="always")
+def mtu_geometry(phi, MP, PJ, PM, PP, l_mtu, r_tau, with_arms=True):
     """MTU lengths and torque moment arms for internal angles ``phi`` (section 3.2).
 
-    Writes ``l_mtu[i]`` [m] and ``r_tau[i, k]`` = d tau_joint / d F for pair k [m], i.e. -s r(phi).
+    Writes ``l_mtu[i]`` [m] and ``r_tau[i, k]`` = d tau_joint / d F for pair k [m], i.e. -s r(phi)
+    (left untouched with ``with_arms=False``: the CE-length ODE needs the lengths alone).
     Constant arm: Delta l = r0 (phi - phi_ref). Variable arm: r = r_max - c0 (phi - phi_max)^2,
     Delta l = c1 + r_max phi - (c0/3)(phi - phi_max)^3 (zero at phi_ref).
     """
@@ -188,7 +200,8 @@ def mtu_geometry(phi, MP, PJ, PM, PP, l_mtu, r_tau):
         for k in range(2):
             model = PM[i, k]
             if model == MODEL_NONE:
-                r_tau[i, k] = 0.0
+                if with_arms:
+                    r_tau[i, k] = 0.0
                 continue
             ph = phi[PJ[i, k]]
             row = PP[i, k]
@@ -200,7 +213,8 @@ def mtu_geometry(phi, MP, PJ, PM, PP, l_mtu, r_tau):
                 r = row[P_RMAX] - row[P_C0] * d * d
                 dl = row[P_C1] + row[P_RMAX] * ph - (row[P_C0] / 3.0) * d * d * d
             L += row[P_S] * row[P_RHO] * dl
-            r_tau[i, k] = -row[P_S] * r
+            if with_arms:
+                r_tau[i, k] = -row[P_S] * r
         l_mtu[i] = L
 
 
@@ -220,7 +234,8 @@ def joint_torques(F, PJ, r_tau, tau):
 def muscle_state_outputs(A, l_ce, l_mtu, MP, C, v_ce, F, f_l, f_v):
     """Sensor-level outputs at the current state: v_ce [m/s], F [N], f_l, f_v."""
     for i in range(A.shape[0]):
-        v, fl, fv, fse, _ = _ce_velocity(A[i], l_ce[i], l_mtu[i], MP[i, L_OPT], MP[i, L_SLACK], MP[i, V_MAX], C)
+        v, fl, fv, fse, _ = _ce_velocity(A[i], l_ce[i], l_mtu[i], MP[i, L_OPT], MP[i, L_SLACK], MP[i, V_MAX], C,
+                                         False)
         v_ce[i] = v
         F[i] = MP[i, F_MAX] * fse
         f_l[i] = fl
@@ -253,25 +268,25 @@ def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu
     # geometry at the first sub-step's start
     for j in range(nj):
         phi_buf[j] = phi0[j]
-    mtu_geometry(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf)
+    mtu_geometry(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf, False)
     for i in range(n):
         lm_start[i] = l_mtu_buf[i]
     for s in range(nsub):
         frac = (s + 1.0) / nsub
         for j in range(nj):
             phi_buf[j] = phi0[j] + (phi1[j] - phi0[j]) * frac
-        mtu_geometry(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf)   # l_MTU at the sub-step's end
+        mtu_geometry(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf, False)   # l_MTU at the sub-step's end
         for i in range(n):
             si = min(max(S[i], smin), smax)
             a0 = A[i]
             a1 = si + (a0 - si) * decay
             lo, ls, vm = MP[i, L_OPT], MP[i, L_SLACK], MP[i, V_MAX]
-            v0, _, _, _, jac = _ce_velocity(a0, l_ce[i], lm_start[i], lo, ls, vm, C)
+            v0, _, _, _, jac = _ce_velocity(a0, l_ce[i], lm_start[i], lo, ls, vm, C, True)
             if jac > 0.0:
                 jac = 0.0
             w = 1.0 / (1.0 - _GAMMA * h * jac)
             k1 = v0 * w
-            v1, _, _, _, _ = _ce_velocity(a1, l_ce[i] + h * k1, l_mtu_buf[i], lo, ls, vm, C)
+            v1, _, _, _, _ = _ce_velocity(a1, l_ce[i] + h * k1, l_mtu_buf[i], lo, ls, vm, C, False)
             k2 = (v1 - 2.0 * k1) * w
             l_ce[i] += h * (1.5 * k1 + 0.5 * k2)
             A[i] = a1

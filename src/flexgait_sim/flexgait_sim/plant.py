@@ -23,6 +23,7 @@ import numpy as np
 
 from . import mjcf
 from .angles import AngleMap
+from .mujoco_native import MJ_STEP, address, call_model_data, function_table
 from .layout import LEFT, RIGHT, Layout
 from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, joint_torques, mtu_geometry,
                       muscle_state_outputs, soft_limit_torques)
@@ -131,6 +132,16 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
 
 
 @nb.njit(cache=True)
+def _step_and_advance(fn, m, d, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi, A, l_ce, S, MP, PJ, PM,
+                      PP, C, dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall):
+    """One tick in one compiled call: mj_step (``fn`` = mujoco_native.function_table(), ``m``/``d``
+    the mjModel/mjData addresses), then _advance in mode 1."""
+    call_model_data(fn[MJ_STEP], m, d)
+    _advance(1, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi, A, l_ce, S, MP, PJ, PM, PP, C,
+             dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall)
+
+
+@nb.njit(cache=True)
 def _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf):
     """Write one afferent sample from the stored muscle and joint state and mjData's sensors."""
     o = OFF
@@ -226,6 +237,10 @@ class Plant:
         self.SA = np.array([m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)] for n in names],
                            dtype=np.int64)
         assert len(self.SA) == SA_SIZE
+        # sensordata address of each body point (the gait measures read them every 10 ms)
+        self._point_adr = {f"{pt}_{leg}": int(self.SA[SA_POINTS + len(mjcf.BODY_POINTS) * li + k])
+                           for li, leg in enumerate(params.legs) for k, pt in enumerate(mjcf.BODY_POINTS)}
+        self._point_adr["trunk_ref"] = int(self.SA[SA_TRUNK_POS])
         sl = params.section("soft_limits")
         ab = params.section("abort")
         c = params.section("contact")
@@ -260,7 +275,16 @@ class Plant:
         self.time = 0.0
         self.tick_index = 0
         self.v_init = float(self._push["default_speed_m_s"])
+        self._push_end_s = float(self._push["duration_s"]) - 1e-9
         self.push_enabled = True
+        # the kernels' arguments after ``mode``: arrays updated in place, never rebound
+        ms = self.muscles
+        self._kargs = (self._qpos, self._qvel, self._qacc, self._sd, self._cfrc, self.JQ, self.JD, self.sign,
+                       self.offset, self.lo, self.hi, self.A, self.l_ce, self.stimulation, ms.MP, ms.PJ, ms.PM, ms.PP,
+                       ms.C, self.dt, self.nsub, self._W, self.r_tau, self._qfrc, self._dof_damping, self._xfrc,
+                       self._bodies, self.sample, self.afferent_layout.offsets, self.SA, self.par, self._fall)
+        self._fn = function_table()
+        self._m_adr, self._d_adr = address(self.model), address(self.data)
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -339,15 +363,14 @@ class Plant:
         self._run_kernel(0)
         return self.sample
 
-    def _run_kernel(self, mode: int) -> None:
+    def _update_push(self) -> None:
         # the push acts for t <= duration_s: during the steps that start before duration_s
-        self.par[2] = 1.0 if self.push_enabled and self.time < float(self._push["duration_s"]) - 1e-9 else 0.0
+        self.par[2] = 1.0 if self.push_enabled and self.time < self._push_end_s else 0.0
         self.par[4] = self.v_init
-        ms = self.muscles
-        _advance(mode, self._qpos, self._qvel, self._qacc, self._sd, self._cfrc, self.JQ, self.JD, self.sign,
-                 self.offset, self.lo, self.hi, self.A, self.l_ce, self.stimulation, ms.MP, ms.PJ, ms.PM, ms.PP,
-                 ms.C, self.dt, self.nsub, self._W, self.r_tau, self._qfrc, self._dof_damping, self._xfrc,
-                 self._bodies, self.sample, self.afferent_layout.offsets, self.SA, self.par, self._fall)
+
+    def _run_kernel(self, mode: int) -> None:
+        self._update_push()
+        _advance(mode, *self._kargs)
 
     # ------------------------------------------------------------------ stepping
     def tick(self, stimulation: np.ndarray) -> np.ndarray:
@@ -357,10 +380,10 @@ class Plant:
         tick overwrites: copy it to keep it). ``self.time`` is then the tick's end time.
         """
         self.stimulation[:] = stimulation
-        mujoco.mj_step(self.model, self.data)
         self.tick_index += 1
         self.time = self.tick_index * self.dt
-        self._run_kernel(1)
+        self._update_push()          # for the step after this one (the kernel's prepare part)
+        _step_and_advance(self._fn, self._m_adr, self._d_adr, *self._kargs)
         return self.sample
 
     def step(self, stimulation: np.ndarray, duration_s: float) -> None:
@@ -383,17 +406,15 @@ class Plant:
     def body_point(self, name: str) -> np.ndarray:
         """World position of a body point (``ankle_l``, ``heel_r``, ``hip_l``, ``ball_r``, ``knee_l``,
         ``trunk_ref``) at the current time."""
-        if name == "trunk_ref":
-            return self._sd[self.SA[SA_TRUNK_POS]:self.SA[SA_TRUNK_POS] + 3].copy()
-        leg = name[-1]
-        pt = name[:-2]
-        li = self.params.legs.index(leg)
-        k = SA_POINTS + 5 * li + mjcf.BODY_POINTS.index(pt)
-        return self._sd[self.SA[k]:self.SA[k] + 3].copy()
+        a = self._point_adr.get(name)
+        if a is None:
+            raise ValueError(f"body point {name!r} is not one of {sorted(self._point_adr)}")
+        return self._sd[a:a + 3].copy()
 
     def body_points(self) -> dict:
-        return {f"{pt}_{leg}": self.body_point(f"{pt}_{leg}") for leg in self.params.legs
-                for pt in mjcf.BODY_POINTS} | {"trunk_ref": self.body_point("trunk_ref")}
+        """All body points (see body_point) by name, each a new array [m]."""
+        sd = self._sd
+        return {n: sd[a:a + 3].copy() for n, a in self._point_adr.items()}
 
     def trunk_velocity(self) -> np.ndarray:
         """Velocity of the trunk reference point [m/s] (world) at the current time."""
