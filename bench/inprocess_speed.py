@@ -12,9 +12,13 @@ then replays each layer alone on the recorded inputs to split the cost:
 The body is kept walking or standing by the parameters; if it falls the loop continues to the
 end (stop_on_fall=False) so every figure covers the same number of ticks.
 
-Usage: python bench/inprocess_speed.py [--duration 5] [--params FILE] [--period-ms 2]
+Every part is timed ``--repeats`` times; the table gives the median (the spread of the full loop
+is printed below it), so one slow moment of a shared machine does not decide the figure.
+
+Usage: python bench/inprocess_speed.py [--duration 20] [--repeats 3] [--params FILE] [--period-ms 2]
 """
 import argparse
+import statistics
 import time
 
 import mujoco
@@ -27,7 +31,8 @@ from flexgait_bringup.verbs.walk import default_parameter_set
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--duration", type=float, default=5.0)
+    ap.add_argument("--duration", type=float, default=20.0)
+    ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--params", default=None)
     ap.add_argument("--period-ms", type=float, default=None, help="planner period [ms] (default: the set's)")
     ap.add_argument("--force-sharing", choices=["network", "exact"], default=None)
@@ -47,8 +52,11 @@ def main():
         rec["aff"].append(sample.copy())
 
     r.run(0.2, stop_on_fall=False)   # warm caches
-    res = r.run(args.duration, stop_on_fall=False)
-    t_full = res.wall_s
+    fulls = []
+    for _ in range(args.repeats):
+        res = r.run(args.duration, stop_on_fall=False)
+        fulls.append(res.wall_s)
+    t_full = statistics.median(fulls)
     n = res.ticks
     # record the streams of one run (separately: recording costs time)
     stims, descs, qfrcs = [], [], []
@@ -71,42 +79,55 @@ def main():
     r.run(args.duration, stop_on_fall=False, on_tick=on_tick)
     r.plant.tick, r.planner.step = orig_tick, orig_step
     aff = np.array(rec["aff"])
-    # --- mujoco alone
     p = r.plant
-    p.reset(initial_speed=ps.control.initial_speed_m_s)
     m, d = p.model, p.data
     qf = d.qfrc_applied
-    t0 = time.perf_counter()
-    for k in range(n):
-        qf[:] = qfrcs[k]
-        mujoco.mj_step(m, d)
-    t_mj = time.perf_counter() - t0
-    # --- plant alone
-    p.reset(initial_speed=ps.control.initial_speed_m_s)
-    t0 = time.perf_counter()
-    for k in range(n):
-        p.tick(stims[k])
-    t_plant = time.perf_counter() - t0
-    # --- spinal alone
+
+    def mujoco_alone():
+        p.reset(initial_speed=ps.control.initial_speed_m_s)
+        t0 = time.perf_counter()
+        for k in range(n):
+            qf[:] = qfrcs[k]
+            mujoco.mj_step(m, d)
+        return time.perf_counter() - t0
+
+    def plant_alone():
+        p.reset(initial_speed=ps.control.initial_speed_m_s)
+        t0 = time.perf_counter()
+        for k in range(n):
+            p.tick(stims[k])
+        return time.perf_counter() - t0
+
     sp = r.spinal
-    sp.reset(aff[0], descs[0])
-    t0 = time.perf_counter()
-    for k in range(n):
-        sp.push_descending(k, descs[k])
-        sp.step(k)
-        sp.push_afferent(k, aff[k])
-    t_spinal = time.perf_counter() - t0
-    # --- planner alone
+
+    def spinal_alone():
+        sp.reset(aff[0], descs[0])
+        t0 = time.perf_counter()
+        for k in range(n):
+            sp.push_descending(k, descs[k])
+            sp.step(k)
+            sp.push_afferent(k, aff[k])
+        return time.perf_counter() - t0
+
     pl = r.planner
-    pl.reset(aff[0])
-    t0 = time.perf_counter()
-    for k in range(n):
-        pl.step(k)
-        pl.push_afferent(k, aff[k])
-    t_planner = time.perf_counter() - t0
+
+    def planner_alone():
+        pl.reset(aff[0])
+        t0 = time.perf_counter()
+        for k in range(n):
+            pl.step(k)
+            pl.push_afferent(k, aff[k])
+        return time.perf_counter() - t0
+
+    def median_of(part):
+        return statistics.median(part() for _ in range(args.repeats))
+
+    t_mj, t_plant, t_spinal, t_planner = (median_of(f) for f in (mujoco_alone, plant_alone, spinal_alone,
+                                                                  planner_alone))
     D = args.duration
     print(f"parameter set {ps.name}; planner period {ps.planner.constants['planner_period_s'] * 1e3:g} ms, force sharing "
-          f"{ps.planner.constants['force_sharing']}; {D} s simulated ({n} ticks); fell: {res.fell}")
+          f"{ps.planner.constants['force_sharing']}; {D} s simulated ({n} ticks); fell: {res.fell}; "
+          f"median of {args.repeats} repeats")
     print("| part | us per 1 ms tick | x real time | share of full loop |")
     print("|---|---|---|---|")
     for name, t in (("mujoco (mj_step alone)", t_mj), ("plant (MuJoCo + MTUs + sensors)", t_plant),
@@ -115,6 +136,7 @@ def main():
     other = t_full - t_plant - t_spinal - t_planner
     print(f"| runner glue (delay lines, measures, loop) | {other / n * 1e6:.1f} | | {other / t_full * 100:.0f} % |")
     print(f"full loop / mujoco alone = {t_full / t_mj:.2f}")
+    print("full loop over the repeats: " + ", ".join(f"{D / t:.1f}x" for t in fulls) + " real time")
 
 
 if __name__ == "__main__":

@@ -26,7 +26,8 @@ def main():
     r = InProcessRunner(ps)
     aff = []
     res = r.run(args.duration, on_tick=lambda run, s: aff.append(s.copy()))
-    t_loop = r.run(args.duration).wall_s
+    # the loop's time: the best of three runs (the first after the recording run still warms caches)
+    t_loop = min(r.run(args.duration).wall_s for _ in range(3))
     n = len(aff)
     out = []
     for method in ("network", "exact"):
