@@ -196,3 +196,25 @@ def test_layout_is_declared_once(params):
     assert lay.layout_id == Layout.from_params(load_model(sagittal=True)).layout_id
     with pytest.raises(KeyError, match="unknown muscle"):
         lay.muscle("SOL_x")
+
+
+def test_the_compiled_tick_equals_mj_step_through_the_bindings(params):
+    """Plant.tick calls mj_step from inside its kernel (flexgait_sim.mujoco_native); the same tick
+    done by hand, mj_step through the Python bindings and then the kernel, must give the same
+    state bit for bit: same library, same inputs, same order. 300 ticks of varying stimulation
+    cover the initial push, landing and foot contacts."""
+    a, b = Plant(params), Plant(params)
+    a.reset(initial_speed=1.2)
+    b.reset(initial_speed=1.2)
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        s = rng.uniform(0.01, 0.6, a.muscles.n)
+        sa = a.tick(s).copy()
+        b.stimulation[:] = s
+        mujoco.mj_step(b.model, b.data)
+        b.tick_index += 1
+        b.time = b.tick_index * b.dt
+        b._run_kernel(1)
+        assert np.array_equal(sa, b.sample)
+    assert np.array_equal(a.data.qpos, b.data.qpos) and np.array_equal(a.l_ce, b.l_ce)
+    assert a.time == b.time and np.abs(a.data.qvel).max() > 0.1   # it moved
