@@ -238,7 +238,7 @@ def test_walk_evaluation_is_deterministic():
     assert not a.fell and a.sim_s == pytest.approx(2.0)
 
 
-def _switch_objective(duration_s, switch_at_s, frozen=("control.initial_speed_m_s",)):
+def _switch_objective(duration_s, switch_at_s, frozen=("control.initial_speed_m_s",), with_rest=False):
     from flexgait_bringup.optimize.evaluation import EvalConfig
     from flexgait_bringup.optimize.layout import StageLayout
     from flexgait_bringup.optimize.objective import WalkObjective
@@ -247,7 +247,8 @@ def _switch_objective(duration_s, switch_at_s, frozen=("control.initial_speed_m_
     start = ParameterSet.load("self_selected")
     layout = StageLayout.build("target", start, frozen=frozen)
     cfg = EvalConfig(stage="target", duration_s=duration_s, cadence_target=CAD_T, step_length_target=SL_T,
-                     switch_from="self_selected" if switch_at_s else "", switch_at_s=tuple(switch_at_s))
+                     switch_from="self_selected" if switch_at_s else "", switch_at_s=tuple(switch_at_s),
+                     switch_with_rest=with_rest)
     return WalkObjective(cfg, start, layout), layout.normalize(start.to_vector())
 
 
@@ -275,6 +276,23 @@ def test_switch_in_evaluation_costs_its_worst_switch():
     worst = max(singles, key=lambda s: s.cost)
     assert r.cost == worst.cost and r.switch_at_s == worst.switch_at_s
     assert r.sim_s == pytest.approx(2.5 + 3.0)
+
+
+def test_switch_in_with_rest_adds_the_walk_from_rest_to_the_worst_of():
+    # the same longer swing: with_rest scores the candidate's own 1.5 s walk from rest as one more
+    # run, so the evaluation is the costliest of that plain evaluation and the switch-in one, and
+    # its simulated time is the sum of both
+    with_rest, z = _switch_objective(1.5, [1.0], with_rest=True)
+    i = with_rest.layout.free_names.index("control.swing_duration_s")
+    z = z.copy()
+    z[i] += 0.15 * with_rest.base.control.swing_duration_s / (with_rest.layout.upper[i] - with_rest.layout.lower[i])
+    r = with_rest(z)
+    switch_only = _switch_objective(1.5, [1.0])[0](z)
+    rest_only = _switch_objective(1.5, [])[0](z)
+    worst = max((rest_only, switch_only), key=lambda s: s.cost)
+    assert r.cost == worst.cost and r.x_fall_m == worst.x_fall_m
+    assert r.switch_at_s == (0.0 if worst is rest_only else 1.0)
+    assert r.sim_s == pytest.approx(1.5 + 2.5)
 
 
 def test_a_frozen_parameter_leaves_the_search():
@@ -319,6 +337,8 @@ def test_optimize_cli_writes_a_parameter_set_with_provenance(tmp_path):
     (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--switch-from", "/nonexistent/from.yaml"],
      "/nonexistent/from.yaml"),
     (["--stage", "self-selected", "--switch-from", "self_selected"], "--switch-from needs stage target"),
+    (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--switch-with-rest"],
+     "--switch-with-rest needs --switch-from"),
 ])
 def test_optimize_cli_rejects_bad_input(tmp_path, args, needle):
     cmd = [sys.executable, "-m", "flexgait_bringup.cli", "optimize", *args, "--out", str(tmp_path / "x.yaml")]

@@ -37,7 +37,8 @@ def test_a_shipped_set_reproduces_its_recorded_evaluation(name):
     cfg = EvalConfig(stage=stage, duration_s=20.0,
                      cadence_target=float(tgt.get("cadence_steps_per_min") or math.nan),
                      step_length_target=float(tgt.get("step_length_m") or math.nan),
-                     switch_from=str(sw.get("from") or ""), switch_at_s=tuple(sw.get("at_s") or ()))
+                     switch_from=str(sw.get("from") or ""), switch_at_s=tuple(sw.get("at_s") or ()),
+                     switch_with_rest=bool(sw.get("with_rest", False)))
     r = evaluate(ps.to_vector(), cfg, ps)
     assert not r.fell
     for key in ("cost", "x_fall_m", "speed_m_s", "cadence_steps_per_min", "step_length_m", "d_steady"):

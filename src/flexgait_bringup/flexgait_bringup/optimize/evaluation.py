@@ -6,8 +6,11 @@ has no noise source; the seed is recorded for provenance).
 A switch-in evaluation (``switch_from`` set) asks what a live gait switch needs: the model walks
 with the ``switch_from`` set, the gait command switches it to the candidate's control set at each
 of ``switch_at_s``, and each run goes on for ``duration_s`` after its switch; the measures are
-those of each run's last 10 s and the evaluation costs as much as its worst switch. Workers keep one runner each and swap
-parameters into it, so an evaluation costs the simulation, not the model construction.
+those of each run's last 10 s and the evaluation costs as much as its worst switch. With
+``switch_with_rest`` the candidate's own ``duration_s`` walk from rest (the plain evaluation) is
+one more run of that worst-of: the set must reach its target from rest (stage 2) and be reachable
+by a switch. Workers keep one runner each and swap parameters into it, so an evaluation costs the
+simulation, not the model construction.
 """
 from __future__ import annotations
 
@@ -37,6 +40,7 @@ class EvalConfig:
     spinal_form: str = "original"
     switch_from: str = ""            # parameter set walked before the switch ("" = walk from rest)
     switch_at_s: tuple = ()          # switch times [s] of a switch-in evaluation
+    switch_with_rest: bool = False   # a switch-in evaluation also scores the walk from rest
 
 
 @dataclass
@@ -54,7 +58,7 @@ class EvalResult:
     error: str = ""
     # largest direction of travel off +x over any 10 s window [deg] (GaitMeasures; nan if shorter)
     max_turn_deg: float = float("nan")
-    # switch-in evaluation: the switch time of the run reported (the worst one)
+    # switch-in evaluation: the switch time of the run reported (the worst one; 0 = the walk from rest)
     switch_at_s: float = float("nan")
 
     def to_dict(self) -> dict:
@@ -124,8 +128,17 @@ def _evaluate_switch_in(full_vector, cfg: EvalConfig, base: ParameterSet) -> Eva
     # the initial speed acts at t = 0 only: the walk before the switch is the start set's own
     control = ps.control.replace(initial_speed_m_s=start.control.initial_speed_m_s)
     r = _runner(cfg, base)
-    r.set_parameters(start)
     worst, sim_s = None, 0.0
+    if cfg.switch_with_rest:
+        r.set_parameters(ps)
+        try:
+            res = r.run(cfg.duration_s)
+        except (ValueError, FloatingPointError, RuntimeError) as exc:
+            return _broken(t0, f"{type(exc).__name__}: {exc}", switch_at_s=0.0)
+        sim_s += res.duration_s
+        worst = _result(res, cfg, t0)
+        worst.switch_at_s = 0.0
+    r.set_parameters(start)
     for t_switch in cfg.switch_at_s:
         try:
             res = r.run(float(t_switch) + cfg.duration_s, [ScheduledCommand(float(t_switch), control, "candidate")])

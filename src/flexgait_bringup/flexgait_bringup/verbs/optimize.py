@@ -39,6 +39,9 @@ def add_arguments(p) -> None:
                         "--switch-at time, measure --duration s after each switch; the worst switch counts")
     p.add_argument("--switch-at", default="9,13,17", metavar="T1,T2,...",
                    help="switch times [s] of the switch-in evaluations (default 9,13,17)")
+    p.add_argument("--switch-with-rest", action="store_true",
+                   help="with --switch-from: the candidate's own walk from rest is one more run of the worst-of "
+                        "(the set must meet its target from rest and be reachable by a switch)")
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
     p.add_argument("--target-cost", type=float, default=None, help="stop once the best cost is at or below this")
     p.add_argument("--model", default="human_3d")
@@ -93,10 +96,14 @@ def main(args) -> int:
                   "planner sections as --from (a live switch changes the control section only)", file=sys.stderr)
             return 2
         frozen = ("control.initial_speed_m_s",)
+    elif args.switch_with_rest:
+        print("flexgait optimize: --switch-with-rest needs --switch-from SET", file=sys.stderr)
+        return 2
     cfg = EvalConfig(stage=args.stage, duration_s=args.duration, model=args.model, sagittal=args.sagittal,
                      cadence_target=args.cadence if args.cadence else float("nan"),
                      step_length_target=args.step_length if args.step_length else float("nan"),
-                     switch_from=str(args.switch_from or ""), switch_at_s=switch_at)
+                     switch_from=str(args.switch_from or ""), switch_at_s=switch_at,
+                     switch_with_rest=bool(args.switch_with_rest))
     layout = StageLayout.build(args.stage, start, frozen=frozen)
     objective = WalkObjective(cfg, start, layout)
     if not (math.isfinite(args.check_duration) and args.check_duration >= 0):
@@ -146,7 +153,8 @@ def main(args) -> int:
                 started_from=str(args.start or "default"), sigma0=args.sigma,
                 target={"cadence_steps_per_min": args.cadence, "step_length_m": args.step_length}
                 if args.stage == "target" else None, sagittal=args.sagittal,
-                switch_in={"from": str(args.switch_from), "at_s": list(switch_at)} if args.switch_from else None)
+                switch_in={"from": str(args.switch_from), "at_s": list(switch_at), "with_rest": bool(args.switch_with_rest)}
+                if args.switch_from else None)
         hist_path.write_text(json.dumps([vars(h) for h in st.history]))
 
     t0 = time.time()
