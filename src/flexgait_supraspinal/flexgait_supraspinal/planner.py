@@ -289,7 +289,7 @@ class Supraspinal:
                  spinal_form: str = "original", fused: bool = True):
         """``fused=False`` runs the network heavy tick as separate calls (MuJoCo through its Python
         bindings between the kernels) instead of one compiled call; both give identical commands
-        (tests/test_planner_parts.py), the fused one in about half the time."""
+        (tests/test_planner_parts.py); the fused one costs about 40 % less (bench/planner_tick.py)."""
         p = model_params if isinstance(model_params, ModelParams) else load_model(model_params or "human_3d")
         self.params = p
         self.fused = bool(fused)
