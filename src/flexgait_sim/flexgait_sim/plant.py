@@ -7,7 +7,7 @@
 
 Timing of one tick (t_k -> t_k+1, dt = world.timestep_s):
   * the muscle forces F(t_k) and the soft limits at t_k act as joint torques over the step;
-  * MuJoCo integrates the body (mj_step2 after an mj_step1 done at the end of the last tick);
+  * MuJoCo integrates the body (mj_step, called from inside the compiled tick);
   * the activation and CE-length ODEs integrate over the same step with the tick's
     stimulation held, the joints moving linearly from phi(t_k) to phi(t_k+1);
   * the afferent sample of t_k is complete (ground reactions are known only after the
@@ -23,8 +23,8 @@ import numpy as np
 
 from . import mjcf
 from .angles import AngleMap
-from .mujoco_native import MJ_STEP, address, call_model_data, function_table
 from .layout import LEFT, RIGHT, Layout
+from .mujoco_native import MJ_STEP, address, call_model_data, function_table
 from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, joint_torques, mtu_geometry,
                       muscle_state_outputs, soft_limit_torques)
 from .params import ModelParams, load_model
