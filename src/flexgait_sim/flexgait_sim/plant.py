@@ -135,7 +135,10 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
 def _step_and_advance(fn, m, d, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi, A, l_ce, S, MP, PJ, PM,
                       PP, C, dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall):
     """One tick in one compiled call: mj_step (``fn`` = mujoco_native.function_table(), ``m``/``d``
-    the mjModel/mjData addresses), then _advance in mode 1."""
+    the mjModel/mjData addresses), then _advance in mode 1.
+
+    The arguments are spelled out, not forwarded as ``*args``: numba packs star-arguments into a
+    tuple, which measured 0.7 us more per tick (about 3 % of it)."""
     call_model_data(fn[MJ_STEP], m, d)
     _advance(1, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi, A, l_ce, S, MP, PJ, PM, PP, C,
              dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall)

@@ -261,7 +261,8 @@ def _heavy_tick_network(fn, sw, early, first, lam_first, dt, a, O, jsw, jst, par
     """A whole heavy tick with the force-sharing network (eqs. 1-8) in one compiled call:
     _internal_models, the network per leg (force_sharing._leg_forces_network), _thresholds.
     Returns 0, or 1 + leg when that leg's torques or angles were not finite (nothing after
-    force sharing is written then)."""
+    force sharing is written then). The argument list repeats _internal_models' on purpose
+    (forwarding ``*args`` costs numba a tuple per call; see plant._step_and_advance)."""
     _internal_models(fn, sw, early, first, a, O, jsw, jst, par,
                      st_m, st_d, st_qpos, st_qadr, st_sign, st_offset, st_ankle, st_foot_xmat,
                      sw_m, sw_d, sw_qpos, sw_qvel, sw_qacc, sw_qadr, sw_dadr, sw_sign, sw_offset, sw_qfrc_inverse,

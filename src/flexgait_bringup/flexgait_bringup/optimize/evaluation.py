@@ -76,6 +76,14 @@ def _broken(t0: float, error: str, sim_s: float = 0.0, switch_at_s: float = floa
                       sim_s=sim_s, wall_s=time.perf_counter() - t0, error=error, switch_at_s=switch_at_s)
 
 
+def _run(r: InProcessRunner, duration_s: float, schedule=None):
+    """``(result, None)``, or ``(None, error)`` for a numerically broken run (which counts as a fall)."""
+    try:
+        return r.run(duration_s, schedule), None
+    except (ValueError, FloatingPointError, RuntimeError) as exc:
+        return None, f"{type(exc).__name__}: {exc}"
+
+
 def _runner(cfg: EvalConfig, base: ParameterSet) -> InProcessRunner:
     key = (cfg.model, cfg.sagittal, cfg.spinal_form, os.getpid())
     r = _RUNNERS.get(key)
@@ -111,10 +119,9 @@ def evaluate(full_vector, cfg: EvalConfig, base: ParameterSet) -> EvalResult:
         return _broken(t0, str(exc))
     r = _runner(cfg, base)
     r.set_parameters(ps)
-    try:
-        res = r.run(cfg.duration_s)
-    except (ValueError, FloatingPointError, RuntimeError) as exc:   # a numerically broken run falls
-        return _broken(t0, f"{type(exc).__name__}: {exc}")
+    res, err = _run(r, cfg.duration_s)
+    if err:
+        return _broken(t0, err)
     return _result(res, cfg, t0)
 
 
@@ -131,19 +138,17 @@ def _evaluate_switch_in(full_vector, cfg: EvalConfig, base: ParameterSet) -> Eva
     worst, sim_s = None, 0.0
     if cfg.switch_with_rest:
         r.set_parameters(ps)
-        try:
-            res = r.run(cfg.duration_s)
-        except (ValueError, FloatingPointError, RuntimeError) as exc:
-            return _broken(t0, f"{type(exc).__name__}: {exc}", switch_at_s=0.0)
+        res, err = _run(r, cfg.duration_s)
+        if err:
+            return _broken(t0, err, switch_at_s=0.0)
         sim_s += res.duration_s
         worst = _result(res, cfg, t0)
         worst.switch_at_s = 0.0
     r.set_parameters(start)
     for t_switch in cfg.switch_at_s:
-        try:
-            res = r.run(float(t_switch) + cfg.duration_s, [ScheduledCommand(float(t_switch), control, "candidate")])
-        except (ValueError, FloatingPointError, RuntimeError) as exc:
-            return _broken(t0, f"{type(exc).__name__}: {exc}", sim_s=sim_s, switch_at_s=float(t_switch))
+        res, err = _run(r, float(t_switch) + cfg.duration_s, [ScheduledCommand(float(t_switch), control, "candidate")])
+        if err:
+            return _broken(t0, err, sim_s=sim_s, switch_at_s=float(t_switch))
         sim_s += res.duration_s
         one = _result(res, cfg, t0)
         one.switch_at_s = float(t_switch)
