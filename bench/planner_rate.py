@@ -1,22 +1,48 @@
 #!/usr/bin/env python3
-"""Planner-rate study: a 10 s walk with the planner's heavy part every 1, 2 (default) and 4 ms.
+"""Planner-rate study: 10 s walks with the planner's heavy part every 1, 2 (default) and 4 ms.
 
-Reports the gait measures of each (cadence, step length and speed over the last 5 s, per step
-from the heel strikes), their differences from the default, and the wall time per simulated
-second, so the rate's cost and its effect on the gait are on one table (docs/PLANNER.md).
+A single 10 s walk is a poor witness: the gait is still settling at 10 s and small early
+differences grow, so changing the initial push's target speed by 0.1 % (it acts only during the
+first second) already moves the measures by up to about 1 step/min, 0.045 m and 0.06 m/s. So each
+period is walked as an ensemble: ``--members`` walks whose v_init is scaled by factors spread evenly
+over +-``--spread`` (the same factors for every period), and the periods are compared by the
+ensemble means of cadence, step length and speed over the last 5 s (per step, from the heel
+strikes), with their standard errors, and by how many members fall. The unperturbed walk's row is
+printed too, and the wall time per simulated second, so cost and effect sit on one table
+(docs/PLANNER.md).
 
-Two more rows give the measures' own sensitivity floor: the default period with the initial push's
-target speed changed by -0.1 % and +0.1 % (a perturbation that acts only in the first second). A
-10 s walk's measures cannot be expected to agree better than that; the largest of those two
-differences per measure is printed as the floor.
-
-Usage: python bench/planner_rate.py [--params FILE] [--duration 10]
+Usage: python bench/planner_rate.py [--params FILE] [--duration 10] [--members 32] [--workers 2]
 """
 import argparse
+import math
+import os
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
 
 from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
+
+KEYS = ("cadence_steps_per_min", "step_length_m", "speed_m_s")
+
+
+def walk(job):
+    params, duration_s, period_ms, v_scale = job
+    ps = ParameterSet.load(params)
+    ps.planner = ps.planner.with_constants(planner_period_s=period_ms / 1000.0)
+    ps.control = ps.control.replace(initial_speed_m_s=ps.control.initial_speed_m_s * v_scale)
+    res = InProcessRunner(ps).run(duration_s)
+    w = res.measures.window_stats(duration_s / 2, duration_s)
+    return period_ms, v_scale, bool(res.fell), [float(w[k]) for k in KEYS], res.wall_s / res.duration_s
+
+
+def mean_se(rows):
+    """Mean and standard error of the mean per measure, over the members that did not fall."""
+    a = np.array([r[3] for r in rows if not r[2]], float)
+    if len(a) < 2:
+        return np.full(3, math.nan), np.full(3, math.nan)
+    return a.mean(0), a.std(0, ddof=1) / math.sqrt(len(a))
 
 
 def main():
@@ -24,38 +50,45 @@ def main():
     ap.add_argument("--params", default=None)
     ap.add_argument("--duration", type=float, default=10.0)
     ap.add_argument("--periods-ms", type=float, nargs="+", default=[1.0, 2.0, 4.0])
-    ap.add_argument("--push-change", type=float, default=0.001, help="relative change of v_init for the floor rows")
+    ap.add_argument("--members", type=int, default=32, help="walks per period (v_init perturbations)")
+    ap.add_argument("--spread", type=float, default=0.005, help="largest relative change of v_init")
+    ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
     args = ap.parse_args()
-    base = ParameterSet.load(args.params or default_parameter_set())
+    params = args.params or default_parameter_set()
+    base = ParameterSet.load(params)
     default_ms = base.planner.constants["planner_period_s"] * 1e3
-    rows = {}
-
-    def walk(p_ms, v_scale=1.0):
-        ps = ParameterSet.load(args.params or default_parameter_set())
-        ps.planner = ps.planner.with_constants(planner_period_s=p_ms / 1000.0)
-        if v_scale != 1.0:
-            ps.control = ps.control.replace(initial_speed_m_s=ps.control.initial_speed_m_s * v_scale)
-        res = InProcessRunner(ps).run(args.duration)
-        return res, res.measures.window_stats(args.duration / 2, args.duration)
-
-    for p_ms in args.periods_ms:
-        rows[f"{p_ms:g}"] = walk(p_ms)
-    for sgn in (-1, 1):
-        rows[f"{default_ms:g}, v_init {sgn * args.push_change * 100:+g} %"] = walk(default_ms, 1.0 + sgn * args.push_change)
-    ref = rows.get(f"{default_ms:g}", next(iter(rows.values())))[1]
-    print(f"parameter set {base.name}, {args.duration} s walks; measures over the last {args.duration / 2:g} s")
+    scales = 1.0 + np.linspace(-args.spread, args.spread, args.members) if args.members > 1 else np.ones(1)
+    jobs = [(params, args.duration, p, 1.0) for p in args.periods_ms]
+    jobs += [(params, args.duration, p, float(s)) for p in args.periods_ms for s in scales if s != 1.0]
+    with ProcessPoolExecutor(args.workers) as ex:
+        out = list(ex.map(walk, jobs))
+    single = {r[0]: r for r in out[:len(args.periods_ms)]}
+    ens = {p: [r for r in out if r[0] == p] for p in args.periods_ms}
+    print(f"parameter set {base.name}, {args.duration:g} s walks, measures over the last {args.duration / 2:g} s; "
+          f"ensembles of {len(ens[args.periods_ms[0]])} walks per period (v_init x 1 +- up to {args.spread * 100:g} %)")
+    print("\nOne walk each (the unperturbed v_init):\n")
+    print("| planner period [ms] | fell | cadence [steps/min] | step length [m] | speed [m/s] | wall per sim s [s] |")
+    print("|---|---|---|---|---|---|")
+    for p in args.periods_ms:
+        _, _, fell, m, wall = single[p]
+        print(f"| {p:g} | {fell} | {m[0]:.2f} | {m[1]:.4f} | {m[2]:.4f} | {wall:.3f} |")
+    ref_m, ref_se = mean_se(ens[default_ms]) if default_ms in ens else mean_se(next(iter(ens.values())))
+    print("\nEnsembles (mean +- standard error over the members that walk; d = difference of the means from "
+          f"the {default_ms:g} ms ensemble, +- the combined standard error):\n")
     print("| planner period [ms] | fell | cadence [steps/min] | step length [m] | speed [m/s] | "
-          "d cadence | d step length [m] | d speed [m/s] | wall per sim s [s] |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    keys = ("cadence_steps_per_min", "step_length_m", "speed_m_s")
-    for p_ms, (res, w) in rows.items():
-        print(f"| {p_ms} | {res.fell} | {w['cadence_steps_per_min']:.2f} | {w['step_length_m']:.4f} | "
-              f"{w['speed_m_s']:.4f} | {w['cadence_steps_per_min'] - ref['cadence_steps_per_min']:+.2f} | "
-              f"{w['step_length_m'] - ref['step_length_m']:+.4f} | {w['speed_m_s'] - ref['speed_m_s']:+.4f} | "
-              f"{res.wall_s / res.duration_s:.3f} |")
-    floor = [max(abs(w[k] - ref[k]) for name, (_, w) in rows.items() if "v_init" in name) for k in keys]
-    print(f"sensitivity floor (largest change from a {args.push_change * 100:g} % change of v_init): "
-          f"cadence {floor[0]:.2f} steps/min, step length {floor[1]:.4f} m, speed {floor[2]:.4f} m/s")
+          "d cadence | d step length [m] | d speed [m/s] |")
+    print("|---|---|---|---|---|---|---|---|")
+    for p, rows in ens.items():
+        m, se = mean_se(rows)
+        d, dse = m - ref_m, np.sqrt(se ** 2 + ref_se ** 2)
+        falls = sum(r[2] for r in rows)
+        print(f"| {p:g} | {falls}/{len(rows)} | {m[0]:.2f} +- {se[0]:.2f} | {m[1]:.4f} +- {se[1]:.4f} | "
+              f"{m[2]:.4f} +- {se[2]:.4f} | {d[0]:+.2f} +- {dse[0]:.2f} | {d[1]:+.4f} +- {dse[1]:.4f} | "
+              f"{d[2]:+.4f} +- {dse[2]:.4f} |")
+    sd = np.array([r[3] for r in ens[default_ms] if not r[2]]).std(0, ddof=1) if default_ms in ens else None
+    if sd is not None:
+        print(f"\nspread of one walk at {default_ms:g} ms (standard deviation over the ensemble): cadence "
+              f"{sd[0]:.2f} steps/min, step length {sd[1]:.4f} m, speed {sd[2]:.4f} m/s")
 
 
 if __name__ == "__main__":
