@@ -24,6 +24,7 @@ from flexgait_spinal.cord import SpinalCord
 from flexgait_supraspinal.control_parameters import ControlParameters
 from flexgait_supraspinal.planner import Supraspinal
 
+from . import state_snapshot
 from .parameter_set import ParameterSet
 
 
@@ -34,6 +35,18 @@ class ScheduledCommand:
     t_s: float
     control: ControlParameters
     label: str = ""
+
+
+@dataclass(frozen=True)
+class RunnerSnapshot:
+    """The whole state of an InProcessRunner after ``tick`` ticks (see state_snapshot)."""
+
+    tick: int
+    record: tuple = field(repr=False)
+
+    @property
+    def t_s(self) -> float:
+        return self.tick * self.record[1].tick_s
 
 
 @dataclass
@@ -100,14 +113,37 @@ class InProcessRunner:
         self.measures = GaitMeasures(tick_s=self.tick_s)
         return s0, cmd0
 
+    def snapshot(self) -> RunnerSnapshot:
+        """The state after the last run (``self.tick`` ticks), to resume from with ``run(resume=...)``
+        as often as wanted: a resumed run equals the uninterrupted one bit for bit."""
+        if self.plant.fallen:
+            raise ValueError("snapshot: the run has fallen; only a walking state can be resumed")
+        return RunnerSnapshot(self.tick, state_snapshot.capture(self))
+
     def run(self, duration_s: float, schedule: list[ScheduledCommand] | None = None, *, stop_on_fall: bool = True,
-            on_tick=None, recorder=None, on_switch=None) -> RunResult:
-        """Simulate ``duration_s`` from the reset state.
+            on_tick=None, recorder=None, on_switch=None, resume: RunnerSnapshot | None = None) -> RunResult:
+        """Simulate from the reset state (or from ``resume``, a snapshot) until ``duration_s``.
 
         ``on_tick(runner, sample)`` sees every tick; ``recorder`` (InProcessRecorder) records the
         run's topics; ``on_switch(tick, command)`` is told when a scheduled command takes effect.
+        With ``resume`` the simulated time goes on from the snapshot's (``duration_s`` is the end
+        time, not a length), scheduled commands must not lie before it, and ``wall_s`` and
+        ``applied`` cover the resumed part only.
         """
-        s0, cmd0 = self.reset()
+        k0 = 0
+        if resume is None:
+            s0, cmd0 = self.reset()
+        else:
+            if resume.record[1] is not self:
+                raise ValueError("resume: the snapshot was taken from another runner")
+            if recorder is not None:
+                raise ValueError("resume: a resumed run cannot be recorded (the bag would miss its start)")
+            early = [c for c in (schedule or []) if c.t_s < resume.t_s - 1e-9]
+            if early:
+                raise ValueError(f"resume: scheduled command at {early[0].t_s} s lies before the snapshot's "
+                                 f"{resume.t_s} s; only later commands can be applied")
+            state_snapshot.restore(resume.record)
+            k0 = resume.tick
         if recorder is not None:
             recorder.start(s0, cmd0)
         plant, spinal, planner, eff, meas = self.plant, self.spinal, self.planner, self.efferent, self.measures
@@ -118,8 +154,8 @@ class InProcessRunner:
         applied = []
         fall_t = float("nan")
         t0 = time.perf_counter()
-        k = 0
-        for k in range(n):
+        k = k0 - 1
+        for k in range(k0, n):
             while pending and pending[0].t_s <= k * self.tick_s + 1e-9:
                 c = pending.pop(0)
                 planner.set_control(c.control)

@@ -10,7 +10,10 @@ those of each run's last 10 s and the evaluation costs as much as its worst swit
 ``switch_with_rest`` the candidate's own ``duration_s`` walk from rest (the plain evaluation) is
 one more run of that worst-of: the set must reach its target from rest (stage 2) and be reachable
 by a switch. Workers keep one runner each and swap parameters into it, so an evaluation costs the
-simulation, not the model construction.
+simulation, not the model construction. The walk before a switch is the same for every candidate,
+so each worker walks it once, keeps a snapshot of the runner at each switch time and resumes each
+switch from it (bit-identical to walking it again: test_runner_snapshot); ``sim_s`` still counts
+the whole of each run scored, ``wall_s`` what it cost.
 """
 from __future__ import annotations
 
@@ -76,10 +79,10 @@ def _broken(t0: float, error: str, sim_s: float = 0.0, switch_at_s: float = floa
                       sim_s=sim_s, wall_s=time.perf_counter() - t0, error=error, switch_at_s=switch_at_s)
 
 
-def _run(r: InProcessRunner, duration_s: float, schedule=None):
+def _run(r: InProcessRunner, duration_s: float, schedule=None, resume=None):
     """``(result, None)``, or ``(None, error)`` for a numerically broken run (which counts as a fall)."""
     try:
-        return r.run(duration_s, schedule), None
+        return r.run(duration_s, schedule, resume=resume), None
     except (ValueError, FloatingPointError, RuntimeError) as exc:
         return None, f"{type(exc).__name__}: {exc}"
 
@@ -94,6 +97,24 @@ def _runner(cfg: EvalConfig, base: ParameterSet) -> InProcessRunner:
 
 
 _FROM_SETS: dict = {}
+_SNAPSHOTS: dict = {}
+
+
+def _start_snapshots(r: InProcessRunner, cfg: EvalConfig, start: ParameterSet) -> dict:
+    """{switch time: snapshot of ``r`` walking ``start`` from rest until then}, walked once per worker."""
+    key = (id(r), cfg.switch_from, tuple(float(t) for t in cfg.switch_at_s))
+    snaps = _SNAPSHOTS.get(key)
+    if snaps is None:
+        snaps, last = {}, None
+        r.set_parameters(start)
+        for t in sorted(set(key[2])):
+            res = r.run(t, resume=last)
+            if res.fell:
+                raise ValueError(f"switch_from: {cfg.switch_from} falls at {res.fall_time_s:.2f} s, before the "
+                                 f"switch at {t} s")
+            last = snaps[t] = r.snapshot()
+        _SNAPSHOTS[key] = snaps
+    return snaps
 
 
 def _switch_from_set(cfg: EvalConfig, base: ParameterSet) -> ParameterSet:
@@ -144,9 +165,10 @@ def _evaluate_switch_in(full_vector, cfg: EvalConfig, base: ParameterSet) -> Eva
         sim_s += res.duration_s
         worst = _result(res, cfg, t0)
         worst.switch_at_s = 0.0
-    r.set_parameters(start)
+    snaps = _start_snapshots(r, cfg, start)
     for t_switch in cfg.switch_at_s:
-        res, err = _run(r, float(t_switch) + cfg.duration_s, [ScheduledCommand(float(t_switch), control, "candidate")])
+        res, err = _run(r, float(t_switch) + cfg.duration_s, [ScheduledCommand(float(t_switch), control, "candidate")],
+                        resume=snaps[float(t_switch)])
         if err:
             return _broken(t0, err, sim_s=sim_s, switch_at_s=float(t_switch))
         sim_s += res.duration_s

@@ -1,0 +1,68 @@
+"""Resuming the in-process runner from a snapshot (state_snapshot): the switch-in evaluations walk
+the same start gait up to each switch time for every candidate, so they resume from snapshots
+taken once; that is only allowed if a resumed run is the uninterrupted run, bit for bit."""
+from __future__ import annotations
+
+import hashlib
+
+import numpy as np
+import pytest
+
+from flexgait_bringup.inprocess import InProcessRunner, ScheduledCommand
+from flexgait_bringup.parameter_set import ParameterSet
+
+
+def _other_control(ps: ParameterSet):
+    # a different swing duration: a switch that visibly changes the gait from the switch on
+    return ps.control.replace(swing_duration_s=ps.control.swing_duration_s * 1.03)
+
+
+class _Trace:
+    """Hash of every afferent sample after ``from_tick`` (the whole state the nervous system sees)."""
+
+    def __init__(self, from_tick: int):
+        self.from_tick, self.h, self.n = from_tick, hashlib.sha256(), 0
+
+    def __call__(self, runner, sample):
+        if runner.plant.tick_index - 1 >= self.from_tick:
+            self.h.update(np.ascontiguousarray(sample).tobytes())
+            self.n += 1
+
+
+def test_a_run_resumed_from_a_snapshot_equals_the_uninterrupted_run():
+    ps = ParameterSet.load("self_selected")
+    t_switch, t_end = 1.5, 3.0
+    k_switch = int(round(t_switch / 0.001))
+    cmd = [ScheduledCommand(t_switch, _other_control(ps), "other")]
+
+    whole = InProcessRunner(ps)
+    ref = _Trace(k_switch)
+    r_ref = whole.run(t_end, cmd, on_tick=ref)
+
+    r = InProcessRunner(ps)
+    r.run(t_switch)
+    snap = r.snapshot()
+    assert snap.tick == k_switch
+    # walk on past the snapshot with the start gait first, so the restore has state to undo
+    r.run(t_end)
+    for _ in range(2):    # one snapshot serves any number of resumes
+        tr = _Trace(k_switch)
+        res = r.run(t_end, cmd, on_tick=tr, resume=snap)
+        assert tr.n == ref.n == int(round((t_end - t_switch) / 0.001))
+        assert tr.h.hexdigest() == ref.h.hexdigest()
+        assert res.distance_m == r_ref.distance_m
+        # repr: exact for floats (shortest round-trip form) and equal for the nan of a first step
+        assert repr(res.measures.steps) == repr(r_ref.measures.steps)
+        assert res.applied == r_ref.applied == [(k_switch, "other")]
+        assert res.ticks == r_ref.ticks
+
+
+def test_resume_refuses_a_command_before_the_snapshot_and_a_foreign_snapshot():
+    ps = ParameterSet.load("self_selected")
+    r = InProcessRunner(ps)
+    r.run(0.2)
+    snap = r.snapshot()
+    with pytest.raises(ValueError, match="before the snapshot"):
+        r.run(0.5, [ScheduledCommand(0.1, ps.control)], resume=snap)
+    with pytest.raises(ValueError, match="another runner"):
+        InProcessRunner(ps).run(0.5, resume=snap)
