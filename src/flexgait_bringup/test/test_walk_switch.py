@@ -111,3 +111,18 @@ def test_switch_robustness_experiment_counts_walks_and_falls():
     # the reference set falls within 4 s in this implementation: a run that falls is not ok
     rows = run(ref, ref, [1.0], [0.0], duration_s=6.0)
     assert rows[0]["fell"] and not rows[0]["ok"] and rows[0]["end_s"] < 6.0
+
+
+def test_switch_robustness_rows_do_not_depend_on_the_workers():
+    from flexgait_bringup.experiments.switch_robustness import run
+
+    ss = ParameterSet.load("self_selected")
+    other = ParameterSet(spinal=ss.spinal, planner=ss.planner, name="longer_swing", library=ss.library,
+                         control=ss.control.replace(swing_duration_s=ss.control.swing_duration_s * 1.05))
+    # each worker walks the start gait once and resumes its switches from snapshots (equal to
+    # walking them from rest: test_runner_snapshot); how the switch times are shared among the
+    # workers must change nothing in the rows, nor their order
+    one = run(ss, other, [1.5, 1.0, 2.0], [0.0, 2.0], duration_s=3.0, workers=1)
+    two = run(ss, other, [1.5, 1.0, 2.0], [0.0, 2.0], duration_s=3.0, workers=2)
+    assert one == two and [(r["transition_s"], r["switch_s"]) for r in one] == \
+        [(0.0, 1.5), (0.0, 1.0), (0.0, 2.0), (2.0, 1.5), (2.0, 1.0), (2.0, 2.0)]

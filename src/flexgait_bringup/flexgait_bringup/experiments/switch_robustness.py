@@ -7,13 +7,17 @@ For each transition time (the planner constant ``gait_transition_s``) and each s
 in-process run of ``--duration`` s that starts with the ``--from`` set and switches to the
 control section of the ``--to`` set. A run succeeds if it neither falls nor its direction of
 travel leaves +x by more than ``--max-turn-deg`` over any 10 s. Deterministic: the same
-arguments print the same table.
+arguments print the same table, whatever ``--workers``: the walk before the switches is walked
+once per worker and transition, and each switch resumes from a snapshot of it (bit-identical to
+walking it again, test_runner_snapshot).
 """
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
@@ -28,21 +32,44 @@ def _times(text: str) -> list[float]:
     return [float(x) for x in text.split(",")]
 
 
-def run(start: ParameterSet, target: ParameterSet, times, transitions, duration_s=100.0, max_turn_deg=45.0):
-    """Rows of {transition_s, switch_s, fell, end_s, max_turn_deg, ok}."""
+def _rows(job):
+    """One transition time and some of the switch times, on one runner."""
+    start, target, tr, times, duration_s, max_turn_deg = job
     control = target.control.replace(initial_speed_m_s=start.control.initial_speed_m_s)
+    ps = ParameterSet(spinal=start.spinal, planner=start.planner.with_constants(gait_transition_s=float(tr)),
+                      control=start.control, name=start.name, library=start.library)
+    runner = InProcessRunner(ps)
+    snaps, last = {}, None
+    for t in sorted(set(times)):
+        if runner.run(t, resume=last).fell:
+            raise ValueError(f"{start.name} falls before the switch at {t} s")
+        last = snaps[t] = runner.snapshot()
     rows = []
-    for tr in transitions:
-        ps = ParameterSet(spinal=start.spinal, planner=start.planner.with_constants(gait_transition_s=float(tr)),
-                          control=start.control, name=start.name, library=start.library)
-        runner = InProcessRunner(ps)
-        for t in times:
-            res = runner.run(duration_s, [ScheduledCommand(t, control, label=target.name)])
-            turn = res.summary()["max_turn_deg"]
-            ok = (not res.fell) and (turn is None or turn <= max_turn_deg)
-            rows.append({"transition_s": float(tr), "switch_s": float(t), "fell": bool(res.fell),
-                         "end_s": res.duration_s, "max_turn_deg": turn, "ok": bool(ok)})
+    for t in times:
+        res = runner.run(duration_s, [ScheduledCommand(t, control, label=target.name)], resume=snaps[t])
+        turn = res.summary()["max_turn_deg"]
+        ok = (not res.fell) and (turn is None or turn <= max_turn_deg)
+        rows.append({"transition_s": float(tr), "switch_s": float(t), "fell": bool(res.fell),
+                     "end_s": res.duration_s, "max_turn_deg": turn, "ok": bool(ok)})
     return rows
+
+
+def run(start: ParameterSet, target: ParameterSet, times, transitions, duration_s=100.0, max_turn_deg=45.0,
+        workers: int = 1):
+    """Rows of {transition_s, switch_s, fell, end_s, max_turn_deg, ok}, ordered by transition, then
+    switch time as given."""
+    times = [float(t) for t in times]
+    n = max(1, min(int(workers), len(times)))
+    # every worker takes every n-th switch time, so the walks before the switches stay short
+    jobs = [(start, target, tr, times[i::n], duration_s, max_turn_deg) for tr in transitions for i in range(n)]
+    if n == 1 and len(transitions) == 1:
+        parts = [_rows(jobs[0])]
+    else:
+        with ProcessPoolExecutor(max(1, int(workers))) as ex:
+            parts = list(ex.map(_rows, jobs))
+    rows = [r for part in parts for r in part]
+    order = {(float(tr), t): (i, j) for i, tr in enumerate(transitions) for j, t in enumerate(times)}
+    return sorted(rows, key=lambda r: order[(r["transition_s"], r["switch_s"])])
 
 
 def main(argv=None) -> int:
@@ -54,6 +81,7 @@ def main(argv=None) -> int:
     p.add_argument("--transitions", default="0,2,5", help="transition times [s], comma list")
     p.add_argument("--duration", type=float, default=100.0)
     p.add_argument("--max-turn-deg", type=float, default=45.0)
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="parallel runs (default: all cores)")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
     try:
@@ -68,7 +96,7 @@ def main(argv=None) -> int:
     if not all(0 <= t < a.duration for t in times):
         print(f"switch_robustness: --times must lie in [0, {a.duration}) s", file=sys.stderr)
         return 2
-    rows = run(start, target, times, transitions, a.duration, a.max_turn_deg)
+    rows = run(start, target, times, transitions, a.duration, a.max_turn_deg, a.workers)
     if a.json:
         print(json.dumps(rows))
         return 0
