@@ -45,11 +45,24 @@ def test_a_shipped_set_reproduces_its_recorded_evaluation(name):
         assert getattr(r, key) == recorded[key], key
 
 
-@pytest.mark.parametrize("name", SETS)
+def _names_a_library(name: str) -> bool:
+    return bool(yaml.safe_load(shipped_path(name).read_text()).get("library"))
+
+
+def test_only_switch_in_sets_stand_outside_a_gait_library():
+    # a set found by switch-in evaluations is kept out of the library on purpose (adding it would
+    # change the gait that library targets such as `make walk`'s interpolate); every other set
+    # must belong to one
+    outside = [n for n in SETS if not _names_a_library(n)]
+    for name in outside:
+        prov = yaml.safe_load(shipped_path(name).read_text())["provenance"]
+        assert prov.get("switch_in", {}).get("from"), f"{name} names no gait library and is no switch-in set"
+    assert len(outside) < len(SETS)
+
+
+@pytest.mark.parametrize("name", [n for n in SETS if _names_a_library(n)])
 def test_a_shipped_set_names_a_library_it_belongs_to(name):
     ps = ParameterSet.load(name)
-    if not ps.library:
-        pytest.skip(f"{name} names no gait library")
     from flexgait_supraspinal.library import GaitLibrary
 
     lib = GaitLibrary.load(ps.library)
