@@ -278,6 +278,21 @@ def test_switch_in_evaluation_costs_its_worst_switch():
     assert r.sim_s == pytest.approx(2.5 + 3.0)
 
 
+def test_switch_in_evaluation_reports_the_largest_turn_of_all_its_runs():
+    # the 100 s check refuses a set that turns after any switch, so the evaluation's max_turn_deg
+    # is the largest over its runs, not only the worst-cost run's (11 s after each switch: the
+    # turn needs a 10 s window; a 2 % longer swing walks on after both switches, a 5 % one falls)
+    both, z = _switch_objective(11.0, [1.0, 2.0])
+    i = both.layout.free_names.index("control.swing_duration_s")
+    z = z.copy()
+    z[i] += 0.02 * both.base.control.swing_duration_s / (both.layout.upper[i] - both.layout.lower[i])
+    r = both(z)
+    singles = [_switch_objective(11.0, [t])[0](z) for t in (1.0, 2.0)]
+    assert all(np.isfinite(s.max_turn_deg) for s in singles)
+    assert singles[0].max_turn_deg != singles[1].max_turn_deg
+    assert r.max_turn_deg == max(s.max_turn_deg for s in singles)
+
+
 def test_switch_in_with_rest_adds_the_walk_from_rest_to_the_worst_of():
     # the same longer swing: with_rest scores the candidate's own 1.5 s walk from rest as one more
     # run, so the evaluation is the costliest of that plain evaluation and the switch-in one, and

@@ -59,7 +59,8 @@ class EvalResult:
     sim_s: float
     wall_s: float
     error: str = ""
-    # largest direction of travel off +x over any 10 s window [deg] (GaitMeasures; nan if shorter)
+    # largest direction of travel off +x over any 10 s window [deg] (GaitMeasures; nan if shorter);
+    # of a switch-in evaluation: the largest over all its runs
     max_turn_deg: float = float("nan")
     # switch-in evaluation: the switch time of the run reported (the worst one; 0 = the walk from rest)
     switch_at_s: float = float("nan")
@@ -156,7 +157,7 @@ def _evaluate_switch_in(full_vector, cfg: EvalConfig, base: ParameterSet) -> Eva
     # the initial speed acts at t = 0 only: the walk before the switch is the start set's own
     control = ps.control.replace(initial_speed_m_s=start.control.initial_speed_m_s)
     r = _runner(cfg, base)
-    worst, sim_s = None, 0.0
+    worst, sim_s, turns = None, 0.0, []
     if cfg.switch_with_rest:
         r.set_parameters(ps)
         res, err = _run(r, cfg.duration_s)
@@ -165,6 +166,7 @@ def _evaluate_switch_in(full_vector, cfg: EvalConfig, base: ParameterSet) -> Eva
         sim_s += res.duration_s
         worst = _result(res, cfg, t0)
         worst.switch_at_s = 0.0
+        turns.append(worst.max_turn_deg)
     snaps = _start_snapshots(r, cfg, start)
     for t_switch in cfg.switch_at_s:
         res, err = _run(r, float(t_switch) + cfg.duration_s, [ScheduledCommand(float(t_switch), control, "candidate")],
@@ -174,9 +176,12 @@ def _evaluate_switch_in(full_vector, cfg: EvalConfig, base: ParameterSet) -> Eva
         sim_s += res.duration_s
         one = _result(res, cfg, t0)
         one.switch_at_s = float(t_switch)
+        turns.append(one.max_turn_deg)
         if worst is None or one.cost > worst.cost:
             worst = one
     worst.sim_s, worst.wall_s = sim_s, time.perf_counter() - t0
+    # the largest turn of any run (not only the worst run's), so a check on it sees every switch
+    worst.max_turn_deg = max((t for t in turns if math.isfinite(t)), default=float("nan"))
     return worst
 
 

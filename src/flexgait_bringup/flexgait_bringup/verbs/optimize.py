@@ -42,6 +42,9 @@ def add_arguments(p) -> None:
     p.add_argument("--switch-with-rest", action="store_true",
                    help="with --switch-from: the candidate's own walk from rest is one more run of the worst-of "
                         "(the set must meet its target from rest and be reachable by a switch)")
+    p.add_argument("--check-all-switches", action="store_true",
+                   help="with --switch-from: the check walks --check-duration s after every --switch-at time "
+                        "(and from rest with --switch-with-rest), not only after the first")
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
     p.add_argument("--target-cost", type=float, default=None, help="stop once the best cost is at or below this")
     p.add_argument("--model", default="human_3d")
@@ -113,9 +116,11 @@ def main(args) -> int:
     checks: dict = {}
     accept = None
     if args.check_duration > 0:
-        # a switch-in optimization checks the first switch: check_duration s of walking after it
+        # a switch-in optimization checks the first switch (or, with --check-all-switches, every
+        # one): check_duration s of walking after it
+        check_at = cfg.switch_at_s if args.check_all_switches else cfg.switch_at_s[:1]
         check_objective = WalkObjective(dataclasses.replace(cfg, duration_s=args.check_duration,
-                                                            switch_at_s=cfg.switch_at_s[:1]), start, layout)
+                                                            switch_at_s=check_at), start, layout)
 
         def accept(z, result):
             if result.fell:      # a fall in the evaluation is a fall; nothing to check
@@ -153,7 +158,8 @@ def main(args) -> int:
                 started_from=str(args.start or "default"), sigma0=args.sigma,
                 target={"cadence_steps_per_min": args.cadence, "step_length_m": args.step_length}
                 if args.stage == "target" else None, sagittal=args.sagittal,
-                switch_in={"from": str(args.switch_from), "at_s": list(switch_at), "with_rest": bool(args.switch_with_rest)}
+                switch_in={"from": str(args.switch_from), "at_s": list(switch_at), "with_rest": bool(args.switch_with_rest),
+                           "check_all_switches": bool(args.check_all_switches)}
                 if args.switch_from else None)
         hist_path.write_text(json.dumps([vars(h) for h in st.history]))
 
