@@ -37,3 +37,8 @@ def test_graph_switches_to_a_library_target_and_walks_on(tmp_path):
     assert (m.target_cadence_steps_per_min, m.target_step_length_m) == (110.0, 0.68)
     assert "library" in m.source and len(m.neighbour_rows) == 4
     assert abs(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 - 5.0) < 1e-9
+    # the planner's answer to the start-up schedule is in the bag too (a recorder that joined after
+    # the answer still gets it: the status topic keeps its history for late joiners)
+    answers = [m for _, _, m in BagReader(g["bag"]).messages(topics=["/gait_command_status"])]
+    assert [(a.command_id, a.accepted) for a in answers] == [(1, True)]
+    assert abs(answers[0].applied_at_s - 5.0) < 1e-9

@@ -17,8 +17,11 @@ LATCHED_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=History
 # gait commands: a schedule sent at start-up must reach a planner or recorder that joins late
 COMMAND_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=200,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# the answers to them: kept for late joiners too, or a recorder that subscribes after the planner
+# answered a start-up schedule records none of the answers (a 120 s walk with four --switch-to
+# commands recorded 0 statuses); a client that waits for its own answer filters by command_id
 STATUS_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=200,
-                        durability=DurabilityPolicy.VOLATILE)
+                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
 HEARTBEAT_QOS = QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST, depth=20,
                            durability=DurabilityPolicy.VOLATILE)
 
