@@ -354,6 +354,8 @@ def test_optimize_cli_writes_a_parameter_set_with_provenance(tmp_path):
     (["--stage", "self-selected", "--switch-from", "self_selected"], "--switch-from needs stage target"),
     (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--switch-with-rest"],
      "--switch-with-rest needs --switch-from"),
+    (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--check-all-switches"],
+     "--check-all-switches needs --switch-from"),
 ])
 def test_optimize_cli_rejects_bad_input(tmp_path, args, needle):
     cmd = [sys.executable, "-m", "flexgait_bringup.cli", "optimize", *args, "--out", str(tmp_path / "x.yaml")]

@@ -43,8 +43,13 @@ def test_a_run_resumed_from_a_snapshot_equals_the_uninterrupted_run():
     r.run(t_switch)
     snap = r.snapshot()
     assert snap.tick == k_switch
-    # walk on past the snapshot with the start gait first, so the restore has state to undo
+    # walk on past the snapshot with the start gait, then from rest with another control set (what
+    # a switch-in evaluation does between its resumes), so the restore has state to undo
     r.run(t_end)
+    other = ParameterSet.load("self_selected")
+    other.control = _other_control(ps)
+    r.set_parameters(other)
+    r.run(1.0)
     for _ in range(2):    # one snapshot serves any number of resumes
         tr = _Trace(k_switch)
         res = r.run(t_end, cmd, on_tick=tr, resume=snap)

@@ -102,6 +102,9 @@ def main(args) -> int:
     elif args.switch_with_rest:
         print("flexgait optimize: --switch-with-rest needs --switch-from SET", file=sys.stderr)
         return 2
+    if args.check_all_switches and not args.switch_from:
+        print("flexgait optimize: --check-all-switches needs --switch-from SET", file=sys.stderr)
+        return 2
     cfg = EvalConfig(stage=args.stage, duration_s=args.duration, model=args.model, sagittal=args.sagittal,
                      cadence_target=args.cadence if args.cadence else float("nan"),
                      step_length_target=args.step_length if args.step_length else float("nan"),
