@@ -252,6 +252,14 @@ def _switch_objective(duration_s, switch_at_s, frozen=("control.initial_speed_m_
     return WalkObjective(cfg, start, layout), layout.normalize(start.to_vector())
 
 
+def _longer_swing(obj, z, fraction):
+    """``z`` with the swing duration ``fraction`` longer than the gait in force (normalized units)."""
+    i = obj.layout.free_names.index("control.swing_duration_s")
+    z = z.copy()
+    z[i] += fraction * obj.base.control.swing_duration_s / (obj.layout.upper[i] - obj.layout.lower[i])
+    return z
+
+
 def test_switch_in_evaluation_of_the_set_in_force_is_the_plain_walk():
     # switching the self-selected gait to itself changes nothing (the transition blends
     # a + u (b - a) with b = a, bit-exact): a switch at 1 s plus 2 s after it is the plain 3 s walk
@@ -267,9 +275,7 @@ def test_switch_in_evaluation_costs_its_worst_switch():
     # a swing 15 % longer than the gait in force, switched in at 1 s or at 1.5 s: the two runs
     # differ, and the evaluation is the costlier of the two single-switch evaluations
     both, z = _switch_objective(1.5, [1.0, 1.5])
-    i = both.layout.free_names.index("control.swing_duration_s")
-    z = z.copy()
-    z[i] += 0.15 * both.base.control.swing_duration_s / (both.layout.upper[i] - both.layout.lower[i])
+    z = _longer_swing(both, z, 0.15)
     r = both(z)
     singles = [_switch_objective(1.5, [t])[0](z) for t in (1.0, 1.5)]
     assert singles[0].to_dict()["x_fall_m"] != singles[1].to_dict()["x_fall_m"]
@@ -283,9 +289,7 @@ def test_switch_in_evaluation_reports_the_largest_turn_of_all_its_runs():
     # is the largest over its runs, not only the worst-cost run's (11 s after each switch: the
     # turn needs a 10 s window; a 2 % longer swing walks on after both switches, a 5 % one falls)
     both, z = _switch_objective(11.0, [1.0, 2.0])
-    i = both.layout.free_names.index("control.swing_duration_s")
-    z = z.copy()
-    z[i] += 0.02 * both.base.control.swing_duration_s / (both.layout.upper[i] - both.layout.lower[i])
+    z = _longer_swing(both, z, 0.02)
     r = both(z)
     singles = [_switch_objective(11.0, [t])[0](z) for t in (1.0, 2.0)]
     assert all(np.isfinite(s.max_turn_deg) for s in singles)
@@ -298,9 +302,7 @@ def test_switch_in_with_rest_adds_the_walk_from_rest_to_the_worst_of():
     # run, so the evaluation is the costliest of that plain evaluation and the switch-in one, and
     # its simulated time is the sum of both
     with_rest, z = _switch_objective(1.5, [1.0], with_rest=True)
-    i = with_rest.layout.free_names.index("control.swing_duration_s")
-    z = z.copy()
-    z[i] += 0.15 * with_rest.base.control.swing_duration_s / (with_rest.layout.upper[i] - with_rest.layout.lower[i])
+    z = _longer_swing(with_rest, z, 0.15)
     r = with_rest(z)
     switch_only = _switch_objective(1.5, [1.0])[0](z)
     rest_only = _switch_objective(1.5, [])[0](z)
