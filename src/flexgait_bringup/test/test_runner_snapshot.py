@@ -71,3 +71,30 @@ def test_resume_refuses_a_command_before_the_snapshot_and_a_foreign_snapshot():
         r.run(0.5, [ScheduledCommand(0.1, ps.control)], resume=snap)
     with pytest.raises(ValueError, match="another runner"):
         InProcessRunner(ps).run(0.5, resume=snap)
+
+
+def test_state_snapshot_restores_in_place_and_forgets_later_attributes():
+    # the rules of state_snapshot on a small object tree: arrays and containers come back in place
+    # (a kernel's bound tuple still sees them), a read-only array is left alone, an attribute set
+    # after the capture is removed, and a restore can be repeated
+    from flexgait_bringup import state_snapshot
+
+    class Leaf:
+        pass
+
+    Leaf.__module__ = "flexgait_bringup.tree"   # one of the project's own objects: walked into
+    leaf, root = Leaf(), Leaf()
+    leaf.x = np.arange(3.0)
+    const = np.ones(2)
+    const.setflags(write=False)
+    root.leaf, root.const, root.n, root.hist = leaf, const, 1, [1, 2]
+    root.bound = (leaf.x,)
+    rec = state_snapshot.capture(root)
+    for _ in range(2):
+        leaf.x[:] = -1.0
+        root.n, root.hist, root.late = 5, [9], "added"
+        root.hist.append(3)
+        state_snapshot.restore(rec)
+        assert root.leaf is leaf and root.bound[0] is leaf.x
+        np.testing.assert_array_equal(root.bound[0], [0.0, 1.0, 2.0])
+        assert root.n == 1 and root.hist == [1, 2] and not hasattr(root, "late") and root.const is const
