@@ -45,8 +45,12 @@ class RunnerSnapshot:
     record: tuple = field(repr=False)
 
     @property
+    def runner(self) -> "InProcessRunner":
+        return self.record[1]          # state_snapshot's record of the runner: (kind, object, state)
+
+    @property
     def t_s(self) -> float:
-        return self.tick * self.record[1].tick_s
+        return self.tick * self.runner.tick_s
 
 
 @dataclass
@@ -120,6 +124,17 @@ class InProcessRunner:
             raise ValueError("snapshot: the run has fallen; only a walking state can be resumed")
         return RunnerSnapshot(self.tick, state_snapshot.capture(self))
 
+    def snapshots_at(self, times_s, name: str = "the walk") -> dict:
+        """Walk the parameters in force from rest and take a snapshot at each of ``times_s``:
+        {time [s]: snapshot}, walked once up to the latest. Raises ValueError if it falls before one."""
+        snaps, last = {}, None
+        for t in sorted({float(t) for t in times_s}):
+            res = self.run(t, resume=last)
+            if res.fell:
+                raise ValueError(f"{name} falls at {res.fall_time_s:.2f} s, before {t} s")
+            last = snaps[t] = self.snapshot()
+        return snaps
+
     def run(self, duration_s: float, schedule: list[ScheduledCommand] | None = None, *, stop_on_fall: bool = True,
             on_tick=None, recorder=None, on_switch=None, resume: RunnerSnapshot | None = None) -> RunResult:
         """Simulate from the reset state (or from ``resume``, a snapshot) until ``duration_s``.
@@ -134,7 +149,7 @@ class InProcessRunner:
         if resume is None:
             s0, cmd0 = self.reset()
         else:
-            if resume.record[1] is not self:
+            if resume.runner is not self:
                 raise ValueError("resume: the snapshot was taken from another runner")
             if recorder is not None:
                 raise ValueError("resume: a resumed run cannot be recorded (the bag would miss its start)")

@@ -39,11 +39,7 @@ def _rows(job):
     ps = ParameterSet(spinal=start.spinal, planner=start.planner.with_constants(gait_transition_s=float(tr)),
                       control=start.control, name=start.name, library=start.library)
     runner = InProcessRunner(ps)
-    snaps, last = {}, None
-    for t in sorted(set(times)):
-        if runner.run(t, resume=last).fell:
-            raise ValueError(f"{start.name} falls before the switch at {t} s")
-        last = snaps[t] = runner.snapshot()
+    snaps = runner.snapshots_at(times, name=start.name)
     rows = []
     for t in times:
         res = runner.run(duration_s, [ScheduledCommand(t, control, label=target.name)], resume=snaps[t])
@@ -60,7 +56,7 @@ def run(start: ParameterSet, target: ParameterSet, times, transitions, duration_
     switch time as given."""
     times = [float(t) for t in times]
     n = max(1, min(int(workers), len(times)))
-    # every worker takes every n-th switch time, so the walks before the switches stay short
+    # every worker takes every n-th switch time, so each gets early and late switches alike
     jobs = [(start, target, tr, times[i::n], duration_s, max_turn_deg) for tr in transitions for i in range(n)]
     if n == 1 and len(transitions) == 1:
         parts = [_rows(jobs[0])]

@@ -106,15 +106,8 @@ def _start_snapshots(r: InProcessRunner, cfg: EvalConfig, start: ParameterSet) -
     key = (id(r), cfg.switch_from, tuple(float(t) for t in cfg.switch_at_s))
     snaps = _SNAPSHOTS.get(key)
     if snaps is None:
-        snaps, last = {}, None
         r.set_parameters(start)
-        for t in sorted(set(key[2])):
-            res = r.run(t, resume=last)
-            if res.fell:
-                raise ValueError(f"switch_from: {cfg.switch_from} falls at {res.fall_time_s:.2f} s, before the "
-                                 f"switch at {t} s")
-            last = snaps[t] = r.snapshot()
-        _SNAPSHOTS[key] = snaps
+        snaps = _SNAPSHOTS[key] = r.snapshots_at(key[2], name=f"switch_from: {cfg.switch_from}")
     return snaps
 
 
