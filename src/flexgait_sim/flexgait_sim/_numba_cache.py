@@ -16,8 +16,8 @@ CORE_PACKAGES = ("flexgait_sim", "flexgait_spinal", "flexgait_supraspinal")
 
 
 def _source_hash() -> str:
-    """Hash of every core module that holds compiled code (imports numba); edits elsewhere (the
-    nodes, the CLI) keep the cache."""
+    """Hash of every core module that holds compiled code (imports numba or the project's
+    ``compiled.kernel`` decorator); edits elsewhere (the nodes, the CLI) keep the cache."""
     h = hashlib.sha256()
     for name in CORE_PACKAGES:
         try:
@@ -29,7 +29,7 @@ def _source_hash() -> str:
         for loc in spec.submodule_search_locations:
             for f in sorted(pathlib.Path(loc).rglob("*.py")):
                 text = f.read_bytes()
-                if b"numba" not in text:
+                if b"numba" not in text and b"import kernel" not in text:
                     continue
                 h.update(str(f.relative_to(loc)).encode())
                 h.update(text)

@@ -11,10 +11,10 @@ import pathlib
 from dataclasses import dataclass
 from importlib import resources
 
-import numba as nb
 import numpy as np
 import yaml
 
+from .compiled import kernel
 from .layout import Layout
 from .signals import AfferentLayout
 
@@ -23,7 +23,7 @@ class DelayError(RuntimeError):
     """A delayed sample was asked for before it arrived (or after it was overwritten)."""
 
 
-@nb.njit(cache=True)
+@kernel
 def _gather(ring, tick_of_row, delays, tick, initial, out):
     cap = ring.shape[0]
     ok = True

@@ -17,24 +17,24 @@ Leg load F_s, from the forces and torque moment arms r(phi) of VAS (knee) and SO
 """
 from __future__ import annotations
 
-import numba as nb
+from flexgait_sim.compiled import kernel
 
 PARAMETERS = ("fmch_gain_RF", "fmch_gain_HAM")   # spinal parameters 22-23
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def leg_torque(F_VAS_n, F_SOL_n, r_VAS_m, r_SOL_m):
     """Extensor torque of the stance leg's monoarticular anti-gravity muscles F_VAS r_VAS + F_SOL r_SOL [N m]."""
     return F_VAS_n * r_VAS_m + F_SOL_n * r_SOL_m
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def leg_torque_normalized(F_VAS_n, F_SOL_n, r_VAS_m, r_SOL_m, F_max_VAS_n, F_max_SOL_n):
     """T_hat = (F_VAS r_VAS + F_SOL r_SOL) / (F_max,VAS r_VAS + F_max,SOL r_SOL), in [0, ~1] (original, 3.4)."""
     return leg_torque(F_VAS_n, F_SOL_n, r_VAS_m, r_SOL_m) / leg_torque(F_max_VAS_n, F_max_SOL_n, r_VAS_m, r_SOL_m)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def compliant_hip(F_s, theta_hip_rad, theta_ref_rad, gain_RF, gain_HAM, upper):
     """(S_RF, S_HAM) of eq. 10, each limited to [0, upper] (original: upper = 1; paper: no limit, inf)."""
     e = F_s * (theta_hip_rad - theta_ref_rad)

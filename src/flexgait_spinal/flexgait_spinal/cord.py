@@ -31,9 +31,9 @@ from __future__ import annotations
 import math
 import pathlib
 
-import numba as nb
 import numpy as np
 
+from flexgait_sim.compiled import kernel
 from flexgait_sim.delays import DelayError, DelayLine, Pathways
 from flexgait_sim.layout import LEGS, Layout, Named
 from flexgait_sim.muscles import F_MAX, L_OPT, MuscleSet, mtu_geometry
@@ -77,7 +77,7 @@ PI_BASIS, PI_CL, PI_CLLAT, PI_PKO, PI_FMCH, PI_LAT = range(6)
 ERR_NONE, ERR_PHASE, ERR_NONFINITE = 0, 1, 2
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def _spinal_tick(aff, desc, P, PI, C, O, M, J, G, MP, PJ, PM, PP, l_mtu, r_tau, XS, XL, FL, form, out, sig):
     """One tick of the whole cord from the delayed afferent sample ``aff`` and command ``desc``.
 

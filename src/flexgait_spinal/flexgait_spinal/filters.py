@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
+from flexgait_sim.compiled import kernel
 
 
 def lpf_coefficient(dt_s: float, time_constant_s: float) -> float:
@@ -27,13 +27,13 @@ def lpf_coefficient(dt_s: float, time_constant_s: float) -> float:
     return 1.0 - math.exp(-dt_s / time_constant_s)
 
 
-@nb.njit(cache=True, inline="always", error_model="numpy")
+@kernel(inline="always")
 def lpf_update(state, u, a):
     """y_k = y_{k-1} + a (u_k - y_{k-1})."""
     return state + a * (u - state)
 
 
-@nb.njit(cache=True, inline="always", error_model="numpy")
+@kernel(inline="always")
 def filtered_derivative(u, lpf_state, time_constant_s):
     """d_k = (u_k - y_k)/T with y_k the already updated low-pass state of u (same T)."""
     return (u - lpf_state) / time_constant_s

@@ -11,14 +11,14 @@ and the efferent message accept [0.001, 1] only); eq. 13 itself has no upper lim
 """
 from __future__ import annotations
 
-import numba as nb
+from flexgait_sim.compiled import kernel
 
 # The muscles the spinal cord knows, in the order of the basis stimulations p1-p11.
 SPINAL_MUSCLES = ("HAB", "HAD", "HFL", "GLU", "HAM", "RF", "VAS", "BFSH", "GAS", "SOL", "TA")
 PARAMETERS = tuple(f"basis_stim_{m}" for m in SPINAL_MUSCLES)   # spinal parameters 1-11
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def integrate_original(S_str, S_stance, basis, stance, module_lo, module_hi, out_lo, out_hi):
     """Original form of one muscle: clip(S_STR + clip(B + S_stance, lo_m, hi_m), lo, hi) in stance,
     clip(S_STR, lo, hi) in swing."""
@@ -28,7 +28,7 @@ def integrate_original(S_str, S_stance, basis, stance, module_lo, module_hi, out
     return min(max(s, out_lo), out_hi)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def integrate_paper(S_str, S_stance, stance, out_lo, out_hi):
     """Paper eq. 13 for one muscle, S_STR + [S_stance]^+ in stance and S_STR in swing, then limited to
     the muscle model's range [out_lo, out_hi]."""

@@ -14,13 +14,13 @@ The signal x differs between the forms:
 """
 from __future__ import annotations
 
-import numba as nb
+from flexgait_sim.compiled import kernel
 
 PARAMETERS = ("pko_gain_HAM", "pko_lBFSH_offset_VAS", "pko_gain_VAS",   # spinal parameters 16-21
               "pko_lBFSH_offset_BFSH", "pko_gain_BFSH", "pko_gain_GAS")
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def knee_overextension(F_HAM_n, x, F_GAS_n, gain_HAM, threshold_VAS, gain_VAS, threshold_BFSH, gain_BFSH,
                        gain_GAS):
     """(S_HAM, S_VAS, S_BFSH, S_GAS) of module M2 for one stance leg; x as in the module docstring."""

@@ -15,20 +15,20 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
+from flexgait_sim.compiled import kernel
 
 PARAMETERS = ("lat_trunk_kp_HAB", "lat_trunk_kd_HAB", "lat_trunk_kp_HAD", "lat_trunk_kd_HAD")  # 24-27
 MIRROR = (-1.0, 1.0)   # factor on phi and phi_dot for the left (0) and right (1) stance leg
 
 
-@nb.njit(cache=True, inline="always", error_model="numpy")
+@kernel(inline="always")
 def _trunk_y_axis(qw, qx, qy, qz):
     # second column of the rotation matrix of the normalized quaternion
     n2 = qw * qw + qx * qx + qy * qy + qz * qz
     return (2.0 * (qx * qy - qw * qz) / n2, 1.0 - 2.0 * (qx * qx + qz * qz) / n2, 2.0 * (qy * qz + qw * qx) / n2)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def trunk_roll(qw, qx, qy, qz):
     """phi_lat = asin(z component of the trunk's y axis) [rad]; > 0 when the right hip is lower."""
     _, _, yz = _trunk_y_axis(qw, qx, qy, qz)
@@ -39,7 +39,7 @@ def trunk_roll(qw, qx, qy, qz):
     return math.asin(yz)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def trunk_roll_rate(qw, qx, qy, qz, wx, wy, wz):
     """d phi_lat/dt [rad/s] from the world-frame angular velocity: d(y_z)/dt = (omega x y)_z, divided
     by cos(phi_lat) = sqrt(y_x^2 + y_y^2)."""
@@ -48,7 +48,7 @@ def trunk_roll_rate(qw, qx, qy, qz, wx, wy, wz):
     return (wx * yy - wy * yx) / max(c, 1e-12)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def lateral_balance(phi_rad, phi_dot_rad_s, kp_HAB, kd_HAB, kp_HAD, kd_HAD):
     """(S_HAB, S_HAD) for a stance leg; phi and phi_dot already multiplied by the leg's MIRROR factor."""
     return (max(-(kp_HAB * phi_rad + kd_HAB * phi_dot_rad_s), 0.0),

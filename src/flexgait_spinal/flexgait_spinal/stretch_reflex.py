@@ -15,24 +15,25 @@ business: flexgait_spinal.cord feeds them per form (docs/SPINAL.md).
 """
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
+from flexgait_sim.compiled import kernel
 
-@nb.njit(cache=True, error_model="numpy")
+
+@kernel
 def stretch_reflex_drive(l_ce_m, v_ce_m_s, threshold_m, threshold_rate_m_s, K_l_per_m, K_v_s_per_m, h):
     """The unlimited drive K_l (l_ce - lambda) + K_v (v_ce - dlambda/dt) - h (inside eq. 12's bracket)."""
     return K_l_per_m * (l_ce_m - threshold_m) + K_v_s_per_m * (v_ce_m_s - threshold_rate_m_s) - h
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def stretch_reflex_paper(l_ce_m, v_ce_m_s, threshold_m, threshold_rate_m_s, K_l_per_m, K_v_s_per_m, h):
     """Paper eq. 12: S_STR = [K_l (l_ce - lambda) + K_v (v_ce - dlambda/dt) - h]^+ (no upper limit)."""
     return np.maximum(stretch_reflex_drive(l_ce_m, v_ce_m_s, threshold_m, threshold_rate_m_s,
                                            K_l_per_m, K_v_s_per_m, h), 0.0)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def stretch_reflex_original(l_ce_m, v_ce_m_s, threshold_m, threshold_rate_m_s, K_l_per_m, K_v_s_per_m):
     """Implemented form [S] (MODEL_REFERENCE 4.1): S_STR = clip(K_l (l_ce - lambda) + K_v (v_ce - dlambda/dt), 0, 1).
 
@@ -43,7 +44,7 @@ def stretch_reflex_original(l_ce_m, v_ce_m_s, threshold_m, threshold_rate_m_s, K
     return np.minimum(np.maximum(d, 0.0), 1.0)
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def threshold_from_stimulation(stimulation, l_ce_m, K_l_per_m, h):
     """Inversion of the length term (paper eq. 8, MODEL_REFERENCE 5.7): lambda = l_ce - (S + h)/K_l [m].
 
@@ -53,7 +54,7 @@ def threshold_from_stimulation(stimulation, l_ce_m, K_l_per_m, h):
     return l_ce_m - (stimulation + h) / K_l_per_m
 
 
-@nb.njit(cache=True, error_model="numpy")
+@kernel
 def descending_command_u(threshold_m):
     """The paper's descending command u = -lambda [m] (eq. 8/12 notation)."""
     return -threshold_m

@@ -28,11 +28,11 @@ import pathlib
 from dataclasses import dataclass
 from importlib import resources
 
-import numba as nb
 import numpy as np
 import quadprog
 from scipy.optimize import nnls
 
+from flexgait_sim.compiled import kernel
 from flexgait_sim.muscles import MODEL_CONST, MuscleSet, mtu_geometry
 from flexgait_sim.params import ModelParams
 
@@ -159,7 +159,7 @@ def sagittal_fingerprint(params: ModelParams) -> str:
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
-@nb.njit(cache=True)
+@kernel
 def _sagittal_arms(phi4, MP, PJ, PM, PP, l_buf, r_buf, sag_idx, row_of_joint, R):
     """R[row_of_joint[j], c] = sum of r_tau[i, k] over the pairs k of muscle i = sag_idx[c] on joint j."""
     mtu_geometry(phi4, MP, PJ, PM, PP, l_buf, r_buf)
@@ -186,7 +186,7 @@ _I_H, _I_NO, _I_NF, _I_HOM, _I_JIDX = 0, 1, 2, 3, 4
 _I_POS = 8
 
 
-@nb.njit(cache=True)
+@kernel
 def _network_forces(t0, t1, t2, phi_k, phi_a, P, I, out):
     """Appendix A1 network for one request: F = F_max * relu(tanh(x W1 + b1) W2 + b2) [* m].
 
@@ -233,7 +233,7 @@ def _network_forces(t0, t1, t2, phi_k, phi_a, P, I, out):
     return 0
 
 
-@nb.njit(cache=True)
+@kernel
 def _leg_forces_network(tau4, phi4, P, I, work, out):
     """Whole leg in one call: sagittal network + frontal closed form, scattered into out (11,).
 

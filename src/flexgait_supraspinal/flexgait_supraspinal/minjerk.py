@@ -23,13 +23,14 @@ The default is "original": the published control parameters were optimized with 
 """
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
+
+from flexgait_sim.compiled import kernel
 
 FORMS = ("original", "textbook")
 
 
-@nb.njit(cache=True)
+@kernel
 def quintic_coefficients(x0, v0, a0, xT, T, out):
     """[a0_, a1, a2, a3, a4, a5] of the plan from (x0, v0, a0) to (xT, 0, 0) in time T (closed form)."""
     dx = xT - x0
@@ -43,17 +44,17 @@ def quintic_coefficients(x0, v0, a0, xT, T, out):
     out[5] = (12.0 * dx - 6.0 * v0 * T - a0 * T2) / (2.0 * T3 * T2)
 
 
-@nb.njit(cache=True)
+@kernel
 def plan_jerk(coef, t):
     return 6.0 * coef[3] + 24.0 * coef[4] * t + 60.0 * coef[5] * t * t
 
 
-@nb.njit(cache=True)
+@kernel
 def plan_acceleration(coef, t):
     return 2.0 * coef[2] + 6.0 * coef[3] * t + 12.0 * coef[4] * t * t + 20.0 * coef[5] * t * t * t
 
 
-@nb.njit(cache=True)
+@kernel
 def minjerk_step(x, v, a, xT, T_rem, coef, acc_state, dt, t_freeze, textbook):
     """One planner tick for one DoF; updates ``coef`` (held when frozen) and ``acc_state``.
 
