@@ -22,9 +22,9 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
 
+from .compiled import kernel
 from .params import ModelParams
 
 # column indices of the per-muscle parameter table MP
@@ -85,14 +85,14 @@ class MuscleSet:
 
 
 # ----------------------------------------------------------------------------- scalar laws
-@nb.njit(cache=True, inline="always")
+@kernel(inline="always")
 def force_length(l_norm, w, c):
     """f_l = exp(ln(c) |(l/l_opt - 1)/w|^3); 1 at l_opt, c at l_opt (1 +- w)."""
     x = abs((l_norm - 1.0) / w)
     return math.exp(math.log(c) * x * x * x)
 
 
-@nb.njit(cache=True, inline="always")
+@kernel(inline="always")
 def force_velocity(v_norm, N, K, ecc):
     """Forward f-v relation, v_norm = v_ce/v_max (lengthening > 0).
 
@@ -103,7 +103,7 @@ def force_velocity(v_norm, N, K, ecc):
     return N + (N - 1.0) * (v_norm - 1.0) / (1.0 + ecc * K * v_norm)
 
 
-@nb.njit(cache=True, inline="always")
+@kernel(inline="always")
 def force_velocity_inverse(fv, N, K, ecc, floor_slope):
     """Normalized CE velocity from f_v (section 3.3 item 7), with the steep continuation past N."""
     if fv <= 1.0:
@@ -114,7 +114,7 @@ def force_velocity_inverse(fv, N, K, ecc, floor_slope):
     return 1.0 + floor_slope * (fv - N)
 
 
-@nb.njit(cache=True, inline="always")
+@kernel(inline="always")
 def tendon_force_norm(l_se, l_slack, eps_ref):
     """f_se = ((l_se/l_slack - 1)/eps_ref)^2 for a stretched tendon, else 0."""
     if l_se <= l_slack:
@@ -123,7 +123,7 @@ def tendon_force_norm(l_se, l_slack, eps_ref):
     return x * x
 
 
-@nb.njit(cache=True, inline="always")
+@kernel(inline="always")
 def _ce_velocity(A, l_ce, l_mtu, l_opt, l_slack, v_max, C, with_jacobian=True):
     """CE velocity [m/s], f_l, f_v, f_se and d v_ce / d l_ce at a state (section 3.3 item 6).
 
@@ -185,7 +185,7 @@ def _ce_velocity(A, l_ce, l_mtu, l_opt, l_slack, v_max, C, with_jacobian=True):
 
 
 # ----------------------------------------------------------------------------- geometry
-@nb.njit(cache=True, inline="always")
+@kernel(inline="always")
 def mtu_geometry(phi, MP, PJ, PM, PP, l_mtu, r_tau, with_arms=True):
     """MTU lengths and torque moment arms for internal angles ``phi`` (section 3.2).
 
@@ -218,7 +218,7 @@ def mtu_geometry(phi, MP, PJ, PM, PP, l_mtu, r_tau, with_arms=True):
         l_mtu[i] = L
 
 
-@nb.njit(cache=True)
+@kernel
 def joint_torques(F, PJ, r_tau, tau):
     """tau_j = sum_i r_tau[i, k] F_i over the pairs that act on joint j (internal convention)."""
     tau[:] = 0.0
@@ -230,7 +230,7 @@ def joint_torques(F, PJ, r_tau, tau):
 
 
 # ----------------------------------------------------------------------------- dynamics
-@nb.njit(cache=True)
+@kernel
 def muscle_state_outputs(A, l_ce, l_mtu, MP, C, v_ce, F, f_l, f_v):
     """Sensor-level outputs at the current state: v_ce [m/s], F [N], f_l, f_v."""
     for i in range(A.shape[0]):
@@ -245,8 +245,8 @@ def muscle_state_outputs(A, l_ce, l_mtu, MP, C, v_ce, F, f_l, f_v):
 _GAMMA = 1.0 + 1.0 / math.sqrt(2.0)  # ROS2 (Verwer et al. 1999): L-stable, second order
 
 
-@nb.njit(cache=True)
-def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_buf, phi_buf, lm_start):
+@kernel
+def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_buf, phi_buf, work):
     """Advance A and l_ce over one body step of ``dt`` for held stimulation S.
 
     The joints move linearly from phi0 to phi1 (the body step's start and end), so l_MTU(t) is
@@ -258,13 +258,18 @@ def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu
         k2 = (v(l_n + h k1, t_n+1) - 2 k1) / (1 - gamma h J)
         l_n+1 = l_n + h (3 k1 + k2) / 2
     (J is clamped to <= 0 so that the step never amplifies; where v grows with l the system is
-    locally unstable and the explicit part carries it). ``lm_start`` is a work buffer (n,).
+    locally unstable and the explicit part carries it). ``work`` is a (4, n) work buffer.
+
+    Each stage runs over all muscles before the next starts: the muscles are independent, so the
+    processor overlaps their division and exp chains, where one muscle's two stages in a row would
+    be one long dependent chain (0.3 us less per tick; the same operations, the same bits).
     """
     n = A.shape[0]
     nj = phi0.shape[0]
     h = dt / nsub
     decay = math.exp(-h / C[C_TAU])
     smin, smax = C[C_SMIN], C[C_SMAX]
+    lm_start, k1, wgt, a1 = work[0], work[1], work[2], work[3]
     # geometry at the first sub-step's start
     for j in range(nj):
         phi_buf[j] = phi0[j]
@@ -276,24 +281,25 @@ def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu
         for j in range(nj):
             phi_buf[j] = phi0[j] + (phi1[j] - phi0[j]) * frac
         mtu_geometry(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf, False)   # l_MTU at the sub-step's end
-        for i in range(n):
+        for i in range(n):        # stage 1 at (t_n, l_n)
             si = min(max(S[i], smin), smax)
-            a0 = A[i]
-            a1 = si + (a0 - si) * decay
-            lo, ls, vm = MP[i, L_OPT], MP[i, L_SLACK], MP[i, V_MAX]
-            v0, _, _, _, jac = _ce_velocity(a0, l_ce[i], lm_start[i], lo, ls, vm, C, True)
+            a1[i] = si + (A[i] - si) * decay
+            v0, _, _, _, jac = _ce_velocity(A[i], l_ce[i], lm_start[i], MP[i, L_OPT], MP[i, L_SLACK], MP[i, V_MAX],
+                                            C, True)
             if jac > 0.0:
                 jac = 0.0
-            w = 1.0 / (1.0 - _GAMMA * h * jac)
-            k1 = v0 * w
-            v1, _, _, _, _ = _ce_velocity(a1, l_ce[i] + h * k1, l_mtu_buf[i], lo, ls, vm, C, False)
-            k2 = (v1 - 2.0 * k1) * w
-            l_ce[i] += h * (1.5 * k1 + 0.5 * k2)
-            A[i] = a1
+            wgt[i] = 1.0 / (1.0 - _GAMMA * h * jac)
+            k1[i] = v0 * wgt[i]
+        for i in range(n):        # stage 2 at (t_n+1, l_n + h k1)
+            v1, _, _, _, _ = _ce_velocity(a1[i], l_ce[i] + h * k1[i], l_mtu_buf[i], MP[i, L_OPT], MP[i, L_SLACK],
+                                          MP[i, V_MAX], C, False)
+            k2 = (v1 - 2.0 * k1[i]) * wgt[i]
+            l_ce[i] += h * (1.5 * k1[i] + 0.5 * k2)
+            A[i] = a1[i]
             lm_start[i] = l_mtu_buf[i]
 
 
-@nb.njit(cache=True)
+@kernel
 def soft_limit_torques(phi, phidot, lo, hi, k, w_max, tau, damping):
     """Joint soft limits (section 2.4), internal convention.
 

@@ -18,15 +18,16 @@ from __future__ import annotations
 import math
 
 import mujoco
-import numba as nb
 import numpy as np
 
 from . import mjcf
 from .angles import AngleMap
+from .compiled import kernel
 from .layout import LEFT, RIGHT, Layout
 from .mujoco_native import MJ_STEP, address, call_model_data, function_table
 from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, joint_torques, mtu_geometry,
                       muscle_state_outputs, soft_limit_torques)
+from .packed_args import SLOT, Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
 from .params import ModelParams, load_model
 from .signals import AfferentLayout
 
@@ -44,7 +45,7 @@ FALL_REASONS = {FALL_TRUNK_LOW: "trunk reference below the minimum height",
                 FALL_NONFINITE: "the state became non-finite"}
 
 
-@nb.njit(cache=True)
+@kernel
 def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi, A, l_ce, S, MP, PJ, PM, PP, C,
              dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall):
     """Everything the plant does between two mj_step calls, in one compiled call.
@@ -56,9 +57,11 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     torques (muscles + soft limits) and the initial push for the coming step, abort checks.
 
     W is the plant's float workspace: rows l_mtu, v_ce, F, f_l, f_v (per muscle) and phi, phidot,
-    phi_next, tau_muscle, tau_limit, damping, phi_buf (per joint), l_mtu_buf, grf (2 x 3).
+    phi_next, tau_muscle, tau_limit, damping, phi_buf (per joint), l_mtu_buf, grf (2 x 3), and four
+    rows of muscle work space (integrate_muscles).
     ``par`` = [k_limit, w_max, push_on, push_gain, v_init, sphere_r, min_trunk_z, max_ankle_z,
-    abort_margin, muscles_on, limits_on]; ``bodies`` = [trunk, foot_l, foot_r].
+    abort_margin, muscles_on, limits_on, push_enabled, push_end_s] (the last two for _tick);
+    ``bodies`` = [trunk, foot_l, foot_r].
     """
     nm = A.shape[0]
     nj = JQ.shape[0]
@@ -68,14 +71,14 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     tau_m, tau_lim, damp, phi_buf = W[8, :nj], W[9, :nj], W[10, :nj], W[11, :nj]
     l_mtu_buf = W[12, :nm]
     grf = W[13, :6]
-    lm_start = W[14, :nm]
+    muscle_work = W[14:18]       # whole rows: numba keeps the C layout (a column slice would not)
     if mode == 1:
         # --- the sample of t_k: muscle and joint state stored at t_k, the rest from mjData
         _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf)
         # --- muscles over [t_k, t_k+1]
         for j in range(nj):
             phi_next[j] = offset[j] + sign[j] * qpos[JQ[j]] if JQ[j] >= 0 else offset[j]
-        integrate_muscles(A, l_ce, S, phi, phi_next, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_tau, phi_buf, lm_start)
+        integrate_muscles(A, l_ce, S, phi, phi_next, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_tau, phi_buf, muscle_work)
     # --- prepare the coming step from the joint state now in qpos/qvel
     for j in range(nj):
         if JQ[j] >= 0:
@@ -131,20 +134,41 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
         _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf)
 
 
-@nb.njit(cache=True)
-def _step_and_advance(fn, m, d, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi, A, l_ce, S, MP, PJ, PM,
-                      PP, C, dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall):
-    """One tick in one compiled call: mj_step (``fn`` = mujoco_native.function_table(), ``m``/``d``
-    the mjModel/mjData addresses), then _advance in mode 1.
-
-    The arguments are spelled out, not forwarded as ``*args``: numba packs star-arguments into a
-    tuple, which measured 0.7 us more per tick (about 3 % of it)."""
-    call_model_data(fn[MJ_STEP], m, d)
-    _advance(1, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi, A, l_ce, S, MP, PJ, PM, PP, C,
-             dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall)
+# dtype and dimensions of the arrays of Plant._kargs (dt and nsub left out), in order: the pack of _tick
+_F, _I = np.float64, np.int64
+_TICK_SPEC = ((_F, 1), (_F, 1), (_F, 1), (_F, 1), (_F, 2),                          # qpos qvel qacc sd cfrc_ext
+              (_I, 1), (_I, 1), (_F, 1), (_F, 1), (_F, 1), (_F, 1),                 # JQ JD sign offset lo hi
+              (_F, 1), (_F, 1), (_F, 1), (_F, 2), (_I, 2), (_I, 2), (_F, 3), (_F, 1),  # A l_ce S MP PJ PM PP C
+              (_F, 2), (_F, 2), (_F, 1), (_F, 1), (_F, 2),                          # W r_tau qfrc dof_damping xfrc
+              (_I, 1), (_F, 1), (_I, 1), (_I, 1), (_F, 1), (_I, 1))                 # bodies sample OFF SA par fall
 
 
-@nb.njit(cache=True)
+_TICK_EXTRA = SLOT * len(_TICK_SPEC)   # P[_TICK_EXTRA:]: mj_step's address, mjModel*, mjData*, nsub
+
+
+@kernel
+def _tick(P, stimulation, t, dt):
+    """One tick in one compiled call: hold ``stimulation``, mj_step, then _advance in mode 1 on the
+    arrays of the pack ``P`` (packed_args: one argument instead of 30, 1.5 us less per call), with
+    the initial push on for the step after this one while ``t`` < its end (par[11], par[12])."""
+    S = f64_1d(P, 13)
+    if stimulation.shape[0] != S.shape[0]:
+        raise ValueError("stimulation: one value per muscle expected (22 for the two legs)")
+    for i in range(S.shape[0]):
+        S[i] = stimulation[i]
+    par = f64_1d(P, 28)
+    par[2] = 1.0 if par[11] > 0.0 and t < par[12] else 0.0
+    e = _TICK_EXTRA
+    call_model_data(P[e], P[e + 1], P[e + 2])
+    _advance(1, f64_1d(P, 0), f64_1d(P, 1), f64_1d(P, 2), f64_1d(P, 3), f64_2d(P, 4),
+             i64_1d(P, 5), i64_1d(P, 6), f64_1d(P, 7), f64_1d(P, 8), f64_1d(P, 9), f64_1d(P, 10),
+             f64_1d(P, 11), f64_1d(P, 12), S, f64_2d(P, 14), i64_2d(P, 15), i64_2d(P, 16),
+             f64_3d(P, 17), f64_1d(P, 18), dt, P[e + 3],
+             f64_2d(P, 19), f64_2d(P, 20), f64_1d(P, 21), f64_1d(P, 22), f64_2d(P, 23),
+             i64_1d(P, 24), f64_1d(P, 25), i64_1d(P, 26), i64_1d(P, 27), par, i64_1d(P, 29))
+
+
+@kernel
 def _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf):
     """Write one afferent sample from the stored muscle and joint state and mjData's sensors."""
     o = OFF
@@ -252,7 +276,7 @@ class Plant:
                              math.radians(sl["velocity_scale_deg_s"]),              # rad / s
                              0.0, float(self._push["gain_n_per_m_s"]), 0.0, float(c["sphere_radius_m"]),
                              float(ab["min_trunk_height_m"]), float(ab["max_ankle_height_m"]),
-                             math.radians(sl["abort_beyond_deg"]), 1.0, 1.0])
+                             math.radians(sl["abort_beyond_deg"]), 1.0, 1.0, 0.0, 0.0])
         self.par[9] = 1.0 if muscles else 0.0
         self.par[10] = 1.0 if soft_limits else 0.0
         n = self.muscles.n
@@ -260,7 +284,7 @@ class Plant:
         self.l_ce = np.zeros(n)
         self.r_tau = np.zeros((n, 2))
         # float workspace of the kernel (see _advance); named views below
-        self._W = np.zeros((15, max(n, nj, 6)))
+        self._W = np.zeros((18, max(n, nj, 6)))
         W = self._W
         self.l_mtu, self.v_ce, self.F, self.f_l, self.f_v = W[0, :n], W[1, :n], W[2, :n], W[3, :n], W[4, :n]
         self.phi, self.phidot = W[5, :nj], W[6, :nj]
@@ -279,6 +303,7 @@ class Plant:
         self.tick_index = 0
         self.v_init = float(self._push["default_speed_m_s"])
         self._push_end_s = float(self._push["duration_s"]) - 1e-9
+        self.par[12] = self._push_end_s
         self.push_enabled = True
         # the kernels' arguments after ``mode``: arrays updated in place, never rebound
         ms = self.muscles
@@ -288,6 +313,8 @@ class Plant:
                        self._bodies, self.sample, self.afferent_layout.offsets, self.SA, self.par, self._fall)
         self._fn = function_table()
         self._m_adr, self._d_adr = address(self.model), address(self.data)
+        self._pack = Pack(self._kargs[:19] + self._kargs[21:], _TICK_SPEC,
+                          extra=(int(self._fn[MJ_STEP]), self._m_adr, self._d_adr, self.nsub))
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -366,10 +393,29 @@ class Plant:
         self._run_kernel(0)
         return self.sample
 
+    # the kernels read the push settings from par: v_init (par[4]), push on (par[11]), its end (par[12])
+    @property
+    def v_init(self) -> float:
+        """Target speed of the initial push [m/s]."""
+        return float(self.par[4])
+
+    @v_init.setter
+    def v_init(self, value: float) -> None:
+        self.par[4] = float(value)
+
+    @property
+    def push_enabled(self) -> bool:
+        """Whether the initial push acts (during the first ``initial_push.duration_s``)."""
+        return bool(self.par[11] > 0.0)
+
+    @push_enabled.setter
+    def push_enabled(self, value: bool) -> None:
+        self.par[11] = 1.0 if value else 0.0
+
     def _update_push(self) -> None:
         # the push acts for t <= duration_s: during the steps that start before duration_s
+        # (_tick makes the same decision on every tick)
         self.par[2] = 1.0 if self.push_enabled and self.time < self._push_end_s else 0.0
-        self.par[4] = self.v_init
 
     def _run_kernel(self, mode: int) -> None:
         self._update_push()
@@ -382,11 +428,12 @@ class Plant:
         Returns the completed afferent sample of the tick's start time (a buffer that the next
         tick overwrites: copy it to keep it). ``self.time`` is then the tick's end time.
         """
-        self.stimulation[:] = stimulation
+        if type(stimulation) is not np.ndarray or stimulation.ndim != 1:
+            stimulation = np.broadcast_to(np.asarray(stimulation, dtype=float), self.stimulation.shape)
         self.tick_index += 1
         self.time = self.tick_index * self.dt
-        self._update_push()          # for the step after this one (the kernel's prepare part)
-        _step_and_advance(self._fn, self._m_adr, self._d_adr, *self._kargs)
+        # the kernel sets the push flag for the step after this one (its prepare part) from time
+        _tick(self._pack.P, stimulation, self.time, self.dt)
         return self.sample
 
     def step(self, stimulation: np.ndarray, duration_s: float) -> None:

@@ -75,7 +75,7 @@ def test_activation_first_order_rise(ms):
     phi = np.array([math.pi, 0.0, 3.0, 1.6] * 2)
     l_ce = M.initial_ce_length(ms, phi)
     S = np.ones(n)
-    bufs = (np.zeros(n), np.zeros((n, 2)), np.zeros(8), np.zeros(n))
+    bufs = (np.zeros(n), np.zeros((n, 2)), np.zeros(8), np.zeros((4, n)))
     dt = 1e-3
     steps = int(round(tau / dt))
     for _ in range(steps):
