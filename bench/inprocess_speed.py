@@ -4,7 +4,9 @@
 Runs the full loop (plant + spinal cord + planner + delay lines + gait measures) for
 ``--duration`` simulated seconds with the walking parameter set, records every tick's inputs,
 then replays each layer alone on the recorded inputs to split the cost:
-  mujoco      mj_step alone on the recorded joint torques (the physics floor)
+  mujoco      mj_step alone on the recorded mj_step inputs (joint torques, the soft limits'
+              joint damping, the initial push), from compiled code: the physics floor; the
+              replay must end in the loop's final state bit for bit, and the table says so
   plant       Plant.tick on the recorded stimulation (MuJoCo + 22 MTUs + sensors)
   spinal      SpinalCord push + step on the recorded afferent and descending streams
   planner     Supraspinal push + step on the recorded afferent stream
@@ -27,6 +29,7 @@ import numpy as np
 from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
+from flexgait_sim.mujoco_native import MJ_STEP, address, function_table, replay_inputs
 
 
 def main():
@@ -59,11 +62,15 @@ def main():
     t_full = statistics.median(fulls)
     n = res.ticks
     # record the streams of one run (separately: recording costs time)
-    stims, descs, qfrcs = [], [], []
+    stims, descs, qfrcs, damps, xfrcs = [], [], [], [], []
     orig_tick = r.plant.tick
 
     def rec_tick(stim):
+        # what the tick's mj_step will use: joint torques, the soft limits' implicit damping and
+        # the initial push, all prepared by the previous tick
         qfrcs.append(r.plant._qfrc.copy())
+        damps.append(r.plant._dof_damping.copy())
+        xfrcs.append(r.plant._xfrc.copy())
         stims.append(np.asarray(stim).copy())
         return orig_tick(stim)
 
@@ -78,17 +85,21 @@ def main():
     r.planner.step = rec_step
     r.run(args.duration, stop_on_fall=False, on_tick=on_tick)
     r.plant.tick, r.planner.step = orig_tick, orig_step
+    qpos_end = r.plant.data.qpos.copy()
     aff = np.array(rec["aff"])
     p = r.plant
     m, d = p.model, p.data
-    qf = d.qfrc_applied
+    qf, xf, damp = d.qfrc_applied, d.xfrc_applied, m.dof_damping
+
+    Q, D, X = np.array(qfrcs), np.array(damps), np.array(xfrcs)
+    step_fn, m_adr, d_adr = int(function_table()[MJ_STEP]), address(m), address(d)
 
     def mujoco_alone():
+        # the same mj_step inputs as the loop, so the same trajectory (checked below) at the same
+        # contact cost; copied in and stepped from compiled code, so no Python cost is counted
         p.reset(initial_speed=ps.control.initial_speed_m_s)
         t0 = time.perf_counter()
-        for k in range(n):
-            qf[:] = qfrcs[k]
-            mujoco.mj_step(m, d)
+        replay_inputs(Q, D, X, qf, damp, xf, step_fn, m_adr, d_adr)
         return time.perf_counter() - t0
 
     def plant_alone():
@@ -124,6 +135,8 @@ def main():
 
     t_mj, t_plant, t_spinal, t_planner = (median_of(f) for f in (mujoco_alone, plant_alone, spinal_alone,
                                                                   planner_alone))
+    mujoco_alone()
+    same = bool(np.array_equal(d.qpos, qpos_end))
     D = args.duration
     print(f"parameter set {ps.name}; planner period {ps.planner.constants['planner_period_s'] * 1e3:g} ms, force sharing "
           f"{ps.planner.constants['force_sharing']}; {D} s simulated ({n} ticks); fell: {res.fell}; "
@@ -135,7 +148,8 @@ def main():
         print(f"| {name} | {t / n * 1e6:.1f} | {D / t:.1f} | {t / t_full * 100:.0f} % |")
     other = t_full - t_plant - t_spinal - t_planner
     print(f"| runner glue (delay lines, measures, loop) | {other / n * 1e6:.1f} | | {other / t_full * 100:.0f} % |")
-    print(f"full loop / mujoco alone = {t_full / t_mj:.2f}")
+    print(f"full loop / mujoco alone = {t_full / t_mj:.2f} (the mujoco-alone replay ends in the loop's final state "
+          f"bit for bit: {'yes' if same else 'NO'})")
     print("full loop over the repeats: " + ", ".join(f"{D / t:.1f}x" for t in fulls) + " real time")
 
 

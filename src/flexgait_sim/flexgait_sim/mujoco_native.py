@@ -27,6 +27,8 @@ from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
 
+from .compiled import kernel
+
 # slots of the function-address table FN (function_table())
 MJ_STEP, MJ_KINEMATICS, MJ_INVERSE, MJ_FWD_POSITION, MJ_JAC_SITE, MJ_FULL_M = range(6)
 _NAMES = ("mj_step", "mj_kinematics", "mj_inverse", "mj_fwdPosition", "mj_jacSite", "mj_fullM")
@@ -113,3 +115,16 @@ def call_full_m(typingctx, fn, m, d, dst):
                       _data_ptr(context, builder, signature.args[3], out)])
         return context.get_dummy_value()
     return sig, codegen
+
+
+@kernel
+def replay_inputs(Q, D, X, qfrc, damping, xfrc, step_fn, m, d):
+    """mj_step once per recorded tick k with qfrc_applied = Q[k], dof_damping = D[k] and
+    xfrc_applied = X[k] (the arrays of ``d`` and ``m`` passed as ``qfrc``, ``xfrc``, ``damping``):
+    MuJoCo alone on a plant's recorded inputs, without any Python cost per step (the benchmarks'
+    physics floor). Given the same start state it retraces the plant's trajectory bit for bit."""
+    for k in range(Q.shape[0]):
+        qfrc[:] = Q[k]
+        damping[:] = D[k]
+        xfrc[:, :] = X[k]
+        call_model_data(step_fn, m, d)
