@@ -24,7 +24,9 @@ class DelayError(RuntimeError):
 
 
 @kernel
-def _gather(ring, tick_of_row, delays, tick, initial, out):
+def gather_delayed(ring, tick_of_row, delays, tick, initial, out):
+    """out[c] = the sample pushed for tick - delays[c] (``initial`` before tick 0); False where one
+    is not in the ring (DelayLine.read; also called from other kernels on a DelayLine's arrays)."""
     cap = ring.shape[0]
     ok = True
     for c in range(ring.shape[1]):
@@ -93,7 +95,7 @@ class DelayLine:
         """The delayed sample for ``tick`` (channel c as pushed for tick - delay[c])."""
         if out is None:
             out = np.empty(self.width)
-        if not _gather(self.ring, self.tick_of_row, self.delays, int(tick), self.initial, out):
+        if not gather_delayed(self.ring, self.tick_of_row, self.delays, int(tick), self.initial, out):
             raise DelayError(f"delayed sample for tick {tick} not available (newest pushed: {self.newest}, "
                              f"delays {self.min_delay}..{self.max_delay} ticks, capacity {self.capacity})")
         return out

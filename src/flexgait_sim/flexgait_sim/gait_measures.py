@@ -101,23 +101,28 @@ class GaitMeasures:
         maps point names (heel_l, heel_r, hip_l, hip_r, ankle_*, ball_*, trunk_ref) to world
         positions [m], ``body.trunk_velocity()`` is the trunk velocity [m/s]."""
         self.t = t_s
-        raw = (contact_l, contact_r)
-        deb = []
-        for leg in (0, 1):
-            if raw[leg]:
-                self._last_raw_on[leg] = t_s
-                deb.append(True)
-            else:
-                deb.append(t_s - self._last_raw_on[leg] < DEBOUNCE_S - 1e-9)
-        contact_l, contact_r = deb
-        for leg in (0, 1):
-            if deb[leg] != self._prev_contact[leg]:
-                # a lift-off is known DEBOUNCE_S late; it happened when the raw flag dropped
-                self.events.append((t_s if deb[leg] else self._last_raw_on[leg] + self.tick_s, leg,
-                                    "strike" if deb[leg] else "off"))
+        # debounced contact per foot, written out for both legs: this runs every tick, and a loop
+        # over the legs with its lists cost the in-process runner about 1 us a tick
+        last_on = self._last_raw_on
+        if contact_l:
+            last_on[0] = t_s
+            contact_l = True
+        else:
+            contact_l = t_s - last_on[0] < DEBOUNCE_S - 1e-9
+        if contact_r:
+            last_on[1] = t_s
+            contact_r = True
+        else:
+            contact_r = t_s - last_on[1] < DEBOUNCE_S - 1e-9
+        prev_l, prev_r = self._prev_contact
+        # a lift-off is known DEBOUNCE_S late; it happened when the raw flag dropped
+        if contact_l != prev_l:
+            self.events.append((t_s if contact_l else last_on[0] + self.tick_s, 0, "strike" if contact_l else "off"))
+        if contact_r != prev_r:
+            self.events.append((t_s if contact_r else last_on[1] + self.tick_s, 1, "strike" if contact_r else "off"))
         double = contact_l and contact_r
-        strike_l = contact_l and not self._prev_contact[0]
-        strike_r = contact_r and not self._prev_contact[1]
+        strike_l = contact_l and not prev_l
+        strike_r = contact_r and not prev_r
         sample = self._tick % self._every == 0
         onset = double and not self._prev_double
         self._prev_double = double

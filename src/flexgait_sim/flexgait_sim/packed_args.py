@@ -59,6 +59,7 @@ def _pointer_intrinsic(element):
 
 _f64 = _pointer_intrinsic(types.float64)
 _i64 = _pointer_intrinsic(types.int64)
+_i32 = _pointer_intrinsic(types.int32)
 
 
 @kernel(inline="always")
@@ -92,3 +93,9 @@ def i64_2d(P, k):
     return nb.carray(_i64(P[b]), (P[b + 1], P[b + 2]))
 
 
+
+
+@kernel(inline="always")
+def i32_1d(P, k):
+    b = SLOT * k
+    return nb.carray(_i32(P[b]), (P[b + 1],))

@@ -450,8 +450,8 @@ class Plant:
     @property
     def fallen(self) -> str | None:
         """None while the run may go on, else the abort condition that ended it."""
-        code = int(self._fall[0])
-        return FALL_REASONS.get(code) if code else None
+        code = self._fall[0]
+        return FALL_REASONS.get(int(code)) if code else None
 
     def body_point(self, name: str) -> np.ndarray:
         """World position of a body point (``ankle_l``, ``heel_r``, ``hip_l``, ``ball_r``, ``knee_l``,

@@ -34,9 +34,10 @@ import pathlib
 import numpy as np
 
 from flexgait_sim.compiled import kernel
-from flexgait_sim.delays import DelayError, DelayLine, Pathways
+from flexgait_sim.delays import DelayError, DelayLine, Pathways, gather_delayed
 from flexgait_sim.layout import LEGS, Layout, Named
 from flexgait_sim.muscles import F_MAX, L_OPT, MuscleSet, mtu_geometry
+from flexgait_sim.packed_args import Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
 from flexgait_sim.params import ModelParams, load_model
 from flexgait_sim.signals import AfferentLayout, DescendingLayout
 
@@ -208,6 +209,30 @@ def _spinal_tick(aff, desc, P, PI, C, O, M, J, G, MP, PJ, PM, PP, l_mtu, r_tau, 
     return err
 
 
+# dtype and dimensions of the arrays the packed step reads: both delay lines' ring, tick_of_row,
+# delays and initial (afferent, then descending), then _spinal_tick's array arguments in order
+_F, _I = np.float64, np.int64
+_STEP_SPEC = ((_F, 2), (_I, 1), (_I, 1), (_F, 1), (_F, 2), (_I, 1), (_I, 1), (_F, 1),
+              (_F, 1), (_F, 1), (_F, 1), (_I, 1), (_F, 1), (_I, 1), (_I, 2), (_I, 2), (_I, 1),  # aff desc P PI C O M J G
+              (_F, 2), (_I, 2), (_I, 2), (_F, 3), (_F, 1), (_F, 2),                           # MP PJ PM PP l_mtu r_tau
+              (_F, 2), (_F, 2), (_I, 1), (_F, 2), (_F, 2))                                     # XS XL FL out sig
+
+
+@kernel
+def _spinal_step_packed(P, tick, form):
+    """Both delayed reads and _spinal_tick in one call on the arrays of the pack ``P``
+    (packed_args); returns -1 if a delayed input is missing (nothing computed), else the ERR_* code."""
+    aff, desc = f64_1d(P, 8), f64_1d(P, 9)
+    if not gather_delayed(f64_2d(P, 0), i64_1d(P, 1), i64_1d(P, 2), tick, f64_1d(P, 3), aff):
+        return -1
+    if not gather_delayed(f64_2d(P, 4), i64_1d(P, 5), i64_1d(P, 6), tick, f64_1d(P, 7), desc):
+        return -1
+    return _spinal_tick(aff, desc, f64_1d(P, 10), i64_1d(P, 11), f64_1d(P, 12), i64_1d(P, 13), i64_2d(P, 14),
+                        i64_2d(P, 15), i64_1d(P, 16), f64_2d(P, 17), i64_2d(P, 18), i64_2d(P, 19), f64_3d(P, 20),
+                        f64_1d(P, 21), f64_2d(P, 22), f64_2d(P, 23), f64_2d(P, 24), i64_1d(P, 25), form,
+                        f64_2d(P, 26), f64_2d(P, 27))
+
+
 class SpinalCord:
     """The spinal cord of both legs (ROS-free); see the module docstring for the timing rules."""
 
@@ -285,6 +310,12 @@ class SpinalCord:
                             else SpinalParameters.load(parameters or "reference"))
         self._next_tick = None      # None until reset()
         self.last_tick = -1
+        # the step kernel's arrays (all updated in place, never rebound), packed once
+        ms, a, d = self.muscles, self._aff, self._desc
+        self._pack = Pack((a.ring, a.tick_of_row, a.delays, a.initial, d.ring, d.tick_of_row, d.delays, d.initial,
+                           self._aff_buf, self._desc_buf, self._P, self._PI, self._C, self._O, self._M, self._J,
+                           self._G, ms.MP, ms.PJ, ms.PM, ms.PP, self._l_mtu, self._r_tau, self._XS, self._XL,
+                           self._FL, self._out, self._sig), _STEP_SPEC)
 
     def _pair(self, muscle: int, joint: int, mname: str, jname: str) -> int:
         for k in range(2):
@@ -405,11 +436,10 @@ class SpinalCord:
         nxt = self._require_reset()
         if tick != nxt:
             raise ValueError(f"step: ticks must be consecutive; expected tick {nxt}, got {tick}")
-        self._aff.read(tick, self._aff_buf)
-        self._desc.read(tick, self._desc_buf)
-        err = _spinal_tick(self._aff_buf, self._desc_buf, self._P, self._PI, self._C, self._O, self._M, self._J,
-                           self._G, self.muscles.MP, self.muscles.PJ, self.muscles.PM, self.muscles.PP, self._l_mtu,
-                           self._r_tau, self._XS, self._XL, self._FL, self._form_code, self._out, self._sig)
+        err = _spinal_step_packed(self._pack.P, tick, self._form_code)
+        if err < 0:    # a delayed input is missing: the delay lines' own read says which
+            self._aff.read(tick, self._aff_buf)
+            self._desc.read(tick, self._desc_buf)
         self._next_tick = nxt + 1
         self.last_tick = tick
         if err:

@@ -33,6 +33,7 @@ from flexgait_sim.layout import LEFT, RIGHT, Layout
 from flexgait_sim.muscles import C_ECC, C_K, C_N, C_RES, C_W, MuscleSet, force_length, force_velocity
 from flexgait_sim.mujoco_native import (MJ_FULL_M, MJ_FWD_POSITION, MJ_INVERSE, MJ_JAC_SITE, MJ_KINEMATICS, address,
                                         call_full_m, call_jac_site, call_model_data, function_table)
+from flexgait_sim.packed_args import SLOT, Pack, f64_1d, f64_2d, i32_1d, i64_1d
 from flexgait_sim.params import ModelParams, load_model
 from flexgait_sim.signals import AfferentLayout, DescendingLayout
 from flexgait_spinal.parameters import SpinalParameters
@@ -280,6 +281,39 @@ def _heavy_tick_network(fn, sw, early, first, lam_first, dt, a, O, jsw, jst, par
     return 0
 
 
+# dtype and dimensions of _heavy_tick_network's array arguments after ``a``, in order (the
+# addresses, com_site, phi_start and the three float constants are left out): its pack
+_F, _I, _I32 = np.float64, np.int64, np.int32
+_HEAVY_SPEC = ((_I, 1), (_I, 1), (_I, 1), (_F, 1),                                   # O jsw jst par
+               (_F, 1), (_I32, 1), (_F, 1), (_F, 1), (_F, 1), (_F, 1),               # stance swing model
+               (_F, 1), (_F, 1), (_F, 1), (_I32, 1), (_I32, 1), (_F, 1), (_F, 1), (_F, 1),  # swing model
+               (_F, 1), (_I, 1), (_F, 1), (_F, 1), (_F, 2), (_F, 2), (_F, 2),         # stance chain
+               (_F, 1), (_F, 1), (_F, 2), (_F, 1), (_F, 2), (_F, 1), (_F, 1), (_F, 1), (_F, 1),  # filters .. tau_st
+               (_F, 2), (_F, 2),                                                     # prop tau
+               (_F, 1), (_I, 1), (_F, 1), (_F, 2), (_F, 1), (_F, 2), (_F, 1),         # P I work leg_forces forces MP C
+               (_F, 1), (_F, 1), (_F, 1), (_F, 1))                                   # lam_prev cmd S_out (floor K_l h)
+_HEAVY_EXTRA = SLOT * len(_HEAVY_SPEC)   # P[_HEAVY_EXTRA:]: st_m st_d sw_m sw_d ch_m ch_d com_site phi_start
+
+
+@kernel
+def _heavy_tick_packed(fn, sw, early, first, lam_first, dt, a, P):
+    """_heavy_tick_network on the arrays of the swing leg's pack ``P`` (packed_args: one argument
+    instead of 55 arrays and addresses, whose unboxing cost about 3 us a heavy tick)."""
+    e = _HEAVY_EXTRA
+    k = f64_1d(P, 46)
+    return _heavy_tick_network(
+        fn, sw, early, first, lam_first, dt, a, i64_1d(P, 0), i64_1d(P, 1), i64_1d(P, 2), f64_1d(P, 3),
+        P[e], P[e + 1], f64_1d(P, 4), i32_1d(P, 5), f64_1d(P, 6), f64_1d(P, 7), f64_1d(P, 8), f64_1d(P, 9),
+        P[e + 2], P[e + 3], f64_1d(P, 10), f64_1d(P, 11), f64_1d(P, 12), i32_1d(P, 13), i32_1d(P, 14),
+        f64_1d(P, 15), f64_1d(P, 16), f64_1d(P, 17),
+        P[e + 4], P[e + 5], f64_1d(P, 18), i64_1d(P, 19), f64_1d(P, 20), f64_1d(P, 21), f64_2d(P, 22),
+        f64_2d(P, 23), f64_2d(P, 24), P[e + 6],
+        f64_1d(P, 25), f64_1d(P, 26), f64_2d(P, 27), f64_1d(P, 28), f64_2d(P, 29), f64_1d(P, 30), f64_1d(P, 31),
+        f64_1d(P, 32), f64_1d(P, 33), f64_2d(P, 34), f64_2d(P, 35),
+        f64_1d(P, 36), i64_1d(P, 37), f64_1d(P, 38), f64_2d(P, 39), P[e + 7], f64_1d(P, 40), f64_2d(P, 41),
+        f64_1d(P, 42), k[0], k[1], k[2], f64_1d(P, 43), f64_1d(P, 44), f64_1d(P, 45))
+
+
 class Supraspinal:
     """State machine, swing and stance planning and the inverse models for both legs."""
 
@@ -384,6 +418,13 @@ class Supraspinal:
             self._network_args = (fs._P, fs._I, fs._sag, self._leg_force_buf, int(self._phi_idx[LEFT][0]), self.forces,
                                   ms.MP, ms.C, self.hill_floor, self.K_l, self.h, self._lambda_prev, self.command,
                                   self.stimulation_desired)
+            consts = np.array([self.hill_floor, self.K_l, self.h])
+            self._heavy_packs = []
+            for sw in (LEFT, RIGHT):
+                ma, na = self._model_args[sw], self._network_args
+                arrays = [x for x in ma if isinstance(x, np.ndarray)] + [x for x in na if isinstance(x, np.ndarray)]
+                ints = [x for x in ma if not isinstance(x, np.ndarray)] + [na[4]]
+                self._heavy_packs.append(Pack(arrays + [consts], _HEAVY_SPEC, extra=ints))
 
     # ------------------------------------------------------------------ state
     def reset(self, initial_afferent: np.ndarray) -> np.ndarray:
@@ -531,8 +572,7 @@ class Supraspinal:
         if self._network_args is not None:
             # internal models, swing inverse dynamics, propulsion, network force sharing and the
             # Hill and reflex inversions (eqs. 1-8): one compiled call
-            err = _heavy_tick_network(self._fn, sw, early, first, self._lambda_first, dt, a, *self._model_args[sw],
-                                      *self._network_args)
+            err = _heavy_tick_packed(self._fn, sw, early, first, self._lambda_first, dt, a, self._heavy_packs[sw].P)
             if err:
                 leg = err - 1
                 raise ForceSharingError(f"torques and angles must be finite; got tau={self.tau[leg].tolist()}, "
