@@ -165,3 +165,69 @@ def test_ce_jacobian_matches_finite_difference(ms):
         vmn = M._ce_velocity(A, l_ce - h, l_mtu, lo, ls, vm, C)[0]
         jac = M._ce_velocity(A, l_ce, l_mtu, lo, ls, vm, C)[4]
         assert jac == pytest.approx((vp - vmn) / (2 * h), rel=1e-4, abs=1e-3)
+
+
+def test_muscle_integration_matches_an_independent_stiff_solver(ms):
+    """A second solver: the plant's scheme (exact activation, 4 Rosenbrock sub-steps of the CE
+    length per 1 ms step) against scipy's Radau IIA (order 5, rtol 1e-10) on the same ODEs, for all
+    22 muscles over 0.5 s of prescribed joint motion and stimulation, including the stiff regime
+    (stimulation 0.01, where A f_l is small) and strong contractions.
+
+    The joints move piecewise linearly with knots every 50 ms and the stimulation is constant between
+    knots, so the plant's within-step linear interpolation of the joint angles is exact and both
+    solvers integrate the very same l_MTU(t) and S(t); the reference restarts at every knot (where
+    the right-hand side is not smooth). What remains is the plant's integration error.
+    Tolerance: the plant's stated accuracy (docs/CONVERGENCE.md) is 2 % of F_max and 1 deg over 2 s
+    between step sizes; an independent solver must agree as well, so 2 % of F_max in tendon force,
+    and the activation, integrated exactly for held stimulation, to 1e-7.
+    """
+    from scipy.integrate import solve_ivp
+
+    rng = np.random.default_rng(11)
+    n, C = ms.n, ms.C
+    knot_s, dt, n_knots = 0.05, 1e-3, 10
+    # joint angles (internal convention) at the knots: a stride-like excursion around a mid posture
+    mid = np.array([math.radians(170), 0.05, math.radians(160), math.radians(95)] * 2)
+    amp = np.array([math.radians(25), 0.05, math.radians(35), math.radians(15)] * 2)
+    phi_k = mid + amp * rng.uniform(-1, 1, (n_knots + 1, 8))
+    S_k = rng.choice([0.01, 0.05, 0.3, 0.8], size=(n_knots, n))
+    lo, ls, vm = ms.MP[:, M.L_OPT], ms.MP[:, M.L_SLACK], ms.MP[:, M.V_MAX]
+    tau = C[M.C_TAU]
+
+    def l_mtu_at(phi):
+        out, r = np.zeros(n), np.zeros((n, 2))
+        M.mtu_geometry(phi, ms.MP, ms.PJ, ms.PM, ms.PP, out, r)
+        return out
+
+    A0 = np.full(n, 0.05)
+    l0 = M.initial_ce_length(ms, phi_k[0])
+    # --- the plant's scheme
+    A, l_ce = A0.copy(), l0.copy()
+    bufs = (np.zeros(n), np.zeros((n, 2)), np.zeros(8), np.zeros((4, n)))
+    steps = int(round(knot_s / dt))
+    for k in range(n_knots):
+        for s in range(steps):
+            p0 = phi_k[k] + (phi_k[k + 1] - phi_k[k]) * (s / steps)
+            p1 = phi_k[k] + (phi_k[k + 1] - phi_k[k]) * ((s + 1) / steps)
+            M.integrate_muscles(A, l_ce, S_k[k], p0, p1, dt, 4, ms.MP, ms.PJ, ms.PM, ms.PP, ms.C, *bufs)
+    # --- the reference: y = (A, l_ce), dA/dt = (S - A)/tau, dl/dt = v_ce(A, l, l_MTU(phi(t)))
+    y = np.concatenate([A0, l0])
+    for k in range(n_knots):
+        def rhs(t, y, k=k):
+            phi = phi_k[k] + (phi_k[k + 1] - phi_k[k]) * (t / knot_s)
+            lm = l_mtu_at(phi)
+            v = np.array([M._ce_velocity(y[i], y[n + i], lm[i], lo[i], ls[i], vm[i], C, False)[0] for i in range(n)])
+            return np.concatenate([(S_k[k] - y[:n]) / tau, v])
+        sol = solve_ivp(rhs, (0.0, knot_s), y, method="Radau", rtol=1e-10, atol=1e-12)
+        assert sol.success
+        y = sol.y[:, -1]
+    A_ref, l_ref = y[:n], y[n:]
+    lm_end = l_mtu_at(phi_k[-1])
+
+    def tendon_force(l):   # F / F_max = f_se(l_MTU - l_ce)
+        return np.array([M.tendon_force_norm(lm_end[i] - l[i], ls[i], C[M.C_EPS]) for i in range(n)])
+
+    assert np.max(np.abs(A - A_ref)) < 1e-7
+    assert np.max(np.abs(tendon_force(l_ce) - tendon_force(l_ref))) < 0.02
+    # and the CE lengths themselves, relative to l_opt
+    assert np.max(np.abs(l_ce - l_ref) / lo) < 0.01
