@@ -5,7 +5,8 @@
                pace fast, recording on: flexgait walk's default configuration
   graph -rec   the same without the recorder
   in-process   the same cores and delay lines in one process (what the optimizer runs)
-  mujoco       mj_step alone on the same body, replaying the in-process run's joint torques
+  mujoco       mj_step alone on the same body, replaying every mj_step input of the in-process run
+               (torques, joint damping, push) from compiled code (mujoco_native.replay_inputs)
 
 Usage: python bench/graph_speed.py [--duration 10] [--params FILE]
 The wall time of a graph run counts from the plant's first tick to its last (start-up and
@@ -17,13 +18,13 @@ import pathlib
 import tempfile
 import time
 
-import mujoco
 import numpy as np
 
 from flexgait_bringup.graph import GraphLauncher
 from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
+from flexgait_sim.mujoco_native import MJ_STEP, address, function_table, replay_inputs
 
 
 def graph_run(ps, duration, record):
@@ -52,11 +53,14 @@ def main():
         rows.append((label, sim, wall, f"start-up + shutdown {total - wall:.1f} s, ok={ok}, fell={fell}"))
     r = InProcessRunner(ps)
     r.run(0.1)
-    qfrc = []
+    Q, D, X = [], [], []
     orig = r.plant.tick
 
     def tick(stim):
-        qfrc.append(r.plant._qfrc.copy())
+        # what the tick's mj_step uses (prepared by the tick before): torques, damping, push
+        Q.append(r.plant._qfrc.copy())
+        D.append(r.plant._dof_damping.copy())
+        X.append(r.plant._xfrc.copy())
         return orig(stim)
 
     res = r.run(args.duration)
@@ -64,14 +68,16 @@ def main():
     r.plant.tick = tick
     r.run(args.duration)
     r.plant.tick = orig
+    qpos_end = r.plant.data.qpos.copy()
     p = r.plant
     p.reset(initial_speed=ps.control.initial_speed_m_s)
     m, d = p.model, p.data
     t0 = time.perf_counter()
-    for q in qfrc:
-        d.qfrc_applied[:] = q
-        mujoco.mj_step(m, d)
-    rows.append(("mujoco only", len(qfrc) * 0.001, time.perf_counter() - t0, "same body, replayed torques"))
+    replay_inputs(np.array(Q), np.array(D), np.array(X), d.qfrc_applied, m.dof_damping, d.xfrc_applied,
+                  int(function_table()[MJ_STEP]), address(m), address(d))
+    same = "the same trajectory bit for bit" if np.array_equal(d.qpos, qpos_end) else "did NOT retrace the run"
+    rows.append(("mujoco only", len(Q) * 0.001, time.perf_counter() - t0,
+                 f"same body, the in-process run's mj_step inputs replayed from compiled code: {same}"))
     print(f"parameter set {ps.name}, {args.duration} s requested")
     print("| runner | simulated [s] | wall [s] | x real time | note |")
     print("|---|---|---|---|---|")
