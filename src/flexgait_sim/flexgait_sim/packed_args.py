@@ -62,9 +62,10 @@ _i64 = _pointer_intrinsic(types.int64)
 _i32 = _pointer_intrinsic(types.int32)
 
 
+# Array k of the pack as a C array of the accessor's dtype and dimensions. One accessor per kind,
+# spelled out: numba types each call statically, and generated variants would share one cache name.
 @kernel(inline="always")
 def f64_1d(P, k):
-    """Array ``k`` of the pack as a 1-d float64 C array."""
     b = SLOT * k
     return nb.carray(_f64(P[b]), (P[b + 1],))
 
@@ -93,9 +94,8 @@ def i64_2d(P, k):
     return nb.carray(_i64(P[b]), (P[b + 1], P[b + 2]))
 
 
-
-
 @kernel(inline="always")
 def i32_1d(P, k):
     b = SLOT * k
     return nb.carray(_i32(P[b]), (P[b + 1],))
+
