@@ -127,7 +127,6 @@ fi
   cd "$ROOT_DIR"
   # shellcheck disable=SC1091
   source "$WS_DIR/env.sh" >/dev/null
-  python -c "import flexgait_sim, os, sys; sys.exit(0 if os.path.isdir(os.environ['NUMBA_CACHE_DIR']) and os.listdir(os.environ['NUMBA_CACHE_DIR']) else 1)" \
-    || python -m flexgait_bringup.warmup
+  python -m flexgait_bringup.warmup --if-needed
 ) || die "compiling the model kernels failed"
 say "done: now run 'source ros2_ws/env.sh'"

@@ -23,6 +23,7 @@ import time
 from dataclasses import dataclass, field
 
 from .parameter_set import ParameterSet
+from .warmup import ensure_warm
 
 NODES = {  # name -> (package, executable)
     "recorder": ("flexgait_bringup", "recorder"),
@@ -145,6 +146,9 @@ class GraphLauncher:
         return out
 
     def start(self) -> None:
+        # compile once here if this code's kernels are not cached yet: otherwise every node process
+        # would compile them at start-up, all at once (minutes on two cores)
+        ensure_warm(say=lambda m: print(m, file=sys.stderr, flush=True))
         files = self.write_params_files()
         for name, pfile in files.items():
             pkg, exe = NODES[name]
