@@ -115,37 +115,51 @@ def test_a_killed_node_is_reported_within_two_seconds(tmp_path, victim):
     walk = subprocess.Popen([sys.executable, "-m", "flexgait_bringup.cli", "walk", "--duration", "60", "--pace",
                              "realtime", "--record", str(tmp_path), "--run-id", f"kill-{victim}"],
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    exes = {"plant": "flexgait_sim/plant", "spinal_cord": "flexgait_spinal/spinal_cord",
+            "supraspinal": "flexgait_supraspinal/supraspinal", "recorder": "flexgait_bringup/recorder"}
+    bag = tmp_path / f"kill-{victim}"
+    logs = bag / "logs"
+
+    def running_pid(name):
+        out = subprocess.run(["pgrep", "-f", f"lib/{exes[name]} "], capture_output=True, text=True).stdout.split()
+        pids = [int(p) for p in out if int(p) != os.getpid()]
+        return pids[0] if pids else None
+
+    def reported(name):
+        path = logs / f"{name}.log"
+        return path.exists() and f"node '{victim}' stopped responding" in path.read_text(errors="replace")
+
     try:
-        exe = {"plant": "flexgait_sim/plant", "spinal_cord": "flexgait_spinal/spinal_cord",
-               "supraspinal": "flexgait_supraspinal/supraspinal"}[victim]
-
-        def running_pid():
-            out = subprocess.run(["pgrep", "-f", f"lib/{exe} "], capture_output=True, text=True).stdout.split()
-            pids = [int(p) for p in out if int(p) != os.getpid()]
-            return pids[0] if pids else None
-
-        pid = wait_for(running_pid, 60, f"{victim} to start")
-        bag = tmp_path / f"kill-{victim}"
+        pid = wait_for(lambda: running_pid(victim), 60, f"{victim} to start")
         wait_for(lambda: (bag / "metadata.yaml").exists() and BagReader(bag).topics().get("/afferent")
                  and BagReader(bag).topics()["/afferent"].count > 50, 60, "the run to be under way")
+        survivors = {n: running_pid(n) for n in exes if n != victim}
         t_kill = time.time()
         os.kill(pid, signal.SIGKILL)
+        # a survivor that has not reported by the deadline gets SIGUSR1: the nodes' faulthandler
+        # writes every thread's stack into its log, so a failure below shows where it was stuck
+        while time.time() < t_kill + 2.0 and not all(reported(n) for n in survivors):
+            time.sleep(0.05)
+        for n, p in survivors.items():
+            if p is not None and not reported(n):
+                try:
+                    os.kill(p, signal.SIGUSR1)
+                except ProcessLookupError:
+                    pass
         out, err = walk.communicate(timeout=60)
     finally:
         if walk.poll() is None:
             walk.kill()
     assert walk.returncode != 0
     assert f"node '{victim}' died" in err, err[-3000:]
-    logs = bag / "logs"
-    reported = []
-    for other in ("plant", "spinal_cord", "supraspinal", "recorder"):
-        if other == victim:
-            continue
+    delays = {}
+    for other in survivors:
         times = _log_times((logs / f"{other}.log").read_text(errors="replace"),
                            f"node '{victim}' stopped responding")
         assert times, f"{other} did not report {victim}:\n{(logs / f'{other}.log').read_text()[-1500:]}"
-        reported.append(times[0] - t_kill)
-    assert max(reported) < 2.0, reported
+        delays[other] = times[0] - t_kill
+    late = {n: (logs / f"{n}.log").read_text(errors="replace")[-4000:] for n, d in delays.items() if d >= 2.0}
+    assert not late, (delays, late)      # the late ones' logs end with their stacks at the deadline
     r = BagReader(bag)
     assert r.topics()["/afferent"].count > 50
     n = sum(1 for _ in r.messages(topics=["/afferent"]))
