@@ -45,7 +45,7 @@ def _percentiles(ns: np.ndarray) -> tuple[float, float]:
 
 
 def bench_form(form: str, plant, samples, ticks: int) -> dict:
-    from flexgait_spinal.cord import SpinalCord, _spinal_tick
+    from flexgait_spinal.cord import SpinalCord, _spinal_step_packed
 
     cord = SpinalCord(plant.params, form=form)
     cmds = np.array([_command(cord, samples[k % len(samples)], k) for k in range(len(samples) * 2)])
@@ -75,19 +75,17 @@ def bench_form(form: str, plant, samples, ticks: int) -> dict:
         c3 = clock()
         per_tick[k] = c3 - c0
         parts_ns[k] = (c1 - c0, c2 - c1, c3 - c2)
-    # inside step(): the compiled kernel alone, timed per call on the last tick's inputs
-    args = (cord._aff_buf, cord._desc_buf, cord._P, cord._PI, cord._C, cord._O, cord._M, cord._J, cord._G,
-            cord.muscles.MP, cord.muscles.PJ, cord.muscles.PM, cord.muscles.PP, cord._l_mtu, cord._r_tau, cord._XS,
-            cord._XL, cord._FL, cord._form_code, cord._out, cord._sig)
+    # inside step(): the one compiled call (both delayed reads and the cord), timed per call on the
+    # last tick (it reads the same delayed inputs every time)
     kern = np.empty(min(ticks, 20000), dtype=np.int64)
     for k in range(kern.size):
         c0 = clock()
-        _spinal_tick(*args)
+        _spinal_step_packed(cord._pack.P, t, cord._form_code)
         kern[k] = clock() - c0
     med, p90 = _percentiles(per_tick)
     parts = {"push_afferent": np.median(parts_ns[:, 0]) / 1e3, "push_descending": np.median(parts_ns[:, 1]) / 1e3,
-             "step (2 delay-line reads + kernel + copy)": np.median(parts_ns[:, 2]) / 1e3,
-             "  of which the compiled kernel": np.median(kern) / 1e3}
+             "step (one compiled call: 2 delayed reads + cord; + copy)": np.median(parts_ns[:, 2]) / 1e3,
+             "  of which the compiled call": np.median(kern) / 1e3}
     return {"form": form, "median_us": med, "p90_us": p90, "parts": parts}
 
 
