@@ -11,7 +11,12 @@ strikes), with their standard errors, and by how many members fall. The unpertur
 printed too, and the wall time per simulated second, so cost and effect sit on one table
 (docs/PLANNER.md).
 
+``--delay-plus PATHWAY ...`` adds, for scale, ensembles at the default period with that pathway's
+conduction delay one tick (1 ms) longer (efferent, ascending or descending): how much the gait moves
+for a 1 ms change of the loop timing that is not the planner's period.
+
 Usage: python bench/planner_rate.py [--params FILE] [--duration 10] [--members 32] [--workers 2]
+                                    [--delay-plus descending ascending]
 """
 import argparse
 import math
@@ -23,18 +28,27 @@ import numpy as np
 from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
+from flexgait_sim.delays import Pathways
 
 KEYS = ("cadence_steps_per_min", "step_length_m", "speed_m_s")
 
 
 def walk(job):
-    params, duration_s, period_ms, v_scale = job
+    params, duration_s, (period_ms, slower), v_scale = job
     ps = ParameterSet.load(params)
     ps.planner = ps.planner.with_constants(planner_period_s=period_ms / 1000.0)
     ps.control = ps.control.replace(initial_speed_m_s=ps.control.initial_speed_m_s * v_scale)
-    res = InProcessRunner(ps).run(duration_s)
+    pw = Pathways.load()
+    if slower:
+        pw = Pathways.load(overrides={slower: pw.delay_s(slower) + pw.tick_s})
+    res = InProcessRunner(ps, pathways=pw).run(duration_s)
     w = res.measures.window_stats(duration_s / 2, duration_s)
-    return period_ms, v_scale, bool(res.fell), [float(w[k]) for k in KEYS], res.wall_s / res.duration_s
+    return (period_ms, slower), v_scale, bool(res.fell), [float(w[k]) for k in KEYS], res.wall_s / res.duration_s
+
+
+def label(case) -> str:
+    period_ms, slower = case
+    return f"{period_ms:g}" + (f", {slower} delay +1 ms" if slower else "")
 
 
 def mean_se(rows):
@@ -53,39 +67,43 @@ def main():
     ap.add_argument("--members", type=int, default=32, help="walks per period (v_init perturbations)")
     ap.add_argument("--spread", type=float, default=0.005, help="largest relative change of v_init")
     ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
+    ap.add_argument("--delay-plus", nargs="*", default=[], choices=["efferent", "ascending", "descending"],
+                    help="also: the default period with this pathway's delay one tick longer")
     args = ap.parse_args()
     params = args.params or default_parameter_set()
     base = ParameterSet.load(params)
     default_ms = base.planner.constants["planner_period_s"] * 1e3
     scales = 1.0 + np.linspace(-args.spread, args.spread, args.members) if args.members > 1 else np.ones(1)
-    jobs = [(params, args.duration, p, 1.0) for p in args.periods_ms]
-    jobs += [(params, args.duration, p, float(s)) for p in args.periods_ms for s in scales if s != 1.0]
+    cases = [(p, "") for p in args.periods_ms] + [(default_ms, pw) for pw in args.delay_plus]
+    jobs = [(params, args.duration, c, 1.0) for c in cases]
+    jobs += [(params, args.duration, c, float(s)) for c in cases for s in scales if s != 1.0]
     with ProcessPoolExecutor(args.workers) as ex:
         out = list(ex.map(walk, jobs))
-    single = {r[0]: r for r in out[:len(args.periods_ms)]}
-    ens = {p: [r for r in out if r[0] == p] for p in args.periods_ms}
+    single = {r[0]: r for r in out[:len(cases)]}
+    ens = {c: [r for r in out if r[0] == c] for c in cases}
+    default = (default_ms, "")
     print(f"parameter set {base.name}, {args.duration:g} s walks, measures over the last {args.duration / 2:g} s; "
-          f"ensembles of {len(ens[args.periods_ms[0]])} walks per period (v_init x 1 +- up to {args.spread * 100:g} %)")
+          f"ensembles of {len(ens[cases[0]])} walks per period (v_init x 1 +- up to {args.spread * 100:g} %)")
     print("\nOne walk each (the unperturbed v_init):\n")
     print("| planner period [ms] | fell | cadence [steps/min] | step length [m] | speed [m/s] | wall per sim s [s] |")
     print("|---|---|---|---|---|---|")
-    for p in args.periods_ms:
-        _, _, fell, m, wall = single[p]
-        print(f"| {p:g} | {fell} | {m[0]:.2f} | {m[1]:.4f} | {m[2]:.4f} | {wall:.3f} |")
-    ref_m, ref_se = mean_se(ens[default_ms]) if default_ms in ens else mean_se(next(iter(ens.values())))
+    for c in cases:
+        _, _, fell, m, wall = single[c]
+        print(f"| {label(c)} | {fell} | {m[0]:.2f} | {m[1]:.4f} | {m[2]:.4f} | {wall:.3f} |")
+    ref_m, ref_se = mean_se(ens[default]) if default in ens else mean_se(next(iter(ens.values())))
     print("\nEnsembles (mean +- standard error over the members that walk; d = difference of the means from "
           f"the {default_ms:g} ms ensemble, +- the combined standard error):\n")
     print("| planner period [ms] | fell | cadence [steps/min] | step length [m] | speed [m/s] | "
           "d cadence | d step length [m] | d speed [m/s] |")
     print("|---|---|---|---|---|---|---|---|")
-    for p, rows in ens.items():
+    for c, rows in ens.items():
         m, se = mean_se(rows)
         d, dse = m - ref_m, np.sqrt(se ** 2 + ref_se ** 2)
         falls = sum(r[2] for r in rows)
-        print(f"| {p:g} | {falls}/{len(rows)} | {m[0]:.2f} +- {se[0]:.2f} | {m[1]:.4f} +- {se[1]:.4f} | "
+        print(f"| {label(c)} | {falls}/{len(rows)} | {m[0]:.2f} +- {se[0]:.2f} | {m[1]:.4f} +- {se[1]:.4f} | "
               f"{m[2]:.4f} +- {se[2]:.4f} | {d[0]:+.2f} +- {dse[0]:.2f} | {d[1]:+.4f} +- {dse[1]:.4f} | "
               f"{d[2]:+.4f} +- {dse[2]:.4f} |")
-    sd = np.array([r[3] for r in ens[default_ms] if not r[2]]).std(0, ddof=1) if default_ms in ens else None
+    sd = np.array([r[3] for r in ens[default] if not r[2]]).std(0, ddof=1) if default in ens else None
     if sd is not None:
         print(f"\nspread of one walk at {default_ms:g} ms (standard deviation over the ensemble): cadence "
               f"{sd[0]:.2f} steps/min, step length {sd[1]:.4f} m, speed {sd[2]:.4f} m/s")
