@@ -1,13 +1,13 @@
 """Hand a compiled kernel many arrays in one argument.
 
 numba's dispatcher unboxes every array argument on every call, about 50 ns each (measured: an
-empty kernel of 35 arguments costs 1.8 us a call). The plant's tick passes 29 arrays, every
+empty kernel of 35 arguments costs 1.8 us a call). The plant's tick passes 30 arrays, every
 millisecond, always the same ones. A kernel called that way can instead take one int64 array,
 a *pack*, that holds each array's data address and shape, and view the arrays again with
 ``numba.carray`` (C layout, no copy).
 
 Rules that keep this safe: every packed array must be C-contiguous, of the dtype and number of
-dimensions the kernel expects (``pack`` checks them against the kernel's declared spec), and must
+dimensions the kernel expects (``Pack`` checks them against the kernel's declared spec), and must
 outlive the pack and never be rebound to new memory while the pack is in use (the ``Pack`` keeps
 references; the plant restores its arrays in place, see state_snapshot).
 """
@@ -38,6 +38,8 @@ class Pack:
             if not isinstance(a, np.ndarray) or a.dtype != np.dtype(dtype) or a.ndim != ndim:
                 raise TypeError(f"pack: array {k} is {getattr(a, 'dtype', type(a))} with "
                                 f"{getattr(a, 'ndim', '?')} dims, the kernel expects {np.dtype(dtype)} with {ndim}")
+            if ndim > SLOT - 1:
+                raise TypeError(f"pack: array {k} has {ndim} dims; a pack holds at most {SLOT - 1}")
             if not a.flags.c_contiguous:
                 raise TypeError(f"pack: array {k} is not C-contiguous")
             self.P[SLOT * k] = a.ctypes.data
