@@ -96,6 +96,8 @@ class InProcessRunner:
         n = self.plant.layout.n_muscles
         self.initial_stimulation = float(self.plant.muscles.initial_activation)
         self.efferent = DelayLine(n, self.pathways.efferent_ticks, initial=self.initial_stimulation)
+        # per-tick buffers of the loop: the spinal output and the delayed stimulation the plant gets
+        self._stim_buf, self._eff_buf = np.empty(n), np.empty(n)
         self.tick = 0
 
     def set_parameters(self, ps: ParameterSet) -> None:
@@ -179,11 +181,11 @@ class InProcessRunner:
                     on_switch(k, c)
             desc = planner.step(k)
             spinal.push_descending(k, desc)
-            stim = spinal.step(k)
+            stim = spinal.step(k, self._stim_buf)
             eff.push(k, stim)
             if recorder is not None:
                 recorder.before_tick(k)
-            sample = plant.tick(eff.read(k))
+            sample = plant.tick(eff.read(k, self._eff_buf))
             if recorder is not None:
                 recorder.on_tick(k, sample, stim, desc)
             spinal.push_afferent(k, sample)

@@ -134,7 +134,7 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
         _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf)
 
 
-# dtype and dimensions of the arrays of Plant._kargs (dt and nsub left out), in order: the pack of _tick
+# dtype and dimensions of the arrays among Plant._kargs (all but dt and nsub), in order: the pack of _tick
 _F, _I = np.float64, np.int64
 _TICK_SPEC = ((_F, 1), (_F, 1), (_F, 1), (_F, 1), (_F, 2),                          # qpos qvel qacc sd cfrc_ext
               (_I, 1), (_I, 1), (_F, 1), (_F, 1), (_F, 1), (_F, 1),                 # JQ JD sign offset lo hi
@@ -313,7 +313,7 @@ class Plant:
                        self._bodies, self.sample, self.afferent_layout.offsets, self.SA, self.par, self._fall)
         self._fn = function_table()
         self._m_adr, self._d_adr = address(self.model), address(self.data)
-        self._pack = Pack(self._kargs[:19] + self._kargs[21:], _TICK_SPEC,
+        self._pack = Pack([a for a in self._kargs if isinstance(a, np.ndarray)], _TICK_SPEC,
                           extra=(int(self._fn[MJ_STEP]), self._m_adr, self._d_adr, self.nsub))
         self.reset()
 

@@ -404,7 +404,7 @@ class Supraspinal:
                 ch.M, int(ch.com_site),
                 self._phi_f, self._phidot_f, self._R_heading_f, self._targ_f, self._coef, self._acc, self.qdd_des,
                 self._bal, self._tau_st, self._prop, self.tau))
-        self._network_args = None
+        self._heavy_packs = None        # the fused heavy tick's packs, one per swing leg
         if self.method == "network" and self.fused:
             fs = self.force_sharing
             fs._need_network()
@@ -415,16 +415,14 @@ class Supraspinal:
                 if self._phi_idx[leg][0] + 3 != self._phi_idx[leg][-1]:
                     raise RuntimeError("the fused heavy tick expects each leg's joint angles as one block")
             ms = self.muscles
-            self._network_args = (fs._P, fs._I, fs._sag, self._leg_force_buf, int(self._phi_idx[LEFT][0]), self.forces,
-                                  ms.MP, ms.C, self.hill_floor, self.K_l, self.h, self._lambda_prev, self.command,
-                                  self.stimulation_desired)
-            consts = np.array([self.hill_floor, self.K_l, self.h])
+            # _heavy_tick_network's arguments after the model arguments, in _HEAVY_SPEC's order
+            network = [fs._P, fs._I, fs._sag, self._leg_force_buf, self.forces, ms.MP, ms.C, self._lambda_prev,
+                       self.command, self.stimulation_desired, np.array([self.hill_floor, self.K_l, self.h])]
             self._heavy_packs = []
-            for sw in (LEFT, RIGHT):
-                ma, na = self._model_args[sw], self._network_args
-                arrays = [x for x in ma if isinstance(x, np.ndarray)] + [x for x in na if isinstance(x, np.ndarray)]
-                ints = [x for x in ma if not isinstance(x, np.ndarray)] + [na[4]]
-                self._heavy_packs.append(Pack(arrays + [consts], _HEAVY_SPEC, extra=ints))
+            for ma in self._model_args:
+                arrays = [x for x in ma if isinstance(x, np.ndarray)] + network
+                ints = [x for x in ma if not isinstance(x, np.ndarray)] + [int(self._phi_idx[LEFT][0])]
+                self._heavy_packs.append(Pack(arrays, _HEAVY_SPEC, extra=ints))
 
     # ------------------------------------------------------------------ state
     def reset(self, initial_afferent: np.ndarray) -> np.ndarray:
@@ -569,7 +567,7 @@ class Supraspinal:
         par[15], par[16], par[17] = self.freeze, self.textbook_flag, self.acc_limit
         par[18], par[19], par[20] = cp.propulsion_m_s2, k_prop, self.prop_limit
         cmd = self.command
-        if self._network_args is not None:
+        if self._heavy_packs is not None:
             # internal models, swing inverse dynamics, propulsion, network force sharing and the
             # Hill and reflex inversions (eqs. 1-8): one compiled call
             err = _heavy_tick_packed(self._fn, sw, early, first, self._lambda_first, dt, a, self._heavy_packs[sw].P)
