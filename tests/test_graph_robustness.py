@@ -1,11 +1,14 @@
 """The running graph under bad input and failures: malformed gait commands, a killed node."""
+import glob
 import json
 import math
 import os
+import pathlib
 import re
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
 import pytest
@@ -126,8 +129,10 @@ def test_a_killed_node_is_reported_within_two_seconds(tmp_path, victim):
         return pids[0] if pids else None
 
     def reported(name):
-        path = logs / f"{name}.log"
-        return path.exists() and f"node '{victim}' stopped responding" in path.read_text(errors="replace")
+        # while the walk runs, the logs are in its work folder; it moves them into the bag at the end
+        live = glob.glob(os.path.join(tempfile.gettempdir(), f"flexgait-kill-{victim}-*", "logs", f"{name}.log"))
+        return any(f"node '{victim}' stopped responding" in pathlib.Path(p).read_text(errors="replace")
+                   for p in live + [str(logs / f"{name}.log")] if os.path.exists(p))
 
     try:
         pid = wait_for(lambda: running_pid(victim), 60, f"{victim} to start")

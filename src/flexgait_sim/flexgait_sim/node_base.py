@@ -71,6 +71,14 @@ class ModelNode(Node):
             self.heartbeat.state = self.heartbeat.msg_type.STATE_ERROR
             self.heartbeat.detail = self.failed
 
+    def publish(self, publisher, msg) -> None:
+        """Publish, and let the heartbeat monitor check at once when the call held this thread
+        up: Fast DDS's shared-memory transport can block a publish for 1 s per message to a
+        reader whose process was killed mid-read (measured: docs/TIMING.md, "A node dies")."""
+        t0 = time.monotonic()
+        publisher.publish(msg)
+        self.heartbeat.note_slow_call(time.monotonic() - t0)
+
     def perturb(self, first_tick: int, samples) -> None:
         """Apply the configured test perturbation to a batch of outgoing samples, in place."""
         k = int(self.get_parameter("test_perturb_tick").value)

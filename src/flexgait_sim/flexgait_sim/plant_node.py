@@ -97,7 +97,7 @@ class PlantNode(ModelNode):
         if self.standalone < 0:
             self.sub_eff = self.create_subscription(self.stim_codec.msg_type, TOPICS["efferent"], self._on_efferent,
                                                     DATA_QOS)
-        self.pub_aff0.publish(self.aff_codec.to_msg(0, self.s0))
+        self.publish(self.pub_aff0, self.aff_codec.to_msg(0, self.s0))
         self._standalone_stim = np.full(lay.n_muscles, max(self.standalone, 0.0))
         self.started = False
         self.wall0 = None
@@ -149,7 +149,7 @@ class PlantNode(ModelNode):
         self.next_tick = first + samples.shape[0]
         self.perturb(first, samples)      # tests only: the published sample, not the body
         for topic, msg in self.out.flush(first, samples, self.next_tick):
-            self.pubs[topic].publish(msg)
+            self.publish(self.pubs[topic], msg)
         self.heartbeat.sim_time_s = self.next_tick * self.tick_s
         if self.fall_tick is not None:
             self._finish_run(f"fell at {self.fall_tick * self.tick_s:.3f} s: {plant.fallen}")

@@ -130,7 +130,7 @@ class SpinalNode(ModelNode):
             out[i] = self.cord.step(first + i)
         self.next_tick = limit + 1
         self.perturb(first, out)
-        self.pub.publish(self.stim.to_msg(first, out))
+        self.publish(self.pub, self.stim.to_msg(first, out))
         self.heartbeat.sim_time_s = self.next_tick * self.tick_s
         return True
 

@@ -103,7 +103,7 @@ class SupraspinalNode(ModelNode):
             return
         s0 = self.aff.from_msg(msg)[1][0]
         cmd0 = self.planner.reset(s0)
-        self.pub0.publish(self.desc.to_msg(0, cmd0))
+        self.publish(self.pub0, self.desc.to_msg(0, cmd0))
         self.started = True
         for k0, x in self._pending_aff:
             self.planner.push_afferent_batch(k0, x)
@@ -189,7 +189,7 @@ class SupraspinalNode(ModelNode):
                 self.get_logger().info(f"t = {k * self.tick_s:.3f} s: gait switched ({self._active_source[0]})")
         self.next_tick = limit + 1
         self.perturb(first, out)
-        self.pub.publish(self.desc.to_msg(first, out))
+        self.publish(self.pub, self.desc.to_msg(first, out))
         self.heartbeat.sim_time_s = self.next_tick * self.tick_s
         return True
 
