@@ -13,8 +13,8 @@ walk: setup
 	$(ENV) flexgait walk --duration 30 --switch 15 $(SWITCH_CADENCE) $(SWITCH_STEP_LENGTH) --video
 
 # a gait inside the self-selected body's library that no optimization learned (interpolated
-# from its four sets; docs/GAIT_LIBRARY.md); it walks on after the switch (docs/OPTIMIZATION.md
-# says how often switches succeed in general)
+# from its sets; docs/GAIT_LIBRARY.md); switched into at any of 16 tested times it walks on
+# (docs/OPTIMIZATION.md, "The library of this body")
 SWITCH_CADENCE ?= 110
 SWITCH_STEP_LENGTH ?= 0.68
 

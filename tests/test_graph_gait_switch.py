@@ -8,7 +8,9 @@ import math
 import subprocess
 import sys
 
+from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.recording import BagReader
+from flexgait_supraspinal.library import N_NEIGHBOURS
 
 # 110 steps/min, 0.68 m: inside the self-selected body's library (its convex hull), learned by
 # no optimization run; the switch at 5 s comes while the self-selected gait is still settling
@@ -35,7 +37,9 @@ def test_graph_switches_to_a_library_target_and_walks_on(tmp_path):
     assert switched, "no /gait/active with a target"
     m = switched[-1]
     assert (m.target_cadence_steps_per_min, m.target_step_length_m) == (110.0, 0.68)
-    assert "library" in m.source and len(m.neighbour_rows) == 4
+    # the original method's five neighbours, or every point of a smaller library
+    lib = ParameterSet.load("self_selected").gait_library()
+    assert "library" in m.source and len(m.neighbour_rows) == min(N_NEIGHBOURS, len(lib))
     assert abs(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 - 5.0) < 1e-9
     # the planner's answer to the start-up schedule is in the bag too (a recorder that joined after
     # the answer still gets it: the status topic keeps its history for late joiners)
