@@ -115,12 +115,13 @@ def test_a_killed_node_is_reported_within_two_seconds(tmp_path, victim):
     """SIGKILL one node of a `flexgait walk`: the others report it within 2 s of wall time, the walk
     exits non-zero naming it, and the bag recorded so far stays readable."""
     env = os.environ.copy()
+    run_id = f"kill-{victim}-{os.getpid()}"
     walk = subprocess.Popen([sys.executable, "-m", "flexgait_bringup.cli", "walk", "--duration", "60", "--pace",
-                             "realtime", "--record", str(tmp_path), "--run-id", f"kill-{victim}"],
+                             "realtime", "--record", str(tmp_path), "--run-id", run_id],
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     exes = {"plant": "flexgait_sim/plant", "spinal_cord": "flexgait_spinal/spinal_cord",
             "supraspinal": "flexgait_supraspinal/supraspinal", "recorder": "flexgait_bringup/recorder"}
-    bag = tmp_path / f"kill-{victim}"
+    bag = tmp_path / run_id
     logs = bag / "logs"
 
     def running_pid(name):
@@ -130,7 +131,7 @@ def test_a_killed_node_is_reported_within_two_seconds(tmp_path, victim):
 
     def reported(name):
         # while the walk runs, the logs are in its work folder; it moves them into the bag at the end
-        live = glob.glob(os.path.join(tempfile.gettempdir(), f"flexgait-kill-{victim}-*", "logs", f"{name}.log"))
+        live = glob.glob(os.path.join(tempfile.gettempdir(), f"flexgait-{run_id}-*", "logs", f"{name}.log"))
         return any(f"node '{victim}' stopped responding" in pathlib.Path(p).read_text(errors="replace")
                    for p in live + [str(logs / f"{name}.log")] if os.path.exists(p))
 
@@ -165,6 +166,9 @@ def test_a_killed_node_is_reported_within_two_seconds(tmp_path, victim):
         delays[other] = times[0] - t_kill
     late = {n: (logs / f"{n}.log").read_text(errors="replace")[-4000:] for n, d in delays.items() if d >= 2.0}
     assert not late, (delays, late)      # the late ones' logs end with their stacks at the deadline
+    # the walk's work folder is gone; the nodes' parameter files are in the bag next to the logs
+    assert not glob.glob(os.path.join(tempfile.gettempdir(), f"flexgait-{run_id}-*"))
+    assert (bag / "params" / f"{victim}.params.yaml").exists()
     r = BagReader(bag)
     assert r.topics()["/afferent"].count > 50
     n = sum(1 for _ in r.messages(topics=["/afferent"]))
