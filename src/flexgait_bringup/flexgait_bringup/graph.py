@@ -22,6 +22,8 @@ import sys
 import time
 from dataclasses import dataclass, field
 
+from flexgait_sim.shm_hygiene import remove_stale_segments
+
 from .parameter_set import ParameterSet
 from .warmup import ensure_warm
 
@@ -149,6 +151,9 @@ class GraphLauncher:
         # compile once here if this code's kernels are not cached yet: otherwise every node process
         # would compile them at start-up, all at once (minutes on two cores)
         ensure_warm(say=lambda m: print(m, file=sys.stderr, flush=True))
+        if os.environ.get("FLEXGAIT_SHM_CLEAN", "1") != "0":
+            # a node killed in an earlier run left its Fast DDS segment in /dev/shm for good
+            remove_stale_segments()
         files = self.write_params_files()
         for name, pfile in files.items():
             pkg, exe = NODES[name]
