@@ -126,3 +126,23 @@ def test_switch_robustness_rows_do_not_depend_on_the_workers():
     two = run(ss, other, [1.5, 1.0, 2.0], [0.0, 2.0], duration_s=3.0, workers=2)
     assert one == two and [(r["transition_s"], r["switch_s"]) for r in one] == \
         [(0.0, 1.5), (0.0, 1.0), (0.0, 2.0), (2.0, 1.5), (2.0, 1.0), (2.0, 2.0)]
+
+
+def test_library_targets_walks_what_the_interpolation_gives():
+    from flexgait_bringup.experiments.library_targets import evaluate
+    from flexgait_bringup.inprocess import InProcessRunner
+
+    ss = ParameterSet.load("self_selected")
+    lib = ss.gait_library()
+    point = next(p for p in lib.points if p.source == "set:self_selected")
+    c, s = point.cadence_steps_per_min, point.step_length_m
+    # a basis point interpolates to its own control parameters (test_library), so the experiment's
+    # walk from rest is the set's own walk, measure for measure, and switching the set into itself
+    # walks on
+    row = evaluate(ss, lib, c, s, [1.0], duration_s=4.0)
+    own = InProcessRunner(ss).run(4.0).summary()
+    assert (row["cadence_target"], row["step_length_target"]) == (c, s)
+    assert row["rest_fell"] is False and row["rest_walks"] is True
+    assert (row["rest_cadence"], row["rest_step_length_m"], row["rest_speed_m_s"]) == \
+        (own["cadence_steps_per_min"], own["step_length_m"], own["speed_m_s"])
+    assert (row["switches_ok"], row["switches"]) == (1, 1)
