@@ -8,7 +8,7 @@
   mujoco       mj_step alone on the same body, replaying every mj_step input of the in-process run
                (torques, joint damping, push) from compiled code (mujoco_native.replay_inputs)
 
-Usage: python bench/graph_speed.py [--duration 10] [--params FILE]
+Usage: python bench/graph_speed.py [--duration 10] [--params FILE] [--repeats 3]
 The wall time of a graph run counts from the plant's first tick to its last (start-up and
 shutdown of the processes are reported separately).
 """
@@ -45,12 +45,23 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration", type=float, default=10.0)
     ap.add_argument("--params", default=None)
+    ap.add_argument("--repeats", type=int, default=3, help="graph runs per configuration (median reported)")
     args = ap.parse_args()
     ps = ParameterSet.load(args.params or default_parameter_set())
     rows = []
+    # the graph's speed varies from run to run (process scheduling on two cores): each
+    # configuration runs --repeats times, interleaved, and the row gives the median run
+    runs = {True: [], False: []}
+    for _ in range(args.repeats):
+        for rec in (True, False):
+            runs[rec].append(graph_run(ps, args.duration, rec))
     for label, rec in (("graph (recording)", True), ("graph (no recorder)", False)):
-        sim, wall, total, ok, fell = graph_run(ps, args.duration, rec)
-        rows.append((label, sim, wall, f"start-up + shutdown {total - wall:.1f} s, ok={ok}, fell={fell}"))
+        got = sorted(runs[rec], key=lambda g: g[0] / g[1] if g[1] == g[1] else 0.0)
+        sim, wall, total, ok, fell = got[len(got) // 2]
+        speeds = ", ".join(f"{g[0] / g[1]:.2f}" for g in runs[rec])
+        rows.append((label, sim, wall, f"median of {len(got)} runs ({speeds} x); start-up + shutdown "
+                                       f"{total - wall:.1f} s, ok={all(g[3] for g in got)}, "
+                                       f"fell={any(g[4] for g in got)}"))
     r = InProcessRunner(ps)
     r.run(0.1)
     Q, D, X = [], [], []
