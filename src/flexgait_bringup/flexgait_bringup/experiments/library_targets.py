@@ -72,8 +72,14 @@ def main(argv=None) -> int:
 
     library = GaitLibrary.load(args.library) if args.library else base.gait_library()
     times = switch_robustness._times(args.times)
-    rows = [evaluate(base, library, c, s, times, args.transition, args.duration, workers=args.workers)
-            for c, s in _targets(args.targets)]
+    from flexgait_supraspinal.library import GaitTargetError
+
+    rows = []
+    for c, s in _targets(args.targets):
+        try:
+            rows.append(evaluate(base, library, c, s, times, args.transition, args.duration, workers=args.workers))
+        except GaitTargetError as e:      # outside the covered region: said, not walked
+            rows.append({"cadence_target": c, "step_length_target": s, "refused": str(e)})
     if args.json:
         print(json.dumps({"library": str(library.path), "rows": rows}))
         return 0
@@ -81,6 +87,9 @@ def main(argv=None) -> int:
     print("| target | from rest | last 10 s: cadence, step length, speed | switches that walk on |")
     print("|---|---|---|---|")
     for r in rows:
+        if "refused" in r:
+            print(f"| {r['cadence_target']:g}, {r['step_length_target']:g} | outside the library's region | - | - |")
+            continue
         if r["rest_fell"]:
             rest = f"falls at {r['rest_end_s']:.1f} s"
         else:
