@@ -146,3 +146,14 @@ def test_library_targets_walks_what_the_interpolation_gives():
     assert (row["rest_cadence"], row["rest_step_length_m"], row["rest_speed_m_s"]) == \
         (own["cadence_steps_per_min"], own["step_length_m"], own["speed_m_s"])
     assert (row["switches_ok"], row["switches"]) == (1, 1)
+
+
+def test_library_targets_lists_a_target_outside_the_region_as_refused(capsys):
+    from flexgait_bringup.experiments.library_targets import main
+
+    # 104 steps/min with 0.72 m steps lies outside the self-selected body's library (its convex
+    # hull covers 0.72 m steps from 106.7 to 115.4 steps/min): refused with the library's message, not walked
+    assert main(["--targets", "104:0.72", "--json", "--workers", "1"]) == 0
+    row = json.loads(capsys.readouterr().out)["rows"][0]
+    assert (row["cadence_target"], row["step_length_target"]) == (104.0, 0.72)
+    assert "outside the region" in row["refused"] and "rest_fell" not in row
