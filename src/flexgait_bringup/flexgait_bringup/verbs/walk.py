@@ -174,7 +174,7 @@ def _run_graph(args, ps, model, bag_dir, run_id, manifest, schedule):
     shutil.move(str(work / "logs"), str(dest))
     # the nodes' ROS parameter files (what `ros2 run ... --params-file` would take) go next to the
     # logs, and the temporary work folder goes (every walk used to leave one behind in /tmp)
-    params = dest.parent / (dest.name.replace("logs", "params"))
+    params = (bag / "params") if bag and bag.exists() else (bag_dir / f"{run_id}-params")
     params.mkdir(exist_ok=True)
     for f in work.glob("*.yaml"):
         shutil.move(str(f), str(params / f.name))
