@@ -251,3 +251,32 @@ def test_play_stops_cleanly_on_ctrl_c(small_bag):
             proc.kill()
     assert proc.returncode == 0, out
     assert out.startswith("stopped:") and "Traceback" not in out
+
+
+def test_play_refuses_a_topic_recorded_with_another_message_definition(tmp_path, monkeypatch, capsys):
+    """A bag whose channel carries another RIHS01 hash than the installed type (as every bag does
+    whose Heartbeat was recorded before the message gained pid and host_id): its bytes would not
+    decode as the installed type, so play skips that topic with a message, or refuses when it was
+    asked for by name or is all there is."""
+    from std_msgs.msg import String
+
+    from flexgait_bringup.recording import definitions
+    from flexgait_bringup.verbs.bag import changed_definitions
+
+    real = definitions.type_hash("std_msgs/msg/String")
+    old = "RIHS01_" + "0" * 64
+    monkeypatch.setattr(definitions, "type_hash", lambda t: old if t == "std_msgs/msg/String" else real)
+    with BagWriter(tmp_path, run_id="old", manifest={}) as w:
+        w.add_topic("/bagtest/old", "std_msgs/msg/String")
+        w.write("/bagtest/old", 0, String(data="x"))
+    monkeypatch.undo()
+    topics = BagReader(w.path).topics()
+    assert topics["/bagtest/old"].type_hash == old
+    assert changed_definitions(topics, ["/bagtest/old"]) == ["/bagtest/old"]
+    # a bag recorded with the installed definitions has nothing to skip
+    with BagWriter(tmp_path, run_id="new", manifest={}) as w2:
+        w2.add_topic("/bagtest/new", "std_msgs/msg/String")
+    assert changed_definitions(BagReader(w2.path).topics(), ["/bagtest/new"]) == []
+    assert cli.main(["bag", "play", str(w.path)]) == 2
+    err = capsys.readouterr().err
+    assert "/bagtest/old (std_msgs/msg/String)" in err and "another definition" in err

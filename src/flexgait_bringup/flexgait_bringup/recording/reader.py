@@ -188,8 +188,16 @@ class BagReader:
             try:
                 yield topic, log, deserialize_message(data, cls)
             except Exception as exc:  # noqa: BLE001 - rclpy raises plain exceptions for bad CDR
+                info = self.topics().get(topic)
+                try:
+                    changed = bool(info and info.type_hash and info.type_hash != definitions.type_hash(tname))
+                except definitions.InterfaceError:
+                    changed = False
+                why = (f" (the bag recorded {tname} with another definition than the installed one: the "
+                       "type changed since the recording; raw_messages() gives the bytes, the bag's ros2msg "
+                       "schema their layout)" if changed else "")
                 raise BagError(f"{self.mcap_path}: message on {topic} at log time {log} ns does not "
-                               f"deserialize as {tname}: {exc}") from None
+                               f"deserialize as {tname}: {exc}{why}") from None
 
     def close(self) -> None:
         """Close the file (also done by the ``with`` block)."""

@@ -151,6 +151,27 @@ def _qos(profiles: list, latched: bool):
                       durability=DurabilityPolicy.VOLATILE)
 
 
+def changed_definitions(topics: dict, selected) -> list[str]:
+    """The selected topics whose recorded type hash (RIHS01, from the channel metadata) differs
+    from the installed type's: their bytes follow a message definition this install no longer has
+    (e.g. flexgait_msgs/msg/Heartbeat gained pid and host_id on 2026-12-14). A topic recorded
+    without a hash, or whose type is not installed, is not judged here."""
+    from flexgait_bringup.recording import definitions
+
+    out = []
+    for t in selected:
+        info = topics[t]
+        if not info.type_hash:
+            continue
+        try:
+            installed = definitions.type_hash(info.type)
+        except definitions.InterfaceError:    # not installed: message_class() reports it
+            continue
+        if installed and installed != info.type_hash:
+            out.append(t)
+    return out
+
+
 def _play(reader, args) -> int:
     import rclpy
     from rclpy.qos import QoSProfile
@@ -172,6 +193,16 @@ def _play(reader, args) -> int:
     if args.start_offset < 0:
         print(f"flexgait bag play: --start-offset must be >= 0 s, got {args.start_offset}", file=sys.stderr)
         return 2
+    changed = changed_definitions(topics, selected)
+    if changed:
+        what = "; ".join(f"{t} ({topics[t].type})" for t in changed)
+        why = ("recorded with another definition of its message type than the installed one (the type "
+               "changed since the recording: its recorded bytes would not decode as the installed type)")
+        if args.topics or len(changed) == len(selected):
+            print(f"flexgait bag play: cannot republish {what}: {why}", file=sys.stderr)
+            return 2
+        print(f"flexgait bag play: skipping {what}: {why}", file=sys.stderr)
+        selected = [t for t in selected if t not in changed]
     classes = {}
     for t in selected:
         try:
