@@ -147,6 +147,13 @@ _TICK_EXTRA = SLOT * len(_TICK_SPEC)   # P[_TICK_EXTRA:]: mj_step's address, mjM
 
 
 @kernel
+def _set_push(par, t):
+    """The initial push acts on the step that starts at ``t`` while it is enabled (par[11]) and
+    ``t`` is before its end (par[12]): sets the flag par[2] that _advance reads."""
+    par[2] = 1.0 if par[11] > 0.0 and t < par[12] else 0.0
+
+
+@kernel
 def _tick(P, stimulation, t, dt):
     """One tick in one compiled call: hold ``stimulation``, mj_step, then _advance in mode 1 on the
     arrays of the pack ``P`` (packed_args: one argument instead of 30, 1.5 us less per call), with
@@ -157,7 +164,7 @@ def _tick(P, stimulation, t, dt):
     for i in range(S.shape[0]):
         S[i] = stimulation[i]
     par = f64_1d(P, 28)
-    par[2] = 1.0 if par[11] > 0.0 and t < par[12] else 0.0
+    _set_push(par, t)
     e = _TICK_EXTRA
     call_model_data(P[e], P[e + 1], P[e + 2])
     _advance(1, f64_1d(P, 0), f64_1d(P, 1), f64_1d(P, 2), f64_1d(P, 3), f64_2d(P, 4),
@@ -302,8 +309,7 @@ class Plant:
         self.time = 0.0
         self.tick_index = 0
         self.v_init = float(self._push["default_speed_m_s"])
-        self._push_end_s = float(self._push["duration_s"]) - 1e-9
-        self.par[12] = self._push_end_s
+        self.par[12] = float(self._push["duration_s"]) - 1e-9     # the push's end (_set_push)
         self.push_enabled = True
         # the kernels' arguments after ``mode``: arrays updated in place, never rebound
         ms = self.muscles
@@ -412,13 +418,9 @@ class Plant:
     def push_enabled(self, value: bool) -> None:
         self.par[11] = 1.0 if value else 0.0
 
-    def _update_push(self) -> None:
-        # the push acts for t <= duration_s: during the steps that start before duration_s
-        # (_tick makes the same decision on every tick)
-        self.par[2] = 1.0 if self.push_enabled and self.time < self._push_end_s else 0.0
-
     def _run_kernel(self, mode: int) -> None:
-        self._update_push()
+        # the push acts for t <= duration_s: during the steps that start before duration_s
+        _set_push(self.par, self.time)
         _advance(mode, *self._kargs)
 
     # ------------------------------------------------------------------ stepping
