@@ -126,17 +126,22 @@ class HeartbeatMonitor:
         m.host_id = self.host_id
         t0 = time.monotonic()
         self.pub.publish(m)
-        if time.monotonic() - t0 > 0.2:
-            self._resumed_at = time.monotonic()
+        self._held_up(time.monotonic() - t0)
         self.check()
 
     def note_slow_call(self, seconds: float) -> None:
         """Called by the node after a call that held its thread for ``seconds`` (a publish to a
         reader whose process died can block for 1 s in Fast DDS's shared-memory transport): check
         at once, so that a peer whose process is gone is reported without waiting for the timer."""
-        if seconds > 0.2:
-            self._resumed_at = time.monotonic()
+        if self._held_up(seconds):
             self.check()
+
+    def _held_up(self, seconds: float) -> bool:
+        """Note a call that held this thread for ``seconds``; True if that counts as a hold-up."""
+        if seconds <= 0.2:
+            return False
+        self._resumed_at = time.monotonic()
+        return True
 
     def check(self) -> list[str]:
         now = time.monotonic()

@@ -175,6 +175,18 @@ def type_hash(type_name: str) -> str:
         raise InterfaceError(f"{path}: no RIHS01 hash for {top} in its 'type_hashes' list") from None
 
 
+def changed_since_recording(type_name: str, recorded_hash: str) -> bool:
+    """Whether a channel recorded with RIHS01 hash ``recorded_hash`` used another definition of
+    ``type_name`` than the installed one (its bytes would not decode as the installed type). A
+    channel without a hash, or a type that is not installed, is not judged (False)."""
+    if not recorded_hash:
+        return False
+    try:
+        return type_hash(type_name) != recorded_hash
+    except InterfaceError:
+        return False
+
+
 @functools.lru_cache(maxsize=None)
 def message_class(type_name: str):
     """The generated Python class of a message type (``pkg.msg.Type``)."""

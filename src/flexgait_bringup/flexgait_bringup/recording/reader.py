@@ -189,10 +189,7 @@ class BagReader:
                 yield topic, log, deserialize_message(data, cls)
             except Exception as exc:  # noqa: BLE001 - rclpy raises plain exceptions for bad CDR
                 info = self.topics().get(topic)
-                try:
-                    changed = bool(info and info.type_hash and info.type_hash != definitions.type_hash(tname))
-                except definitions.InterfaceError:
-                    changed = False
+                changed = info is not None and definitions.changed_since_recording(tname, info.type_hash)
                 why = (f" (the bag recorded {tname} with another definition than the installed one: the "
                        "type changed since the recording; raw_messages() gives the bytes, the bag's ros2msg "
                        "schema their layout)" if changed else "")

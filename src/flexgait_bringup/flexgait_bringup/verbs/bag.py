@@ -152,24 +152,12 @@ def _qos(profiles: list, latched: bool):
 
 
 def changed_definitions(topics: dict, selected) -> list[str]:
-    """The selected topics whose recorded type hash (RIHS01, from the channel metadata) differs
-    from the installed type's: their bytes follow a message definition this install no longer has
-    (e.g. flexgait_msgs/msg/Heartbeat gained pid and host_id on 2026-12-14). A topic recorded
-    without a hash, or whose type is not installed, is not judged here."""
+    """The selected topics recorded with another definition of their type than the installed one
+    (definitions.changed_since_recording; e.g. flexgait_msgs/msg/Heartbeat gained pid and host_id
+    on 2026-12-14)."""
     from flexgait_bringup.recording import definitions
 
-    out = []
-    for t in selected:
-        info = topics[t]
-        if not info.type_hash:
-            continue
-        try:
-            installed = definitions.type_hash(info.type)
-        except definitions.InterfaceError:    # not installed: message_class() reports it
-            continue
-        if installed and installed != info.type_hash:
-            out.append(t)
-    return out
+    return [t for t in selected if definitions.changed_since_recording(topics[t].type, topics[t].type_hash)]
 
 
 def _play(reader, args) -> int:
