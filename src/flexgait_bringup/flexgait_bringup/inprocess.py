@@ -25,7 +25,16 @@ from flexgait_supraspinal.control_parameters import ControlParameters
 from flexgait_supraspinal.planner import Supraspinal
 
 from . import state_snapshot
+from .fused_loop import STOP_FALL, STOP_MEASURES, STOP_SPINAL, FusedLoop
 from .parameter_set import ParameterSet
+
+
+def _first_tick_at(t_s: float, k: int, tick_s: float) -> int:
+    """The first tick j >= k at which a command for ``t_s`` applies (t_s <= j tick_s + 1e-9)."""
+    j = max(k, int(math.floor((t_s - 1e-9) / tick_s)) - 1)
+    while not (t_s <= j * tick_s + 1e-9):
+        j += 1
+    return j
 
 
 @dataclass
@@ -81,7 +90,10 @@ class InProcessRunner:
     """One simulation: plant + spinal cord + planner, ticked together."""
 
     def __init__(self, parameters: ParameterSet | None = None, model: ModelParams | str | None = None, *,
-                 pathways: Pathways | None = None, spinal_form: str = "original", sagittal: bool = False):
+                 pathways: Pathways | None = None, spinal_form: str = "original", sagittal: bool = False,
+                 fused_loop: bool = True):
+        """``fused_loop``: run the ticks of a run without per-tick callbacks in one compiled call
+        (fused_loop.py; the same bits as the Python loop, which ``False`` forces)."""
         self.parameters = parameters or ParameterSet.reference()
         self.model = model if isinstance(model, ModelParams) else load_model(model or "human_3d", sagittal=sagittal)
         self.pathways = pathways or Pathways.load()
@@ -91,6 +103,7 @@ class InProcessRunner:
         self.planner = Supraspinal(self.model, ps.planner, ps.control, self.pathways, spinal=ps.spinal,
                                    spinal_form=spinal_form)
         self.tick_s = self.pathways.tick_s
+        self.fused_loop = bool(fused_loop)
         if abs(self.plant.dt - self.tick_s) > 1e-12:
             raise ValueError(f"the plant's time step {self.plant.dt} s must equal the control tick {self.tick_s} s")
         n = self.plant.layout.n_muscles
@@ -170,15 +183,37 @@ class InProcessRunner:
         pending = sorted(schedule or [], key=lambda c: c.t_s)
         applied = []
         fall_t = float("nan")
+        fused = None
+        if self.fused_loop and on_tick is None and recorder is None and planner._heavy_packs is not None:
+            fused = FusedLoop(self)
+        tick_s = self.tick_s
         t0 = time.perf_counter()
-        k = k0 - 1
-        for k in range(k0, n):
-            while pending and pending[0].t_s <= k * self.tick_s + 1e-9:
+        k = k0
+        while k < n:
+            while pending and pending[0].t_s <= k * tick_s + 1e-9:
                 c = pending.pop(0)
                 planner.set_control(c.control)
                 applied.append((k, c.label))
                 if on_switch is not None:
                     on_switch(k, c)
+            if fused is not None and fused.usable():
+                # compiled ticks up to the next scheduled command (fused_loop.py); the tick it
+                # stops at is finished here as the Python loop below would finish it
+                k_end = n if not pending else min(n, _first_tick_at(pending[0].t_s, k, tick_s))
+                stop = fused.run(k, k_end, stop_on_fall=stop_on_fall)
+                last = fused.stopped_at
+                if stop >= STOP_SPINAL:
+                    self.tick = last + 1
+                    fused.raise_error(stop, last + 1)
+                if stop == STOP_MEASURES or stop == STOP_FALL:
+                    s = plant.sample
+                    meas.update(last * tick_s, s[ci] > 0.5, s[ci + 1] > 0.5, plant)
+                if fused.fell_at >= 0:
+                    fall_t = fused.fall_time_s
+                k = last + 1
+                if stop == STOP_FALL:
+                    break
+                continue
             desc = planner.step(k)
             spinal.push_descending(k, desc)
             stim = spinal.step(k, self._stim_buf)
@@ -190,15 +225,16 @@ class InProcessRunner:
                 recorder.on_tick(k, sample, stim, desc)
             spinal.push_afferent(k, sample)
             planner.push_afferent(k, sample)
-            meas.update(k * self.tick_s, sample[ci] > 0.5, sample[ci + 1] > 0.5, plant)
+            meas.update(k * tick_s, sample[ci] > 0.5, sample[ci + 1] > 0.5, plant)
             if on_tick is not None:
                 on_tick(self, sample)
+            k += 1
             if plant.fallen:
                 fall_t = plant.time
                 if stop_on_fall:
                     break
         wall = time.perf_counter() - t0
-        self.tick = k + 1
+        self.tick = k
         if recorder is not None:
             recorder.flush(self.tick)
         return RunResult(duration_s=self.tick * self.tick_s, fell=bool(plant.fallen), fall_time_s=fall_t,

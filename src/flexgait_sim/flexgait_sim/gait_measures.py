@@ -143,9 +143,23 @@ class GaitMeasures:
         if strike_r:
             self._heel_strike(t_s, 1, points, fwd)
         if sample:
-            self._sl.append(self._held_sl)
-            self._v.append(float(np.asarray(body.trunk_velocity()) @ fwd))
-            self._xy.append((float(trunk[0]), float(trunk[1])))
+            self._take_sample(trunk, np.asarray(body.trunk_velocity()), fwd)
+
+    def _take_sample(self, trunk, velocity, fwd) -> None:
+        # the 10 ms sample of the moving averages and of the trajectory
+        self._sl.append(self._held_sl)
+        self._v.append(float(velocity @ fwd))
+        self._xy.append((float(trunk[0]), float(trunk[1])))
+
+    def quiet_samples(self, rows) -> None:
+        """The 10 ms samples of ticks on which nothing else happened (no contact change, strike or
+        onset; the fused loop's, fused_loop.py), in order: each row holds hip_l, hip_r, trunk_ref
+        [m] and the trunk velocity [m/s], as ``update`` would have read them from the body."""
+        for row in rows:
+            fwd, _ = heading_axes(row[0:3], row[3:6])
+            trunk = row[6:9]
+            self.x = float(trunk[0])
+            self._take_sample(trunk, row[9:12].copy(), fwd)
 
     def _heel_strike(self, t_s, leg, points, fwd) -> None:
         # the original's asymmetric alternating step counter (MODEL_REFERENCE 6.1)

@@ -437,17 +437,23 @@ class SpinalCord:
         if tick != nxt:
             raise ValueError(f"step: ticks must be consecutive; expected tick {nxt}, got {tick}")
         err = _spinal_step_packed(self._pack.P, tick, self._form_code)
-        if err < 0:    # a delayed input is missing: the delay lines' own read says which
-            self._aff.read(tick, self._aff_buf)
-            self._desc.read(tick, self._desc_buf)
+        if err < 0:    # nothing computed: the tick can be stepped again once its inputs are in
+            self._fail(err, tick)
         self._next_tick = nxt + 1
         self.last_tick = tick
         if err:
-            self._raise(err, tick)
+            self._fail(err, tick)
         if out is None:
             return self._out[R_TOTAL].copy()
         out[:] = self._out[R_TOTAL]
         return out
+
+    def _fail(self, err: int, tick: int):
+        """Raise the error of a step kernel's code ``err`` (non-zero) at ``tick``."""
+        if err < 0:    # a delayed input is missing: the delay lines' own read says which
+            self._aff.read(tick, self._aff_buf)
+            self._desc.read(tick, self._desc_buf)
+        self._raise(err, tick)
 
     def _raise(self, err: int, tick: int):
         if err == ERR_PHASE:

@@ -572,9 +572,7 @@ class Supraspinal:
             # Hill and reflex inversions (eqs. 1-8): one compiled call
             err = _heavy_tick_packed(self._fn, sw, early, first, self._lambda_first, dt, a, self._heavy_packs[sw].P)
             if err:
-                leg = err - 1
-                raise ForceSharingError(f"torques and angles must be finite; got tau={self.tau[leg].tolist()}, "
-                                        f"phi={a[self._phi_idx[leg]].tolist()}")
+                self._heavy_tick_failed(err, a)
         else:
             _internal_models(self._fn, sw, early, first, a, *self._model_args[sw])
             # ---- torques -> forces (exact QP) -> stimulation -> thresholds (eqs. 6-8)
@@ -591,6 +589,12 @@ class Supraspinal:
         cmd[self._hip_ref_sl] = cp.stance_hip_reference_rad
         cmd[self._phase_sl] = fsm.leg_phases()
         return cmd
+
+    def _heavy_tick_failed(self, err: int, a: np.ndarray):
+        """Raise the error of _heavy_tick_packed's code ``err`` (1 + the leg whose inputs were not finite)."""
+        leg = err - 1
+        raise ForceSharingError(f"torques and angles must be finite; got tau={self.tau[leg].tolist()}, "
+                                f"phi={a[self._phi_idx[leg]].tolist()}")
 
     @property
     def balance(self) -> dict:

@@ -1,0 +1,349 @@
+"""The in-process loop's ticks in one compiled call: the same kernels, in the same order, as
+InProcessRunner's Python loop, without Python between them.
+
+A tick of the loop (inprocess.py) is about ten calls from Python into compiled kernels with
+Python glue around each: the planner's state machine and its heavy-tick arguments, the delay
+lines' pushes and reads, the spinal cord's checks, the plant's wrapper, the gait measures'
+contact debounce. That glue cost about 40 % of the loop (bench/inprocess_speed.py). Here
+``_run_ticks`` runs consecutive ticks calling the very kernels the Python loop calls
+(``Plant``'s ``_tick``, ``_spinal_step_packed``, ``_heavy_tick_packed``, ``gather_delayed``) on the
+very arrays the Python objects hold, and writes the planner's and the gait measures' few
+Python-side values back when it returns. Every float is computed by the same expression as in
+the Python code, so the fused ticks give the same bits (``test_fused_loop.py`` compares every
+signal of a walk with a gait switch and the run summaries).
+
+It returns to Python (which then finishes that tick exactly as the Python loop would) at every
+tick the gait measures must look at the body (a heel strike, the onset of double support, the
+10 ms sample, a debounced contact change), at a fall when the run stops on falls, and on an
+error; ticks with a gait transition or a pending command run in Python (InProcessRunner.run).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from flexgait_sim.compiled import kernel
+from flexgait_sim.delays import gather_delayed
+from flexgait_sim.gait_measures import DEBOUNCE_S
+from flexgait_sim.packed_args import Pack, f64_1d, f64_2d, i64_1d
+from flexgait_sim.plant import SA_TRUNK_VEL
+from flexgait_sim.plant import _tick as _plant_tick
+from flexgait_spinal.cord import R_TOTAL, _spinal_step_packed
+from flexgait_supraspinal.fsm import EARLY_FRACTION, S0, S1, S2
+from flexgait_supraspinal.planner import ANKLE, HIP, KNEE, ROLL, _heavy_tick_packed
+
+# why _run_ticks returned (I[I_STOP])
+STOP_END, STOP_MEASURES, STOP_FALL, STOP_SPINAL, STOP_HEAVY, STOP_DELAY = range(6)
+
+# the int state I and the float state F (in and out)
+(I_FSM_STATE, I_FSM_TRANSITIONS, I_LAST_HEAVY, I_LAMBDA_FIRST, I_PLANT_TICK, I_MEAS_TICK, I_MEAS_PREV_L,
+ I_MEAS_PREV_R, I_MEAS_PREV_DOUBLE, I_MEAS_X0_UNSET, I_STOP, I_ERR, I_LAST_TICK, I_FELL_AT, I_N_SAMPLES) = range(15)
+I_SIZE = 15
+SAMPLE_ROWS = 256     # quiet 10 ms samples held per call (2.56 s)
+(F_FSM_ENTERED, F_FSM_SWING_STARTED, F_LAST_ON_L, F_LAST_ON_R, F_FALL_TIME) = range(5)
+F_SIZE = 5
+# the constants C
+(C_TICK_S, C_PLANT_DT, C_T_SW, C_PROPULSION, C_HIP_REF, C_EARLY_FRACTION, C_TARGET_LAT, C_FREEZE, C_TEXTBOOK,
+ C_ACC_LIMIT, C_PROP_LIMIT, C_PERIOD, C_CI, C_HIP_REF_AT, C_PHASE_AT, C_FORM, C_MEAS_EVERY, C_STOP_ON_FALL,
+ C_MEASURE) = range(19)
+C_SIZE = 19
+
+_F, _I = np.float64, np.int64
+# the arrays of the loop's pack, in order
+_LOOP_SPEC = ((_F, 2), (_I, 1), (_I, 1), (_F, 1), (_F, 1),       # ascending: ring tick_of_row delays initial, a
+              (_F, 2), (_I, 1), (_I, 1), (_F, 1), (_F, 1),       # efferent: ring tick_of_row delays initial, out
+              (_F, 2), (_I, 1), (_F, 2), (_I, 1),                # spinal afferent ring/rows, descending ring/rows
+              (_F, 2), (_F, 1), (_F, 1), (_F, 1), (_I, 1),       # spinal outputs, command, acc, plant sample, fall
+              (_F, 2), (_F, 2), (_F, 2),                         # alphas per dt in ticks, targets, gains
+              (_F, 1), (_I, 1), (_F, 1),                         # C, I, F
+              (_F, 1), (_I, 1), (_F, 2))                         # sensordata, point addresses, quiet samples
+
+
+@kernel
+def _run_ticks(k0, k_end, fn, plant_P, spinal_P, heavy_l, heavy_r, L):
+    """Ticks k0, k0 + 1, ... < k_end of InProcessRunner.run's loop (see the module docstring);
+    the last tick done is I[I_LAST_TICK] and why it stopped I[I_STOP]."""
+    asc_ring, asc_rows, asc_delays, asc_init, a = f64_2d(L, 0), i64_1d(L, 1), i64_1d(L, 2), f64_1d(L, 3), f64_1d(L, 4)
+    eff_ring, eff_rows, eff_delays, eff_init, eff_out = (f64_2d(L, 5), i64_1d(L, 6), i64_1d(L, 7), f64_1d(L, 8),
+                                                         f64_1d(L, 9))
+    sp_aff, sp_aff_rows, sp_desc, sp_desc_rows = f64_2d(L, 10), i64_1d(L, 11), f64_2d(L, 12), i64_1d(L, 13)
+    sp_out, cmd, acc, sample, fall = f64_2d(L, 14), f64_1d(L, 15), f64_1d(L, 16), f64_1d(L, 17), i64_1d(L, 18)
+    alphas, targets, gains = f64_2d(L, 19), f64_2d(L, 20), f64_2d(L, 21)
+    C, I, F = f64_1d(L, 22), i64_1d(L, 23), f64_1d(L, 24)
+    sd, pts, samples = f64_1d(L, 25), i64_1d(L, 26), f64_2d(L, 27)
+    tick_s = C[C_TICK_S]
+    period = int(C[C_PERIOD])
+    ci = int(C[C_CI])
+    hip_at, phase_at = int(C[C_HIP_REF_AT]), int(C[C_PHASE_AT])
+    form = int(C[C_FORM])
+    every = int(C[C_MEAS_EVERY])
+    T_sw = C[C_T_SW]
+    ef = C[C_EARLY_FRACTION]
+    late_frac = 1.0 - ef
+    nm = eff_out.shape[0]
+    I[I_STOP] = STOP_END
+    I[I_ERR] = 0
+    I[I_LAST_TICK] = k0 - 1
+    I[I_N_SAMPLES] = 0
+    for k in range(k0, k_end):
+        # ---- planner (Supraspinal.step, no pending command, no transition)
+        if not gather_delayed(asc_ring, asc_rows, asc_delays, k, asc_init, a):
+            I[I_STOP] = STOP_DELAY
+            return
+        t = k * tick_s
+        st = I[I_FSM_STATE]
+        # GaitStateMachine.update
+        switched = False
+        if st == S0 or st == S2:
+            if t - F[F_FSM_ENTERED] >= EARLY_FRACTION * T_sw - 1e-9:
+                st = st + 1
+                F[F_FSM_ENTERED] = t
+                I[I_FSM_TRANSITIONS] += 1
+                switched = True
+        else:
+            contact = a[ci + 1] > 0.5 if st == S1 else a[ci] > 0.5
+            if contact:
+                st = (st + 1) % 4
+                F[F_FSM_ENTERED] = t
+                I[I_FSM_TRANSITIONS] += 1
+                F[F_FSM_SWING_STARTED] = t
+                switched = True
+        I[I_FSM_STATE] = st
+        sw = 1 if (st == S0 or st == S1) else 0          # RIGHT swings in S0, S1
+        early = st == S0 or st == S2
+        ph_sw = 1.0 if early else 2.0                    # DescendingLayout.PHASE_EARLY/LATE_SWING
+        if switched or k % period == 0:
+            # Supraspinal._plan
+            last = I[I_LAST_HEAVY]
+            dt_ticks = 1 if last < 0 else k - last
+            dt = tick_s if last < 0 else (k - last) * tick_s
+            I[I_LAST_HEAVY] = k
+            if switched:
+                acc[HIP] = 0.0
+                acc[KNEE] = 0.0
+                if early:
+                    acc[ROLL] = 0.0
+                    acc[ANKLE] = 0.0
+            t_state = t - F[F_FSM_ENTERED]
+            P = heavy_r if sw == 1 else heavy_l
+            par = f64_1d(P, 3)
+            row = 0 if early else 1
+            par[0] = dt
+            par[1] = alphas[dt_ticks, 0]
+            par[2] = alphas[dt_ticks, 1]
+            par[3] = alphas[dt_ticks, 2]
+            for q in range(4):
+                par[4 + q] = gains[row, q]
+            par[8] = C[C_TARGET_LAT]
+            par[9] = targets[row, 0]
+            par[10] = targets[row, 1]
+            par[11] = targets[row, 2]
+            par[12] = (ef if early else late_frac) * T_sw - t_state
+            par[13] = T_sw - (t - F[F_FSM_SWING_STARTED])
+            par[14] = 1.0 if (not early and t_state >= late_frac * T_sw - 1e-9) else 0.0
+            par[15] = C[C_FREEZE]
+            par[16] = C[C_TEXTBOOK]
+            par[17] = C[C_ACC_LIMIT]
+            par[18] = C[C_PROPULSION]
+            par[19] = alphas[dt_ticks, 3]
+            par[20] = C[C_PROP_LIMIT]
+            err = _heavy_tick_packed(fn, sw, early, False, I[I_LAMBDA_FIRST] != 0, dt, a, P)
+            if err:
+                I[I_STOP] = STOP_HEAVY
+                I[I_ERR] = err
+                return
+            I[I_LAMBDA_FIRST] = 0
+            cmd[hip_at] = C[C_HIP_REF]
+            cmd[hip_at + 1] = C[C_HIP_REF]
+        if sw == 1:
+            cmd[phase_at] = 0.0
+            cmd[phase_at + 1] = ph_sw
+        else:
+            cmd[phase_at] = ph_sw
+            cmd[phase_at + 1] = 0.0
+        # ---- spinal cord: the descending command in, the stimulation of tick k out
+        row_d = k % sp_desc.shape[0]
+        for c in range(cmd.shape[0]):
+            sp_desc[row_d, c] = cmd[c]
+        sp_desc_rows[row_d] = k
+        err = _spinal_step_packed(spinal_P, k, form)
+        if err != 0:
+            I[I_STOP] = STOP_SPINAL
+            I[I_ERR] = err
+            return
+        # ---- efferent pathway, then the plant's tick
+        row_e = k % eff_ring.shape[0]
+        for i in range(nm):
+            eff_ring[row_e, i] = sp_out[R_TOTAL, i]
+        eff_rows[row_e] = k
+        if not gather_delayed(eff_ring, eff_rows, eff_delays, k, eff_init, eff_out):
+            I[I_STOP] = STOP_DELAY
+            return
+        I[I_PLANT_TICK] += 1
+        _plant_tick(plant_P, eff_out, I[I_PLANT_TICK] * C[C_PLANT_DT], C[C_PLANT_DT])
+        # ---- the afferent sample of tick k to both nervous layers
+        row_a = k % sp_aff.shape[0]
+        for c in range(sample.shape[0]):
+            sp_aff[row_a, c] = sample[c]
+        sp_aff_rows[row_a] = k
+        row_a = k % asc_ring.shape[0]
+        for c in range(sample.shape[0]):
+            asc_ring[row_a, c] = sample[c]
+        asc_rows[row_a] = k
+        I[I_LAST_TICK] = k
+        if fall[0] != 0:
+            I[I_FELL_AT] = k
+            F[F_FALL_TIME] = I[I_PLANT_TICK] * C[C_PLANT_DT]
+            if C[C_STOP_ON_FALL] != 0.0:
+                I[I_STOP] = STOP_FALL
+                return
+        # ---- GaitMeasures.update's contact debounce: a quiet tick only moves the last-contact
+        # times and the tick count; any other tick goes back to Python, which runs update() whole
+        if C[C_MEASURE] == 0.0:
+            continue
+        raw_l = sample[ci] > 0.5
+        raw_r = sample[ci + 1] > 0.5
+        if raw_l:
+            on_l = True
+        else:
+            on_l = t - F[F_LAST_ON_L] < DEBOUNCE_S - 1e-9
+        if raw_r:
+            on_r = True
+        else:
+            on_r = t - F[F_LAST_ON_R] < DEBOUNCE_S - 1e-9
+        prev_l = I[I_MEAS_PREV_L] != 0
+        prev_r = I[I_MEAS_PREV_R] != 0
+        double = on_l and on_r
+        if on_l != prev_l or on_r != prev_r or (double and I[I_MEAS_PREV_DOUBLE] == 0) or I[I_MEAS_X0_UNSET] != 0:
+            I[I_STOP] = STOP_MEASURES
+            return
+        if I[I_MEAS_TICK] % every == 0:
+            # the 10 ms sample alone: keep what update() would read of the body, for quiet_samples
+            n = I[I_N_SAMPLES]
+            if n == samples.shape[0]:
+                I[I_STOP] = STOP_MEASURES
+                return
+            for p in range(4):
+                for q in range(3):
+                    samples[n, 3 * p + q] = sd[pts[p] + q]
+            I[I_N_SAMPLES] = n + 1
+        if raw_l:
+            F[F_LAST_ON_L] = t
+        if raw_r:
+            F[F_LAST_ON_R] = t
+        I[I_MEAS_TICK] += 1
+
+
+class FusedLoop:
+    """Binds ``_run_ticks`` to an InProcessRunner's objects for one run (build it after reset or a
+    restore: the planner's reset makes new arrays)."""
+
+    def __init__(self, runner):
+        self.runner = r = runner
+        pl, sp, pt = r.planner, r.spinal, r.plant
+        if pl._heavy_packs is None:
+            raise ValueError("the fused loop needs the planner's fused network heavy tick")
+        self.asc, self.eff = pl.ascending, r.efferent
+        self.C = np.zeros(C_SIZE)
+        self.I = np.zeros(I_SIZE, dtype=np.int64)
+        self.F = np.zeros(F_SIZE)
+        n_al = pl.period_ticks + 1
+        self.alphas = np.zeros((n_al, 4))
+        for d in range(1, n_al):
+            self.alphas[d] = pl._alphas(d * pl.tick_s)
+        self.targets = np.zeros((2, 3))
+        self.gains = np.stack([pl._gains_early, pl._gains_late])
+        C = self.C
+        C[C_TICK_S], C[C_PLANT_DT] = pl.tick_s, pt.dt
+        C[C_EARLY_FRACTION], C[C_TARGET_LAT], C[C_FREEZE] = pl.early_fraction, pl.target_lat, pl.freeze
+        C[C_TEXTBOOK], C[C_ACC_LIMIT], C[C_PROP_LIMIT] = pl.textbook_flag, pl.acc_limit, pl.prop_limit
+        C[C_PERIOD], C[C_CI] = pl.period_ticks, pl._ci
+        C[C_HIP_REF_AT], C[C_PHASE_AT] = pl._hip_ref_sl.start, pl._phase_sl.start
+        C[C_FORM], C[C_MEAS_EVERY] = sp._form_code, r.measures._every
+        for name, arr in (("ascending", self.asc), ("efferent", self.eff), ("spinal afferent", sp._aff),
+                          ("spinal descending", sp._desc)):
+            if arr.ring.shape[0] != arr.tick_of_row.shape[0]:
+                raise ValueError(f"the {name} delay line's ring and row table differ in length")
+        self._fn = pl._fn
+        self.points = np.array([pt._point_adr["hip_l"], pt._point_adr["hip_r"], pt._point_adr["trunk_ref"],
+                                pt.SA[SA_TRUNK_VEL]], dtype=np.int64)
+        self.samples = np.zeros((SAMPLE_ROWS, 12))
+        self._packs = (pt._pack.P, sp._pack.P, pl._heavy_packs[0].P, pl._heavy_packs[1].P)
+        self._pack = Pack((self.asc.ring, self.asc.tick_of_row, self.asc.delays, self.asc.initial, pl._a_buf,
+                           self.eff.ring, self.eff.tick_of_row, self.eff.delays, self.eff.initial, r._eff_buf,
+                           sp._aff.ring, sp._aff.tick_of_row, sp._desc.ring, sp._desc.tick_of_row,
+                           sp._out, pl.command, pl._acc, pt.sample, pt._fall,
+                           self.alphas, self.targets, self.gains, self.C, self.I, self.F,
+                           pt._sd, self.points, self.samples), _LOOP_SPEC)
+
+    def usable(self) -> bool:
+        """Whether the next tick may run here: no command pending and no transition running."""
+        pl = self.runner.planner
+        return pl._pending_control is None and pl._ramp is None
+
+    def run(self, k0: int, k_end: int, *, stop_on_fall: bool, measure: bool = True) -> int:
+        """Run ticks from ``k0`` (before ``k_end``); returns the stop reason (STOP_*). The objects'
+        Python state is written back; with STOP_MEASURES and STOP_FALL the last tick's gait-measure
+        update is still to be done (InProcessRunner.run does it); ``fell_at``/``fall_time_s``: the
+        last tick done with the plant fallen and the plant's time then (-1 and nan if none)."""
+        r = self.runner
+        pl, sp, pt, meas = r.planner, r.spinal, r.plant, r.measures
+        fsm, cp = pl.fsm, pl.control
+        C, I, F = self.C, self.I, self.F
+        C[C_T_SW], C[C_PROPULSION], C[C_HIP_REF] = cp.swing_duration_s, cp.propulsion_m_s2, cp.stance_hip_reference_rad
+        C[C_STOP_ON_FALL], C[C_MEASURE] = float(stop_on_fall), float(measure)
+        early, late = pl._targets()["early"], pl._targets()["late"]
+        self.targets[0], self.targets[1] = early, late
+        I[I_FSM_STATE], I[I_FSM_TRANSITIONS] = fsm.state, fsm.transitions
+        I[I_LAST_HEAVY] = -1 if pl._last_heavy_tick is None else pl._last_heavy_tick
+        I[I_LAMBDA_FIRST], I[I_PLANT_TICK] = int(pl._lambda_first), pt.tick_index
+        I[I_MEAS_TICK] = meas._tick
+        I[I_MEAS_PREV_L], I[I_MEAS_PREV_R] = int(meas._prev_contact[0]), int(meas._prev_contact[1])
+        I[I_MEAS_PREV_DOUBLE], I[I_MEAS_X0_UNSET] = int(meas._prev_double), int(meas.x0 is None)
+        I[I_FELL_AT] = -1
+        F[F_FSM_ENTERED], F[F_FSM_SWING_STARTED] = fsm.entered_s, fsm.swing_started_s
+        F[F_LAST_ON_L], F[F_LAST_ON_R] = meas._last_raw_on
+        fP = self._fn
+        _run_ticks(k0, k_end, fP, *self._packs, self._pack.P)
+        last = int(I[I_LAST_TICK])
+        # ---- write the Python-side state back
+        fsm.state, fsm.transitions = int(I[I_FSM_STATE]), int(I[I_FSM_TRANSITIONS])
+        fsm.entered_s, fsm.swing_started_s = float(F[F_FSM_ENTERED]), float(F[F_FSM_SWING_STARTED])
+        if I[I_LAST_HEAVY] >= 0:
+            pl._last_heavy_tick = int(I[I_LAST_HEAVY])
+        pl._lambda_first = bool(I[I_LAMBDA_FIRST])
+        pt.tick_index = int(I[I_PLANT_TICK])
+        pt.time = pt.tick_index * pt.dt
+        meas._tick = int(I[I_MEAS_TICK])
+        meas._last_raw_on[0], meas._last_raw_on[1] = float(F[F_LAST_ON_L]), float(F[F_LAST_ON_R])
+        stop = int(I[I_STOP])
+        if I[I_N_SAMPLES]:
+            meas.quiet_samples(self.samples[:int(I[I_N_SAMPLES])])
+        quiet_last = last - 1 if stop in (STOP_MEASURES, STOP_FALL) else last
+        if measure and quiet_last >= k0:
+            meas.t = quiet_last * r.tick_s
+        # the delay lines' newest tick; the spinal cord's next step
+        pushed_desc = last if stop != STOP_SPINAL else last + 1   # the failing tick pushed its command
+        if pushed_desc >= k0:
+            sp._desc.newest = pushed_desc
+        if last >= k0:
+            self.asc.newest = sp._aff.newest = self.eff.newest = last
+        stepped = last + (1 if stop == STOP_SPINAL else 0)
+        if stepped >= k0:
+            sp._next_tick = stepped + 1
+            sp.last_tick = stepped
+        self.stopped_at = last
+        self.fell_at = int(I[I_FELL_AT])
+        self.fall_time_s = float(F[F_FALL_TIME])
+        return stop
+
+    def raise_error(self, stop: int, tick: int):
+        """Raise what the Python loop raises at ``tick`` for the stop reason ``stop`` (an error)."""
+        r = self.runner
+        if stop == STOP_SPINAL:
+            r.spinal._fail(int(self.I[I_ERR]), tick)
+        if stop == STOP_HEAVY:
+            r.planner._heavy_tick_failed(int(self.I[I_ERR]), r.planner._a_buf)
+        # STOP_DELAY: a delay line's own read says which sample is missing
+        self.asc.read(tick)
+        self.eff.read(tick)
+        raise RuntimeError(f"fused loop: stopped at tick {tick} for reason {stop}")

@@ -1,0 +1,54 @@
+"""The fused loop (fused_loop.py) runs the in-process ticks in one compiled call; it must give the
+Python loop's bits: every signal, the gait measures and the run's bookkeeping."""
+from __future__ import annotations
+
+import hashlib
+import math
+
+import numpy as np
+import pytest
+
+from flexgait_bringup.inprocess import InProcessRunner, ScheduledCommand
+from flexgait_bringup.parameter_set import ParameterSet
+
+
+def _walk(fused: bool, ps, duration_s, schedule=(), stop_on_fall=True):
+    r = InProcessRunner(ps, fused_loop=fused)
+    res = r.run(duration_s, list(schedule), stop_on_fall=stop_on_fall)
+    h = hashlib.sha256()
+    for a in (r.plant.data.qpos, r.plant.data.qvel, r.plant.sample, r.planner.command, r.spinal._out,
+              r.planner._acc, r.planner._lambda_prev):
+        h.update(np.ascontiguousarray(a).tobytes())
+    m = res.measures
+    fsm = r.planner.fsm
+    s = res.summary()
+    s.pop("wall_s"), s.pop("realtime_factor")
+    return {"state": h.hexdigest(), "summary": s, "tick": r.tick, "applied": res.applied, "fell": res.fell,
+            "fall_time_s": res.fall_time_s, "plant_time": r.plant.time, "plant_tick": r.plant.tick_index,
+            "fsm": (fsm.state, fsm.entered_s, fsm.swing_started_s, fsm.transitions),
+            "measures": (list(m._sl), list(m._v), m._xy, m.events, [vars(x) for x in m.steps], m.ss_dist,
+                         m.recontacts, m._tick, m.t, m.x, m.x0, m._last_raw_on, m._prev_contact),
+            "next": (r.spinal._next_tick, r.planner._last_heavy_tick, r.planner.ascending.newest,
+                     r.efferent.newest, r.spinal._aff.newest, r.spinal._desc.newest)}
+
+
+def test_a_walk_with_a_gait_switch_is_the_same_in_both_loops():
+    # 12 s: the measures' 10 s window fills, and the switch at 5 s runs its 2 s transition (in
+    # Python) between fused stretches
+    ps, to = ParameterSet.load("self_selected"), ParameterSet.load("target_100_0.70")
+    sched = [ScheduledCommand(5.0, to.control, "to 100/0.70")]
+    a, b = _walk(False, ps, 12.0, sched), _walk(True, ps, 12.0, sched)
+    assert not a["fell"] and a["applied"] == [(5000, "to 100/0.70")]
+    assert repr(a) == repr(b)      # repr: nan (the first step's step time) equals nan there
+
+
+@pytest.mark.parametrize("stop_on_fall", [True, False])
+def test_a_fall_is_the_same_in_both_loops(stop_on_fall):
+    # the self-selected set with three times its propulsion acceleration pitches the trunk over
+    # within a few seconds (measured: 4.4 s)
+    ps = ParameterSet.load("self_selected")
+    ps.control = ps.control.replace(propulsion_m_s2=3.0 * ps.control.propulsion_m_s2)
+    a, b = _walk(False, ps, 6.0, stop_on_fall=stop_on_fall), _walk(True, ps, 6.0, stop_on_fall=stop_on_fall)
+    assert a["fell"] and math.isfinite(a["fall_time_s"])
+    assert (a["tick"] < 6000) if stop_on_fall else (a["tick"] == 6000)
+    assert repr(a) == repr(b)
