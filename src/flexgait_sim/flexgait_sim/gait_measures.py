@@ -36,6 +36,12 @@ STEADY_POINTS = ("ball_r", "ankle_r", "hip_r", "trunk_ref", "hip_l", "ball_l", "
 DEBOUNCE_S = 0.03
 
 
+def _dot3(a, b) -> float:
+    """a . b of two 3-vectors, summed in index order: numpy's ``@`` calls BLAS, whose kernel
+    (picked by CPU) sums in another order on another machine, and the measures must not depend on it."""
+    return float(a[0]) * float(b[0]) + float(a[1]) * float(b[1]) + float(a[2]) * float(b[2])
+
+
 def heading_axes(hip_l, hip_r):
     """Forward and left unit vectors of the heading frame from the hip positions (world z up)."""
     dx = float(hip_r[0] - hip_l[0])
@@ -137,7 +143,7 @@ class GaitMeasures:
             self.x0 = float(trunk[0])
         self.x = float(trunk[0])
         if onset:
-            self._held_sl = abs(float((np.asarray(points["heel_l"]) - np.asarray(points["heel_r"])) @ fwd))
+            self._held_sl = abs(_dot3(np.asarray(points["heel_l"]) - np.asarray(points["heel_r"]), fwd))
         if strike_l:
             self._heel_strike(t_s, 0, points, fwd)
         if strike_r:
@@ -148,7 +154,7 @@ class GaitMeasures:
     def _take_sample(self, trunk, velocity, fwd) -> None:
         # the 10 ms sample of the moving averages and of the trajectory
         self._sl.append(self._held_sl)
-        self._v.append(float(velocity @ fwd))
+        self._v.append(_dot3(velocity, fwd))
         self._xy.append((float(trunk[0]), float(trunk[1])))
 
     def quiet_samples(self, rows) -> None:
@@ -172,7 +178,7 @@ class GaitMeasures:
             # debounce): not a step. The original counter above ignores it too.
             self.recontacts.append((t_s, leg))
         else:
-            sl = abs(float((np.asarray(points["heel_l"]) - np.asarray(points["heel_r"])) @ fwd))
+            sl = abs(_dot3(np.asarray(points["heel_l"]) - np.asarray(points["heel_r"]), fwd))
             x = float(points["trunk_ref"][0])
             st = t_s - self._last_strike_t if self._last_strike_t is not None else float("nan")
             sp = (x - self._last_strike_x) / st if self._last_strike_t is not None and st > 0 else float("nan")

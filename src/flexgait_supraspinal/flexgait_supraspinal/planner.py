@@ -187,7 +187,13 @@ def _propulsion_filter(prop, tau_st, st, kp, limit, tau_out):
 @kernel
 def _propulsion_torques(jacp, jacr, M, a_x, leg_dof, st_sign, out):
     """Paper eq. 3 and 5: q_dd = pinv(A) [a_x, 0, 0, 0] with A = [J_vx; J_wy; M_ball; M_hipabd]
-    (full row rank: pinv(A) = A^T (A A^T)^-1), tau = M q_dd; internal torques of the leg joints."""
+    (full row rank: pinv(A) = A^T (A A^T)^-1), tau = M q_dd; internal torques of the leg joints.
+
+    Written out (products summed in index order, A A^T solved by Cholesky) rather than with numba's
+    ``@`` and ``np.linalg.solve``: those call BLAS and LAPACK, whose kernels OpenBLAS picks by CPU,
+    and their different summation orders gave different last bits on different machines, so a walk
+    was not reproducible from one CPU to another (test_cross_cpu_determinism.py).
+    """
     n = M.shape[0]
     A = np.empty((4, n))
     for c in range(n):
@@ -195,11 +201,50 @@ def _propulsion_torques(jacp, jacr, M, a_x, leg_dof, st_sign, out):
         A[1, c] = jacr[1, c]
         A[2, c] = M[0, c]
         A[3, c] = M[3, c]
-    b = np.zeros(4)
-    b[0] = a_x
-    lam = np.linalg.solve(A @ A.T, b)
-    qdd = A.T @ lam
-    tau = M @ qdd
+    # G = A A^T (symmetric positive definite) = L L^T
+    G = np.empty((4, 4))
+    for i in range(4):
+        for j in range(i + 1):
+            s = 0.0
+            for c in range(n):
+                s += A[i, c] * A[j, c]
+            G[i, j] = s
+    L = np.zeros((4, 4))
+    for j in range(4):
+        s = G[j, j]
+        for k in range(j):
+            s -= L[j, k] * L[j, k]
+        L[j, j] = math.sqrt(s)
+        for i in range(j + 1, 4):
+            s = G[i, j]
+            for k in range(j):
+                s -= L[i, k] * L[j, k]
+            L[i, j] = s / L[j, j]
+    # G lam = [a_x, 0, 0, 0]: forward then back substitution
+    y = np.zeros(4)
+    for i in range(4):
+        s = a_x if i == 0 else 0.0
+        for k in range(i):
+            s -= L[i, k] * y[k]
+        y[i] = s / L[i, i]
+    lam = np.zeros(4)
+    for i in range(3, -1, -1):
+        s = y[i]
+        for k in range(i + 1, 4):
+            s -= L[k, i] * lam[k]
+        lam[i] = s / L[i, i]
+    qdd = np.zeros(n)
+    for c in range(n):
+        s = 0.0
+        for i in range(4):
+            s += A[i, c] * lam[i]
+        qdd[c] = s
+    tau = np.zeros(n)
+    for r in range(n):
+        s = 0.0
+        for c in range(n):
+            s += M[r, c] * qdd[c]
+        tau[r] = s
     for k in range(4):
         out[k] = tau[leg_dof[k]] * st_sign[k]
     return tau[0]

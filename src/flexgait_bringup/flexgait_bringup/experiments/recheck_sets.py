@@ -1,0 +1,138 @@
+"""Evaluate the shipped parameter sets again with the code as it is, as their optimization did.
+
+    python -m flexgait_bringup.experiments.recheck_sets [--sets a,b] [--workers 2] [--write] [--json]
+
+Per set: the 20 s evaluation its provenance records (the same stage, target and switch-in
+schedule, ``evaluation_config``) and the optimizer's check, the same evaluation over 100 s (no
+fall, no turn of more than 45 degrees off +x). A table shows the new numbers against the recorded
+ones. ``--write`` records the new 20 s evaluation as the set's reference (what
+test_shipped_sets reproduces to the last bit), keeps the numbers it replaces under
+``evaluations_before`` with the code version and the reason, and adds the 100 s check.
+Use it only after a change that is meant to alter trajectories, and say why (``--why``).
+"""
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import datetime
+import json
+import math
+import subprocess
+import sys
+
+import yaml
+
+from ..optimize.evaluation import EvalConfig, evaluate
+from ..parameter_set import ParameterSet, shipped_path
+
+KEYS = ("cost", "x_fall_m", "speed_m_s", "cadence_steps_per_min", "step_length_m", "d_steady")
+
+
+def recorded_measures(prov: dict) -> dict:
+    """The 20 s evaluation a set's provenance records (``measures_20s`` or ``measures``)."""
+    return prov.get("measures_20s") or prov.get("measures") or {}
+
+
+def evaluation_config(prov: dict, duration_s: float = 20.0) -> EvalConfig:
+    """The evaluation a set was optimized with, from its provenance (stage, target, switch-in)."""
+    tgt = prov.get("target") or {}
+    sw = prov.get("switch_in") or {}
+    return EvalConfig(stage=prov.get("stage", "self-selected"), duration_s=float(duration_s),
+                      cadence_target=float(tgt.get("cadence_steps_per_min") or math.nan),
+                      step_length_target=float(tgt.get("step_length_m") or math.nan),
+                      switch_from=str(sw.get("from") or ""), switch_at_s=tuple(sw.get("at_s") or ()),
+                      switch_with_rest=bool(sw.get("with_rest", False)))
+
+
+def shipped_sets() -> list[str]:
+    return sorted(p.stem for p in shipped_path("x").parent.glob("*.yaml"))
+
+
+def _one(name: str, check_s: float) -> dict:
+    raw = yaml.safe_load(shipped_path(name).read_text())
+    prov = raw["provenance"]
+    ps = ParameterSet.load(name)
+    r20 = evaluate(ps.to_vector(), evaluation_config(prov), ps)
+    r100 = evaluate(ps.to_vector(), evaluation_config(prov, check_s), ps)
+    turn = r100.max_turn_deg
+    return {"set": name, "recorded": {k: recorded_measures(prov).get(k) for k in KEYS},
+            "now": {k: getattr(r20, k) for k in KEYS} | {"fell": r20.fell, "error": r20.error},
+            "check": {"duration_s": check_s, "fell": r100.fell, "fall_time_s": r100.fall_time_s,
+                      "max_turn_deg": turn, "walks": bool(not r100.fell and not (math.isfinite(turn) and turn > 45.0)),
+                      "x_fall_m": r100.x_fall_m}}
+
+
+def _code_version() -> str:
+    try:
+        v = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True, timeout=10)
+        return v.stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def write(row: dict, why: str) -> None:
+    """Record ``row``'s new 20 s evaluation as the set's reference (see the module docstring)."""
+    path = shipped_path(row["set"])
+    raw = yaml.safe_load(path.read_text())
+    prov = raw["provenance"]
+    key = "measures_20s" if "measures_20s" in prov else "measures"
+    old = dict(prov[key])
+    new = dict(old)
+    new.update({k: float(row["now"][k]) for k in KEYS})
+    new["fell"] = bool(row["now"]["fell"])
+    new.pop("wall_s", None)
+    prov.setdefault("evaluations_before", []).append(
+        {"replaced": datetime.date.today().isoformat(), "code_version": _code_version(), "why": why,
+         key: {k: old.get(k) for k in KEYS}})
+    prov[key] = new
+    prov["check_now"] = {k: (float(v) if isinstance(v, float) else v) for k, v in row["check"].items()}
+    path.write_text(yaml.safe_dump(raw, sort_keys=False, width=100))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m flexgait_bringup.experiments.recheck_sets",
+                                 description=__doc__.split("\n\n")[0])
+    ap.add_argument("--sets", default="", help="comma-separated set names (default: every shipped set)")
+    ap.add_argument("--check-duration", type=float, default=100.0)
+    ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument("--write", action="store_true", help="record the new 20 s evaluations (needs --why)")
+    ap.add_argument("--why", default="", help="why the trajectories changed (kept in the provenance)")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args(argv)
+    names = [s for s in args.sets.split(",") if s] or shipped_sets()
+    unknown = [n for n in names if n not in shipped_sets()]
+    if unknown:
+        print(f"recheck_sets: not a shipped set: {', '.join(unknown)}; shipped: {', '.join(shipped_sets())}",
+              file=sys.stderr)
+        return 2
+    if args.write and not args.why.strip():
+        print("recheck_sets: --write needs --why (the reason is kept in each set's provenance)", file=sys.stderr)
+        return 2
+    if args.workers > 1:
+        with cf.ProcessPoolExecutor(args.workers) as ex:
+            rows = list(ex.map(_one, names, [args.check_duration] * len(names)))
+    else:
+        rows = [_one(n, args.check_duration) for n in names]
+    if args.json:
+        print(json.dumps(rows, indent=1, default=float))
+    else:
+        print("| set | 20 s cost: recorded -> now | speed [m/s] | cadence [steps/min] | step length [m] | "
+              f"{args.check_duration:g} s check |")
+        print("|---|---|---|---|---|---|")
+        for r in rows:
+            a, b, c = r["recorded"], r["now"], r["check"]
+            verdict = (f"falls at {c['fall_time_s']:.1f} s" if c["fell"] else
+                       f"turns {c['max_turn_deg']:.0f} deg" if not c["walks"] else
+                       f"walks ({c['max_turn_deg']:.0f} deg)")
+            same = "same bits" if all(a[k] == b[k] for k in KEYS) else ""
+            print(f"| {r['set']} | {a['cost']:.4f} -> {b['cost']:.4f} {same} | {a['speed_m_s']:.3f} -> "
+                  f"{b['speed_m_s']:.3f} | {a['cadence_steps_per_min']:.2f} -> {b['cadence_steps_per_min']:.2f} | "
+                  f"{a['step_length_m']:.3f} -> {b['step_length_m']:.3f} | {verdict} |")
+    if args.write:
+        for r in rows:
+            write(r, args.why)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
