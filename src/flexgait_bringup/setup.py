@@ -1,5 +1,6 @@
 """ament_python package flexgait_bringup (built by colcon; see ros2_ws/setup.sh)."""
 import glob
+import os
 
 from setuptools import find_packages, setup
 
@@ -15,7 +16,9 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
         ("share/" + PACKAGE + "/config", glob.glob(PACKAGE + "/config/*.yaml")),
-        ("share/" + PACKAGE + "/config/parameter_sets", glob.glob(PACKAGE + "/config/parameter_sets/*")),
+        ("share/" + PACKAGE + "/config/parameter_sets",
+         [f for f in glob.glob(PACKAGE + "/config/parameter_sets/*") if os.path.isfile(f)]),
+        ("share/" + PACKAGE + "/config/parameter_sets/retired", glob.glob(PACKAGE + "/config/parameter_sets/retired/*")),
         ("share/" + PACKAGE + "/models", glob.glob(PACKAGE + "/models/*.yaml")),
     ],
     install_requires=["setuptools"],

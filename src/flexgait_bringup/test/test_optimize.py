@@ -358,9 +358,25 @@ def test_optimize_cli_writes_a_parameter_set_with_provenance(tmp_path):
      "--switch-with-rest needs --switch-from"),
     (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--check-all-switches"],
      "--check-all-switches needs --switch-from"),
+    (["--stage", "self-selected", "--check-ensemble", "3"], "--check-ensemble"),
+    (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--switch-from", "self_selected",
+      "--check-ensemble", "2"], "--check-ensemble"),
 ])
 def test_optimize_cli_rejects_bad_input(tmp_path, args, needle):
     cmd = [sys.executable, "-m", "flexgait_bringup.cli", "optimize", *args, "--out", str(tmp_path / "x.yaml")]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert p.returncode == 2
     assert needle in p.stderr
+
+
+def test_the_check_ensemble_spreads_the_initial_speed_evenly_around_the_nominal_walk():
+    from flexgait_bringup.verbs.optimize import ensemble_factors
+
+    f = ensemble_factors(6)
+    # six factors over +-0.5 %, 0.2 % apart, symmetric about 1, none of them 1 (the nominal check)
+    assert f[0] == pytest.approx(0.995) and f[-1] == pytest.approx(1.005)
+    assert np.diff(f) == pytest.approx([0.002] * 5)
+    assert all(abs(x - 1.0) > 1e-6 for x in f)
+    assert ensemble_factors(0) == []
+    with pytest.raises(ValueError, match="odd"):
+        ensemble_factors(3)

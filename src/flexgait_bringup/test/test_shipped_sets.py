@@ -7,13 +7,12 @@ the sets must be re-validated, or re-optimized, and their files updated).
 """
 from __future__ import annotations
 
-import math
-import pathlib
 
 import pytest
 import yaml
 
-from flexgait_bringup.optimize.evaluation import EvalConfig, evaluate
+from flexgait_bringup.experiments.recheck_sets import evaluation_config, recorded_measures
+from flexgait_bringup.optimize.evaluation import evaluate
 from flexgait_bringup.parameter_set import ParameterSet, shipped_path
 
 SETS = sorted(p.stem for p in shipped_path("x").parent.glob("*.yaml"))
@@ -25,21 +24,11 @@ def test_the_self_selected_set_is_shipped():
 
 @pytest.mark.parametrize("name", SETS)
 def test_a_shipped_set_reproduces_its_recorded_evaluation(name):
-    raw = yaml.safe_load(shipped_path(name).read_text())
-    prov = raw["provenance"]
-    recorded = prov.get("measures_20s") or prov.get("measures")
+    prov = yaml.safe_load(shipped_path(name).read_text())["provenance"]
+    recorded = recorded_measures(prov)
     assert recorded, f"{name}: no recorded 20 s measures in its provenance"
     ps = ParameterSet.load(name)
-    stage = prov.get("stage", "self-selected")
-    tgt = prov.get("target") or {}
-    # a set found with switch-in evaluations records the set it was switched in from and when
-    sw = prov.get("switch_in") or {}
-    cfg = EvalConfig(stage=stage, duration_s=20.0,
-                     cadence_target=float(tgt.get("cadence_steps_per_min") or math.nan),
-                     step_length_target=float(tgt.get("step_length_m") or math.nan),
-                     switch_from=str(sw.get("from") or ""), switch_at_s=tuple(sw.get("at_s") or ()),
-                     switch_with_rest=bool(sw.get("with_rest", False)))
-    r = evaluate(ps.to_vector(), cfg, ps)
+    r = evaluate(ps.to_vector(), evaluation_config(prov), ps)
     assert not r.fell
     for key in ("cost", "x_fall_m", "speed_m_s", "cadence_steps_per_min", "step_length_m", "d_steady"):
         assert getattr(r, key) == recorded[key], key

@@ -45,11 +45,41 @@ def add_arguments(p) -> None:
     p.add_argument("--check-all-switches", action="store_true",
                    help="with --switch-from: the check walks --check-duration s after every --switch-at time "
                         "(and from rest with --switch-with-rest), not only after the first")
+    p.add_argument("--check-ensemble", type=int, default=0, metavar="N",
+                   help="the check also walks N (even) more times with the initial speed scaled by factors "
+                        "spread evenly over +-0.5 %% (it acts in the first second only), and every walk must pass: "
+                        "a gait that walks on one rounding of its start and falls on another is refused "
+                        "(not with --switch-from, whose walks start from the other set)")
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
     p.add_argument("--target-cost", type=float, default=None, help="stop once the best cost is at or below this")
     p.add_argument("--model", default="human_3d")
     p.add_argument("--sagittal", action="store_true", help="optimize the sagittal-plane variant")
     p.add_argument("--out", required=True, help="result parameter-set file (.yaml)")
+
+
+def ensemble_factors(n: int) -> list[float]:
+    """``n`` (even) initial-speed factors spread evenly over [0.995, 1.005], ends included; an even
+    count leaves 1 itself, the nominal walk, out."""
+    if n <= 0:
+        return []
+    if n % 2:
+        raise ValueError(f"ensemble_factors: {n} is odd; an even count keeps the nominal walk out")
+    return [0.995 + 0.01 * k / (n - 1) for k in range(n)]
+
+
+def _check_ensemble(check_objective, z, n: int, max_turn_deg: float, nominal):
+    """(every perturbed walk passes, the first failing walk's result or ``nominal``)."""
+    from ..optimize.evaluation import evaluate
+
+    ps = check_objective.parameter_set(z)
+    c0 = ps.control
+    for f in ensemble_factors(n):
+        ps.control = c0.replace(initial_speed_m_s=c0.initial_speed_m_s * f)
+        r = evaluate(ps.to_vector(), check_objective.cfg, check_objective.base)
+        if r.fell or (math.isfinite(r.max_turn_deg) and r.max_turn_deg > max_turn_deg):
+            print(f"  check ensemble: v_init x {f:.4f} fails", flush=True)
+            return False, r
+    return True, nominal
 
 
 def main(args) -> int:
@@ -105,6 +135,11 @@ def main(args) -> int:
     if args.check_all_switches and not args.switch_from:
         print("flexgait optimize: --check-all-switches needs --switch-from SET", file=sys.stderr)
         return 2
+    if args.check_ensemble and (args.switch_from or args.check_ensemble < 0 or args.check_ensemble % 2
+                                or not args.check_duration):
+        print(f"flexgait optimize: --check-ensemble: {args.check_ensemble} is not allowed here (an even count "
+              f">= 0, with the check on and without --switch-from)", file=sys.stderr)
+        return 2
     cfg = EvalConfig(stage=args.stage, duration_s=args.duration, model=args.model, sagittal=args.sagittal,
                      cadence_target=args.cadence if args.cadence else float("nan"),
                      step_length_target=args.step_length if args.step_length else float("nan"),
@@ -132,6 +167,10 @@ def main(args) -> int:
             checks[z.tobytes()] = r
             turned = math.isfinite(r.max_turn_deg) and r.max_turn_deg > args.max_turn_deg
             ok = not r.fell and not turned
+            if ok and args.check_ensemble:
+                ok, r = _check_ensemble(check_objective, z, args.check_ensemble, args.max_turn_deg, r)
+                checks[z.tobytes()] = r
+                turned = math.isfinite(r.max_turn_deg) and r.max_turn_deg > args.max_turn_deg
             verdict = (f"falls at {r.fall_time_s:.1f} s" if r.fell else
                        f"turns {r.max_turn_deg:.0f} deg off +x" if turned else
                        f"walks (at most {r.max_turn_deg:.0f} deg off +x)")
@@ -157,7 +196,7 @@ def main(args) -> int:
                 seed=args.seed, evaluations=st.evaluations, generations=len(st.history), wall_s=st.wall_s,
                 cores=backend.workers, backend=backend.name, code_version=version,
                 check=(checks[st.best_z.tobytes()].to_dict() if st.best_z.tobytes() in checks else None),
-                rejected_by_check=st.rejected,
+                rejected_by_check=st.rejected, check_ensemble=args.check_ensemble,
                 started_from=str(args.start or "default"), sigma0=args.sigma,
                 target={"cadence_steps_per_min": args.cadence, "step_length_m": args.step_length}
                 if args.stage == "target" else None, sagittal=args.sagittal,

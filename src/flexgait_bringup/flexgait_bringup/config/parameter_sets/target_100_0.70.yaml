@@ -1,103 +1,104 @@
 # flexgait walking parameter set (flexgait_bringup.parameter_set)
 name: target_100_0.70
-library: self_selected.library.csv   # the gait library of this body (flexgait library build)
 provenance:
-  what: 'target gait 100 steps/min, 0.7 m: the 8 control parameters and v_init of
-    self_selected re-optimized by CMA-ES on eq. 15 (20 s walks), spinal parameters
-    and gains frozen; accepted only if it also walks 100 s without falling and within
-    45 deg of +x (the ''check'' entry)'
-  how: flexgait optimize --stage target --cadence 100 --step-length 0.7 --from self_selected
-    --generations 150 --sigma 0.1 --workers 2 --seed 3 --target-cost 127 (docs/OPTIMIZATION.md)
-  code_version_note: code_version is the commit checked out at the run's last save;
-    test_shipped_sets.py reproduces the 20 s evaluation bit for bit at the commit
-    that ships it
-  cores: 2
-  written: '2026-12-13T19:42:40.462663+00:00'
   stage: target
-  cost: 126.1615544397948
+  cost: 252.99033698931726
   measures:
-    cost: 126.1615544397948
+    cost: 252.99033698931726
     fell: false
     fall_time_s: .nan
-    x_fall_m: 23.264105116470855
-    speed_m_s: 1.1780988657967018
-    cadence_steps_per_min: 101.96500873039197
-    step_length_m: 0.6932371489782775
-    d_steady: 1.1615544397947992
+    x_fall_m: 23.450669920077996
+    speed_m_s: 1.1865566515900787
+    cadence_steps_per_min: 102.99033698931727
+    step_length_m: 0.6912629007397976
+    d_steady: 0.9356034532121396
     sim_s: 20.0
-    wall_s: 1.4452115549993323
+    wall_s: 0.6288489209998716
     error: ''
-    max_turn_deg: 1.874875607562752
+    max_turn_deg: 12.131493020336857
+    switch_at_s: .nan
   seed: 3
-  evaluations: 720
-  generations: 72
-  wall_s: 630.2585325599994
+  evaluations: 600
+  generations: 60
+  wall_s: 171.57925420600054
+  cores: 2
   backend: local
-  code_version: 8ed23a7
+  code_version: 5652a1c-dirty (the working tree added --check-ensemble, committed with this set)
   check:
-    cost: 126.16288820736952
+    cost: 500.02081101590744
     fell: false
     fall_time_s: .nan
-    x_fall_m: 116.70203856646836
-    speed_m_s: 1.1607345576163488
-    cadence_steps_per_min: 101.93950460789479
-    step_length_m: 0.6831902286053222
-    d_steady: 1.162888207369519
+    x_fall_m: 116.95849675255089
+    speed_m_s: 1.145855650759224
+    cadence_steps_per_min: 102.33386387374439
+    step_length_m: 0.6718337062927303
+    d_steady: 0.993762102213106
     sim_s: 100.0
-    wall_s: 6.0650552440001775
+    wall_s: 3.4634996299998875
     error: ''
-    max_turn_deg: 9.326825038321601
-  rejected_by_check: 25
-  started_from: self_selected
-  sigma0: 0.1
+    max_turn_deg: 14.040304109647456
+    switch_at_s: .nan
+  rejected_by_check: 79
+  check_ensemble: 4
+  started_from: 'start: the control section of the previous target_100_0.70 on the re-derived self_selected
+    body (the previous set''s spinal parameters and gains no longer match it)'
+  sigma0: 0.05
   target:
     cadence_steps_per_min: 100.0
     step_length_m: 0.7
   sagittal: false
+  switch_in: null
+  written: '2026-12-17T14:56:39.221570+00:00'
+  note: 'misses the cadence margin: 103.0 steps/min in its 20 s evaluation (target 100, margin 2); speed
+    inside (1.187 m/s, target 1.167); kept as a basis point of the library for the gait it walks'
+  why_again: '2026-12-17: re-optimized for the re-derived self_selected body after the propulsion solve
+    and the gait measures stopped depending on the CPU''s BLAS kernels (docs/OPTIMIZATION.md, ''Re-derived
+    on 2026-12-17'')'
 spinal:
-  basis_stim_HAB: 0.021660832921204902
-  basis_stim_HAD: 0.013660644383724769
-  basis_stim_HFL: 0.006942356821464652
-  basis_stim_GLU: 0.00454441514314503
-  basis_stim_HAM: 0.04917105216455922
-  basis_stim_RF: 0.015303428256457283
-  basis_stim_VAS: 0.05605443401465648
-  basis_stim_BFSH: 0.0070729908080609865
-  basis_stim_GAS: 0.0002540943629366595
-  basis_stim_SOL: 0.0013423948718028077
-  basis_stim_TA: 0.014324495938371729
-  cl_gain_GLU: 0.0005572959685249439
-  cl_gain_VAS: 0.0007582485738119764
-  cl_gain_SOL: 6.390252837645887e-06
-  cl_lat_gain_HAB: 2.1461204062178945e-05
-  pko_gain_HAM: 5.311311076817955e-05
-  pko_lBFSH_offset_VAS: 4.620704788577918
-  pko_gain_VAS: 0.11266862654203784
-  pko_lBFSH_offset_BFSH: 3.3273484270392655
-  pko_gain_BFSH: 0.5962511768778054
-  pko_gain_GAS: 0.0014727135866683953
-  fmch_gain_RF: 3.651793161637949
-  fmch_gain_HAM: 0.2248802877859513
-  lat_trunk_kp_HAB: 4.707578221537721
-  lat_trunk_kd_HAB: 0.48364598470323084
-  lat_trunk_kp_HAD: 0.5471272739700023
-  lat_trunk_kd_HAD: 0.2785347917427343
+  basis_stim_HAB: 0.021894084262562404
+  basis_stim_HAD: 0.01327588568119195
+  basis_stim_HFL: 0.009165561482093377
+  basis_stim_GLU: 0.003386358692734348
+  basis_stim_HAM: 0.05084214970620213
+  basis_stim_RF: 0.013320903449142135
+  basis_stim_VAS: 0.05751961964337973
+  basis_stim_BFSH: 0.005200836215848558
+  basis_stim_GAS: 0.00013408610654888143
+  basis_stim_SOL: 0.0015006575227132321
+  basis_stim_TA: 0.015862734013324702
+  cl_gain_GLU: 0.0006850445609676287
+  cl_gain_VAS: 0.0008178284725908158
+  cl_gain_SOL: 2.8550297037887783e-06
+  cl_lat_gain_HAB: 1.6754222023874237e-05
+  pko_gain_HAM: 4.441777147929809e-05
+  pko_lBFSH_offset_VAS: 4.616494674247011
+  pko_gain_VAS: 0.10744047049085376
+  pko_lBFSH_offset_BFSH: 3.3394405061053263
+  pko_gain_BFSH: 0.7037128893847304
+  pko_gain_GAS: 0.0015941908907903834
+  fmch_gain_RF: 3.463170136747982
+  fmch_gain_HAM: 0.1966794281779439
+  lat_trunk_kp_HAB: 4.435675077144969
+  lat_trunk_kd_HAB: 0.45618886919553514
+  lat_trunk_kp_HAD: 0.5655358561832096
+  lat_trunk_kd_HAD: 0.27372209003316766
 gains:
-  cd_early: 0.5273372274835166
-  cv_early: 0.07112618478739821
-  cd_lat_early: 0.019164178333606233
-  cv_lat_early: 0.23156347246548878
-  cd_late: 1.3003346462754548
-  cv_late: 0.21049511628643514
-  cd_lat_late: 0.010764944629171325
-  cv_lat_late: 0.3952572352866357
+  cd_early: 0.562884894607902
+  cv_early: 0.06523125058243244
+  cd_lat_early: 0.020725815709501456
+  cv_lat_early: 0.24663097088423852
+  cd_late: 1.368712791319518
+  cv_late: 0.20478253600375304
+  cd_lat_late: 0.011456682820001078
+  cv_lat_late: 0.35565442438044104
 control:
-  initial_speed_m_s: 1.1099357579815632
-  swing_duration_s: 0.6502014078054115
-  propulsion_m_s2: 0.4620264201620842
-  stance_hip_reference_rad: 2.964935745994359
-  late_swing_hip_target_rad: 2.6130314730133626
-  late_swing_knee_target_rad: 6.281676276678257
-  swing_ankle_target_rad: 2.8032372427261594
-  early_swing_hip_target_rad: 4.663966749012145
-  early_swing_knee_target_rad: 2.836692168478889
+  initial_speed_m_s: 1.2044315034471138
+  swing_duration_s: 0.6524287151041346
+  propulsion_m_s2: 0.6072861890209081
+  stance_hip_reference_rad: 2.98240296813233
+  late_swing_hip_target_rad: 2.5144608585960584
+  late_swing_knee_target_rad: 6.281234390508998
+  swing_ankle_target_rad: 2.8649324927302633
+  early_swing_hip_target_rad: 4.692831897298965
+  early_swing_knee_target_rad: 2.6181280627790238
+library: self_selected.library.csv

@@ -1,103 +1,104 @@
 # flexgait walking parameter set (flexgait_bringup.parameter_set)
 name: target_120_0.65
-library: self_selected.library.csv   # the gait library of this body (flexgait library build)
 provenance:
-  what: 'target gait 120 steps/min, 0.65 m: the 8 control parameters and v_init of
-    self_selected re-optimized by CMA-ES on eq. 15 (20 s walks), spinal parameters
-    and gains frozen; accepted only if it also walks 100 s without falling and within
-    45 deg of +x (the ''check'' entry)'
-  how: flexgait optimize --stage target --cadence 120 --step-length 0.65 --from self_selected
-    --generations 150 --sigma 0.1 --workers 2 --seed 3 --target-cost 127 (docs/OPTIMIZATION.md)
-  code_version_note: code_version is the commit checked out at the run's last save;
-    test_shipped_sets.py reproduces the 20 s evaluation bit for bit at the commit
-    that ships it
-  cores: 2
-  written: '2026-12-13T20:10:37.296684+00:00'
   stage: target
-  cost: 127.40921366257702
+  cost: 257.371572060796
   measures:
-    cost: 127.40921366257702
+    cost: 257.371572060796
     fell: false
     fall_time_s: .nan
-    x_fall_m: 25.830003154647308
-    speed_m_s: 1.3059756423536637
-    cadence_steps_per_min: 119.4423529970175
-    step_length_m: 0.656036460895713
-    d_steady: 2.4092136625770135
+    x_fall_m: 25.596947637121314
+    speed_m_s: 1.3026373634325763
+    cadence_steps_per_min: 112.62842793920404
+    step_length_m: 0.6939477291483087
+    d_steady: 2.4313906095440214
     sim_s: 20.0
-    wall_s: 1.5443237960007536
+    wall_s: 0.7761456489997727
     error: ''
-    max_turn_deg: 5.238116952347985
-  seed: 3
-  evaluations: 1500
-  generations: 150
-  wall_s: 1499.5133111950017
+    max_turn_deg: 8.983923219697576
+    switch_at_s: .nan
+  seed: 5
+  evaluations: 600
+  generations: 60
+  wall_s: 187.25747617699608
+  cores: 2
   backend: local
-  code_version: ef707f0
+  code_version: 5652a1c-dirty (the working tree added --check-ensemble, committed with this set)
   check:
-    cost: 500.0453600112451
+    cost: 256.8528289219982
     fell: false
     fall_time_s: .nan
-    x_fall_m: 130.37274591359613
-    speed_m_s: 1.254639988754862
-    cadence_steps_per_min: 118.28007075614153
-    step_length_m: 0.6364419537801385
-    d_steady: 2.8770861107568653
+    x_fall_m: 123.20519076984804
+    speed_m_s: 1.2806327507758373
+    cadence_steps_per_min: 113.1471710780018
+    step_length_m: 0.6790975356651153
+    d_steady: 4.646295162813026
     sim_s: 100.0
-    wall_s: 6.742527058999258
+    wall_s: 3.9866855430000214
     error: ''
-    max_turn_deg: 10.474331736326025
-  rejected_by_check: 25
-  started_from: self_selected
+    max_turn_deg: 29.342677637698372
+    switch_at_s: .nan
+  rejected_by_check: 89
+  check_ensemble: 4
+  started_from: self_selected (re-derived 2026-12-17)
   sigma0: 0.1
   target:
     cadence_steps_per_min: 120.0
     step_length_m: 0.65
   sagittal: false
+  switch_in: null
+  written: '2026-12-17T15:17:10.944588+00:00'
+  note: 'misses the cadence margin: 112.6 steps/min (target 120, margin 2); speed inside (1.303 m/s, target
+    1.300), so its steps are longer than the target''s (0.694 m); kept as a basis point of the library
+    for the gait it walks'
+  why_again: '2026-12-17: re-optimized for the re-derived self_selected body after the propulsion solve
+    and the gait measures stopped depending on the CPU''s BLAS kernels (docs/OPTIMIZATION.md, ''Re-derived
+    on 2026-12-17'')'
 spinal:
-  basis_stim_HAB: 0.021660832921204902
-  basis_stim_HAD: 0.013660644383724769
-  basis_stim_HFL: 0.006942356821464652
-  basis_stim_GLU: 0.00454441514314503
-  basis_stim_HAM: 0.04917105216455922
-  basis_stim_RF: 0.015303428256457283
-  basis_stim_VAS: 0.05605443401465648
-  basis_stim_BFSH: 0.0070729908080609865
-  basis_stim_GAS: 0.0002540943629366595
-  basis_stim_SOL: 0.0013423948718028077
-  basis_stim_TA: 0.014324495938371729
-  cl_gain_GLU: 0.0005572959685249439
-  cl_gain_VAS: 0.0007582485738119764
-  cl_gain_SOL: 6.390252837645887e-06
-  cl_lat_gain_HAB: 2.1461204062178945e-05
-  pko_gain_HAM: 5.311311076817955e-05
-  pko_lBFSH_offset_VAS: 4.620704788577918
-  pko_gain_VAS: 0.11266862654203784
-  pko_lBFSH_offset_BFSH: 3.3273484270392655
-  pko_gain_BFSH: 0.5962511768778054
-  pko_gain_GAS: 0.0014727135866683953
-  fmch_gain_RF: 3.651793161637949
-  fmch_gain_HAM: 0.2248802877859513
-  lat_trunk_kp_HAB: 4.707578221537721
-  lat_trunk_kd_HAB: 0.48364598470323084
-  lat_trunk_kp_HAD: 0.5471272739700023
-  lat_trunk_kd_HAD: 0.2785347917427343
+  basis_stim_HAB: 0.021894084262562404
+  basis_stim_HAD: 0.01327588568119195
+  basis_stim_HFL: 0.009165561482093377
+  basis_stim_GLU: 0.003386358692734348
+  basis_stim_HAM: 0.05084214970620213
+  basis_stim_RF: 0.013320903449142135
+  basis_stim_VAS: 0.05751961964337973
+  basis_stim_BFSH: 0.005200836215848558
+  basis_stim_GAS: 0.00013408610654888143
+  basis_stim_SOL: 0.0015006575227132321
+  basis_stim_TA: 0.015862734013324702
+  cl_gain_GLU: 0.0006850445609676287
+  cl_gain_VAS: 0.0008178284725908158
+  cl_gain_SOL: 2.8550297037887783e-06
+  cl_lat_gain_HAB: 1.6754222023874237e-05
+  pko_gain_HAM: 4.441777147929809e-05
+  pko_lBFSH_offset_VAS: 4.616494674247011
+  pko_gain_VAS: 0.10744047049085376
+  pko_lBFSH_offset_BFSH: 3.3394405061053263
+  pko_gain_BFSH: 0.7037128893847304
+  pko_gain_GAS: 0.0015941908907903834
+  fmch_gain_RF: 3.463170136747982
+  fmch_gain_HAM: 0.1966794281779439
+  lat_trunk_kp_HAB: 4.435675077144969
+  lat_trunk_kd_HAB: 0.45618886919553514
+  lat_trunk_kp_HAD: 0.5655358561832096
+  lat_trunk_kd_HAD: 0.27372209003316766
 gains:
-  cd_early: 0.5273372274835166
-  cv_early: 0.07112618478739821
-  cd_lat_early: 0.019164178333606233
-  cv_lat_early: 0.23156347246548878
-  cd_late: 1.3003346462754548
-  cv_late: 0.21049511628643514
-  cd_lat_late: 0.010764944629171325
-  cv_lat_late: 0.3952572352866357
+  cd_early: 0.562884894607902
+  cv_early: 0.06523125058243244
+  cd_lat_early: 0.020725815709501456
+  cv_lat_early: 0.24663097088423852
+  cd_late: 1.368712791319518
+  cv_late: 0.20478253600375304
+  cd_lat_late: 0.011456682820001078
+  cv_lat_late: 0.35565442438044104
 control:
-  initial_speed_m_s: 1.0300540603378099
-  swing_duration_s: 0.5379993576686343
-  propulsion_m_s2: 0.4221188691054897
-  stance_hip_reference_rad: 2.9396004133895506
-  late_swing_hip_target_rad: 2.9608267198422906
-  late_swing_knee_target_rad: 6.282769190824706
-  swing_ankle_target_rad: 3.6005361814370147
-  early_swing_hip_target_rad: 4.469669584157336
-  early_swing_knee_target_rad: 2.8773291631857125
+  initial_speed_m_s: 1.0935964741490682
+  swing_duration_s: 0.5782145275253618
+  propulsion_m_s2: 0.7818357905166297
+  stance_hip_reference_rad: 2.9517881113556883
+  late_swing_hip_target_rad: 2.8650625458507424
+  late_swing_knee_target_rad: 6.282302863725418
+  swing_ankle_target_rad: 2.5121541623301025
+  early_swing_hip_target_rad: 4.50493796923639
+  early_swing_knee_target_rad: 1.7909685452752637
+library: self_selected.library.csv
