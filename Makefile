@@ -14,7 +14,7 @@ walk: setup
 
 # a gait inside the self-selected body's library that no optimization learned (interpolated
 # from its sets; docs/GAIT_LIBRARY.md); switched into at any of 16 tested times it walks on
-# (docs/OPTIMIZATION.md, "The library of this body")
+# (docs/OPTIMIZATION.md, "Re-derived on 2026-12-17", with the four-point library shipped since)
 SWITCH_CADENCE ?= 110
 SWITCH_STEP_LENGTH ?= 0.68
 

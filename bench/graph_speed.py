@@ -77,7 +77,9 @@ def main():
     res = r.run(args.duration)
     rows.append(("in-process", res.duration_s, res.wall_s, f"fell={res.fell}"))
     r.plant.tick = tick
+    r.fused_loop = False        # the recording needs Plant.tick called per tick (the same bits either way)
     r.run(args.duration)
+    r.fused_loop = True
     r.plant.tick = orig
     qpos_end = r.plant.data.qpos.copy()
     p = r.plant

@@ -10,7 +10,11 @@ then replays each layer alone on the recorded inputs to split the cost:
   plant       Plant.tick on the recorded stimulation (MuJoCo + 22 MTUs + sensors)
   spinal      SpinalCord push + step on the recorded afferent and descending streams
   planner     Supraspinal push + step on the recorded afferent stream
-  full loop   everything, as the optimizer runs it
+  Python loop everything, one Python call per core and tick (InProcessRunner(fused_loop=False))
+  full loop   everything, as the optimizer runs it: the ticks in one compiled call (fused_loop.py),
+              the same kernels and bits as the Python loop
+The parts are stepped from Python, one call a tick, so they add up to the Python loop; what the
+fused loop saves is that Python.
 The body is kept walking or standing by the parameters; if it falls the loop continues to the
 end (stop_on_fall=False) so every figure covers the same number of ticks.
 
@@ -49,17 +53,20 @@ def main():
     if changes:
         ps.planner = ps.planner.with_constants(**changes)
     r = InProcessRunner(ps)
+    r_py = InProcessRunner(ps, fused_loop=False)
     rec = {"aff": [], "qfrc": [], "stim": [], "desc": []}
 
     def on_tick(run, sample):
         rec["aff"].append(sample.copy())
 
     r.run(0.2, stop_on_fall=False)   # warm caches
-    fulls = []
-    for _ in range(args.repeats):
+    r_py.run(0.2, stop_on_fall=False)
+    fulls, pys = [], []
+    for _ in range(args.repeats):     # interleaved, so a slow moment of the machine hits both
         res = r.run(args.duration, stop_on_fall=False)
         fulls.append(res.wall_s)
-    t_full = statistics.median(fulls)
+        pys.append(r_py.run(args.duration, stop_on_fall=False).wall_s)
+    t_full, t_py = statistics.median(fulls), statistics.median(pys)
     n = res.ticks
     # record the streams of one run (separately: recording costs time)
     stims, descs, qfrcs, damps, xfrcs = [], [], [], [], []
@@ -141,16 +148,21 @@ def main():
     print(f"parameter set {ps.name}; planner period {ps.planner.constants['planner_period_s'] * 1e3:g} ms, force sharing "
           f"{ps.planner.constants['force_sharing']}; {D} s simulated ({n} ticks); fell: {res.fell}; "
           f"median of {args.repeats} repeats")
-    print("| part | us per 1 ms tick | x real time | share of full loop |")
+    print("| part | us per 1 ms tick | x real time | share of the Python loop |")
     print("|---|---|---|---|")
-    for name, t in (("mujoco (mj_step alone)", t_mj), ("plant (MuJoCo + MTUs + sensors)", t_plant),
-                    ("spinal cord", t_spinal), ("planner", t_planner), ("full in-process loop", t_full)):
-        print(f"| {name} | {t / n * 1e6:.1f} | {D / t:.1f} | {t / t_full * 100:.0f} % |")
-    other = t_full - t_plant - t_spinal - t_planner
-    print(f"| runner glue (delay lines, measures, loop) | {other / n * 1e6:.1f} | | {other / t_full * 100:.0f} % |")
-    print(f"full loop / mujoco alone = {t_full / t_mj:.2f} (the mujoco-alone replay ends in the loop's final state "
-          f"bit for bit: {'yes' if same else 'NO'})")
-    print("full loop over the repeats: " + ", ".join(f"{D / t:.1f}x" for t in fulls) + " real time")
+    for name, t in (("mujoco (mj_step alone)", t_mj), ("plant (MuJoCo + MTUs + sensors), from Python", t_plant),
+                    ("spinal cord, from Python", t_spinal), ("planner, from Python", t_planner),
+                    ("Python loop (one call per core and tick)", t_py)):
+        print(f"| {name} | {t / n * 1e6:.1f} | {D / t:.1f} | {t / t_py * 100:.0f} % |")
+    other = t_py - t_plant - t_spinal - t_planner
+    print(f"| runner glue of the Python loop (delay lines, measures, loop) | {other / n * 1e6:.1f} | | "
+          f"{other / t_py * 100:.0f} % |")
+    print(f"| **full in-process loop (fused ticks, the default)** | {t_full / n * 1e6:.1f} | {D / t_full:.1f} | "
+          f"{t_full / t_py * 100:.0f} % |")
+    print(f"full loop / mujoco alone = {t_full / t_mj:.2f}; Python loop / mujoco alone = {t_py / t_mj:.2f} (the "
+          f"mujoco-alone replay ends in the loop's final state bit for bit: {'yes' if same else 'NO'})")
+    print("full loop over the repeats: " + ", ".join(f"{D / t:.1f}x" for t in fulls) + " real time; Python loop: "
+          + ", ".join(f"{D / t:.1f}x" for t in pys))
 
 
 if __name__ == "__main__":

@@ -111,12 +111,14 @@ def test_ascending_delay(graph, baseline):
 
 
 def test_descending_delay(graph, baseline):
-    """A step in the stretch-reflex threshold of the stance VAS changes the spinal cord's output
-    one descending delay later. The step raises the threshold (less drive): the stance VAS of the
-    walking set is saturated (stimulation 1.0) around T0, where more drive would change nothing."""
+    """A step in the stretch-reflex threshold of the stance GLU changes the spinal cord's output
+    one descending delay later. The channel must be one whose reflex is active at T0: in the
+    shipped walking set the stance GLU's is (a threshold 0.05 m higher or lower both change its
+    stimulation at T0 + 1, in-process), the stance VAS's is not (its stimulation changes only at
+    tick 78, when the reflex engages)."""
     pw = Pathways.load()
     base = Streams(baseline[0].bag)
-    idx = base.dl.threshold.start + base.dl.layout.muscle("VAS_l")
+    idx = base.dl.threshold.start + base.dl.layout.muscle("GLU_l")
     pert = _perturbed(graph, "desc", "supraspinal", idx, +0.05)
     assert first_difference(base.array("/descending"), pert.array("/descending")) == T0
     de = first_difference(base.array("/efferent"), pert.array("/efferent"))

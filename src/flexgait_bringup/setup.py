@@ -11,7 +11,7 @@ setup(
     version="0.1.0",
     packages=find_packages(exclude=["test"]),
     package_data={PACKAGE: ["models/*.yaml", "config/*.yaml", "config/parameter_sets/*.yaml",
-                            "config/parameter_sets/*.csv", "data/*"]},
+                            "config/parameter_sets/*.csv", "config/parameter_sets/retired/*", "data/*"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),

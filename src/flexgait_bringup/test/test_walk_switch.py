@@ -108,9 +108,10 @@ def test_switch_robustness_experiment_counts_walks_and_falls():
     # switching the self-selected gait to itself walks on (3 s runs)
     rows = run(ss, ss, [1.0], [0.0, 2.0], duration_s=3.0)
     assert [r["ok"] for r in rows] == [True, True] and all(r["end_s"] == 3.0 for r in rows)
-    # the reference set falls within 4 s in this implementation: a run that falls is not ok
-    rows = run(ref, ref, [1.0], [0.0], duration_s=6.0)
-    assert rows[0]["fell"] and not rows[0]["ok"] and rows[0]["end_s"] < 6.0
+    # the original model's parameters do not walk this body (they fall at 7.4 s since the
+    # propulsion solve stopped depending on the CPU's BLAS, at 3.7 s before): a run that falls is not ok
+    rows = run(ref, ref, [1.0], [0.0], duration_s=10.0)
+    assert rows[0]["fell"] and not rows[0]["ok"] and rows[0]["end_s"] < 10.0
 
 
 def test_switch_robustness_rows_do_not_depend_on_the_workers():
