@@ -20,7 +20,9 @@ import time
 
 import numpy as np
 
-from flexgait_bringup.graph import GraphLauncher
+import re
+
+from flexgait_bringup.graph import NODES, GraphLauncher
 from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
@@ -38,7 +40,13 @@ def graph_run(ps, duration, record):
     s = res.summary
     sim = s.get("duration_s") or 0.0
     wall = s.get("wall_s") or float("nan")
-    return sim, wall, total, res.ok, s.get("fell")
+    cpu = {}
+    for name in NODES:
+        m = re.search(r"cpu: ([0-9.]+) s in the run loop, ([0-9.]+) s of it in advance\(\).*?, ([0-9.]+) s in the executor",
+                      g.log_tail(name, 400))
+        if m:
+            cpu[name] = tuple(float(x) for x in m.groups())
+    return sim, wall, total, res.ok, s.get("fell"), cpu
 
 
 def main():
@@ -49,6 +57,7 @@ def main():
     args = ap.parse_args()
     ps = ParameterSet.load(args.params or default_parameter_set())
     rows = []
+    profiles = {}
     # the graph's speed varies from run to run (process scheduling on two cores): each
     # configuration runs --repeats times, interleaved, and the row gives the median run
     runs = {True: [], False: []}
@@ -57,7 +66,8 @@ def main():
             runs[rec].append(graph_run(ps, args.duration, rec))
     for label, rec in (("graph (recording)", True), ("graph (no recorder)", False)):
         got = sorted(runs[rec], key=lambda g: g[0] / g[1] if g[1] == g[1] else 0.0)
-        sim, wall, total, ok, fell = got[len(got) // 2]
+        sim, wall, total, ok, fell, cpu = got[len(got) // 2]
+        profiles[label] = (sim, wall, cpu)
         speeds = ", ".join(f"{g[0] / g[1]:.2f}" for g in runs[rec])
         rows.append((label, sim, wall, f"median of {len(got)} runs ({speeds} x); start-up + shutdown "
                                        f"{total - wall:.1f} s, ok={all(g[3] for g in got)}, "
@@ -96,6 +106,16 @@ def main():
     print("|---|---|---|---|---|")
     for label, sim, wall, note in rows:
         print(f"| {label} | {sim:.2f} | {wall:.2f} | {sim / wall:.2f} | {note} |")
+    print("\nWhere the graph's time goes (the median run of each configuration): CPU seconds of each node's "
+          "process per simulated second, in its run loop, split into advance() (the cores and publishing) and "
+          "the executor (receiving messages, callbacks, timers); two cores give at most 2 CPU s per wall s")
+    print("| configuration | node | run loop [CPU s / sim s] | advance() | executor |")
+    print("|---|---|---|---|---|")
+    for label, (sim, wall, cpu) in profiles.items():
+        for name, (loop, adv, spin) in cpu.items():
+            print(f"| {label} | {name} | {loop / sim:.2f} | {adv / sim:.2f} | {spin / sim:.2f} |")
+        tot = sum(c[0] for c in cpu.values())
+        print(f"| {label} | all nodes | {tot / sim:.2f} | | | (wall {wall / sim:.2f} s per sim s) |")
     ip = rows[2][1] / rows[2][2]
     mj = rows[3][1] / rows[3][2]
     print(f"in-process / mujoco-only speed ratio: {ip / mj:.2f} (target >= 0.5, i.e. within 2x)")

@@ -105,10 +105,19 @@ class ModelNode(Node):
     def spin_until_done(self) -> int:
         ex = self.executor_
         idle = 0
+        # CPU time of this process in the executor (receiving, callbacks, timers) and in advance()
+        # (the cores and publishing), for the graph benchmark's profile (bench/graph_speed.py)
+        cpu_spin = cpu_advance = 0.0
+        clock = time.process_time
+        cpu0 = clock()
         while rclpy.ok() and not self.done:
             # take what has arrived without blocking, then compute; block briefly only when idle
+            c0 = clock()
             ex.spin_once(timeout_sec=0.0 if idle == 0 else 0.002)
+            c1 = clock()
             worked = self.advance()
+            cpu_advance += clock() - c1
+            cpu_spin += c1 - c0
             idle = 0 if worked else idle + 1
             if self.failed:
                 break
@@ -117,6 +126,8 @@ class ModelNode(Node):
                 self.done = True
                 self.stop_reason = f"{', '.join(self.stop_with)} done"
                 self.get_logger().info(f"{self.get_name()}: run over ({self.stop_reason})")
+        self.get_logger().info(f"cpu: {clock() - cpu0:.3f} s in the run loop, {cpu_advance:.3f} s of it in advance() "
+                               f"(cores, publishing), {cpu_spin:.3f} s in the executor (receiving, callbacks)")
         if not self.failed:
             self.heartbeat.state = self.heartbeat.msg_type.STATE_DONE
         # keep answering (heartbeats, latched topics) for a moment so that peers see the end
