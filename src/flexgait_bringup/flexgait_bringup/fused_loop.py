@@ -43,9 +43,9 @@ SAMPLE_ROWS = 256     # quiet 10 ms samples held per call (2.56 s)
 F_SIZE = 5
 # the constants C
 (C_TICK_S, C_PLANT_DT, C_T_SW, C_PROPULSION, C_HIP_REF, C_EARLY_FRACTION, C_TARGET_LAT, C_FREEZE, C_TEXTBOOK,
- C_ACC_LIMIT, C_PROP_LIMIT, C_PERIOD, C_CI, C_HIP_REF_AT, C_PHASE_AT, C_FORM, C_MEAS_EVERY, C_STOP_ON_FALL,
- C_MEASURE) = range(19)
-C_SIZE = 19
+ C_ACC_LIMIT, C_PROP_LIMIT, C_PERIOD, C_CI, C_HIP_REF_AT, C_PHASE_AT, C_FORM, C_MEAS_EVERY,
+ C_STOP_ON_FALL) = range(18)
+C_SIZE = 18
 
 _F, _I = np.float64, np.int64
 # the arrays of the loop's pack, in order
@@ -198,8 +198,6 @@ def _run_ticks(k0, k_end, fn, plant_P, spinal_P, heavy_l, heavy_r, L):
                 return
         # ---- GaitMeasures.update's contact debounce: a quiet tick only moves the last-contact
         # times and the tick count; any other tick goes back to Python, which runs update() whole
-        if C[C_MEASURE] == 0.0:
-            continue
         raw_l = sample[ci] > 0.5
         raw_r = sample[ci + 1] > 0.5
         if raw_l:
@@ -259,10 +257,6 @@ class FusedLoop:
         C[C_PERIOD], C[C_CI] = pl.period_ticks, pl._ci
         C[C_HIP_REF_AT], C[C_PHASE_AT] = pl._hip_ref_sl.start, pl._phase_sl.start
         C[C_FORM], C[C_MEAS_EVERY] = sp._form_code, r.measures._every
-        for name, arr in (("ascending", self.asc), ("efferent", self.eff), ("spinal afferent", sp._aff),
-                          ("spinal descending", sp._desc)):
-            if arr.ring.shape[0] != arr.tick_of_row.shape[0]:
-                raise ValueError(f"the {name} delay line's ring and row table differ in length")
         self._fn = pl._fn
         self.points = np.array([pt._point_adr["hip_l"], pt._point_adr["hip_r"], pt._point_adr["trunk_ref"],
                                 pt.SA[SA_TRUNK_VEL]], dtype=np.int64)
@@ -280,7 +274,7 @@ class FusedLoop:
         pl = self.runner.planner
         return pl._pending_control is None and pl._ramp is None
 
-    def run(self, k0: int, k_end: int, *, stop_on_fall: bool, measure: bool = True) -> int:
+    def run(self, k0: int, k_end: int, *, stop_on_fall: bool) -> int:
         """Run ticks from ``k0`` (before ``k_end``); returns the stop reason (STOP_*). The objects'
         Python state is written back; with STOP_MEASURES and STOP_FALL the last tick's gait-measure
         update is still to be done (InProcessRunner.run does it); ``fell_at``/``fall_time_s``: the
@@ -290,9 +284,9 @@ class FusedLoop:
         fsm, cp = pl.fsm, pl.control
         C, I, F = self.C, self.I, self.F
         C[C_T_SW], C[C_PROPULSION], C[C_HIP_REF] = cp.swing_duration_s, cp.propulsion_m_s2, cp.stance_hip_reference_rad
-        C[C_STOP_ON_FALL], C[C_MEASURE] = float(stop_on_fall), float(measure)
-        early, late = pl._targets()["early"], pl._targets()["late"]
-        self.targets[0], self.targets[1] = early, late
+        C[C_STOP_ON_FALL] = float(stop_on_fall)
+        targets = pl._targets()
+        self.targets[0], self.targets[1] = targets["early"], targets["late"]
         I[I_FSM_STATE], I[I_FSM_TRANSITIONS] = fsm.state, fsm.transitions
         I[I_LAST_HEAVY] = -1 if pl._last_heavy_tick is None else pl._last_heavy_tick
         I[I_LAMBDA_FIRST], I[I_PLANT_TICK] = int(pl._lambda_first), pt.tick_index
@@ -302,8 +296,7 @@ class FusedLoop:
         I[I_FELL_AT] = -1
         F[F_FSM_ENTERED], F[F_FSM_SWING_STARTED] = fsm.entered_s, fsm.swing_started_s
         F[F_LAST_ON_L], F[F_LAST_ON_R] = meas._last_raw_on
-        fP = self._fn
-        _run_ticks(k0, k_end, fP, *self._packs, self._pack.P)
+        _run_ticks(k0, k_end, self._fn, *self._packs, self._pack.P)
         last = int(I[I_LAST_TICK])
         # ---- write the Python-side state back
         fsm.state, fsm.transitions = int(I[I_FSM_STATE]), int(I[I_FSM_TRANSITIONS])
@@ -319,7 +312,7 @@ class FusedLoop:
         if I[I_N_SAMPLES]:
             meas.quiet_samples(self.samples[:int(I[I_N_SAMPLES])])
         quiet_last = last - 1 if stop in (STOP_MEASURES, STOP_FALL) else last
-        if measure and quiet_last >= k0:
+        if quiet_last >= k0:
             meas.t = quiet_last * r.tick_s
         # the delay lines' newest tick; the spinal cord's next step
         pushed_desc = last if stop != STOP_SPINAL else last + 1   # the failing tick pushed its command

@@ -1,23 +1,18 @@
 """Evaluate the shipped parameter sets again with the code as it is, as their optimization did.
 
-    python -m flexgait_bringup.experiments.recheck_sets [--sets a,b] [--workers 2] [--write] [--json]
+    python -m flexgait_bringup.experiments.recheck_sets [--sets a,b] [--workers 2] [--json]
 
 Per set: the 20 s evaluation its provenance records (the same stage, target and switch-in
 schedule, ``evaluation_config``) and the optimizer's check, the same evaluation over 100 s (no
 fall, no turn of more than 45 degrees off +x). A table shows the new numbers against the recorded
-ones. ``--write`` records the new 20 s evaluation as the set's reference (what
-test_shipped_sets reproduces to the last bit), keeps the numbers it replaces under
-``evaluations_before`` with the code version and the reason, and adds the 100 s check.
-Use it only after a change that is meant to alter trajectories, and say why (``--why``).
+ones (test_shipped_sets requires them equal to the last bit).
 """
 from __future__ import annotations
 
 import argparse
 import concurrent.futures as cf
-import datetime
 import json
 import math
-import subprocess
 import sys
 
 import yaml
@@ -62,41 +57,12 @@ def _one(name: str, check_s: float) -> dict:
                       "x_fall_m": r100.x_fall_m}}
 
 
-def _code_version() -> str:
-    try:
-        v = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True, timeout=10)
-        return v.stdout.strip() or "unknown"
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-
-
-def write(row: dict, why: str) -> None:
-    """Record ``row``'s new 20 s evaluation as the set's reference (see the module docstring)."""
-    path = shipped_path(row["set"])
-    raw = yaml.safe_load(path.read_text())
-    prov = raw["provenance"]
-    key = "measures_20s" if "measures_20s" in prov else "measures"
-    old = dict(prov[key])
-    new = dict(old)
-    new.update({k: float(row["now"][k]) for k in KEYS})
-    new["fell"] = bool(row["now"]["fell"])
-    new.pop("wall_s", None)
-    prov.setdefault("evaluations_before", []).append(
-        {"replaced": datetime.date.today().isoformat(), "code_version": _code_version(), "why": why,
-         key: {k: old.get(k) for k in KEYS}})
-    prov[key] = new
-    prov["check_now"] = {k: (float(v) if isinstance(v, float) else v) for k, v in row["check"].items()}
-    path.write_text(yaml.safe_dump(raw, sort_keys=False, width=100))
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m flexgait_bringup.experiments.recheck_sets",
                                  description=__doc__.split("\n\n")[0])
     ap.add_argument("--sets", default="", help="comma-separated set names (default: every shipped set)")
     ap.add_argument("--check-duration", type=float, default=100.0)
     ap.add_argument("--workers", type=int, default=1)
-    ap.add_argument("--write", action="store_true", help="record the new 20 s evaluations (needs --why)")
-    ap.add_argument("--why", default="", help="why the trajectories changed (kept in the provenance)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     names = [s for s in args.sets.split(",") if s] or shipped_sets()
@@ -104,9 +70,6 @@ def main(argv=None) -> int:
     if unknown:
         print(f"recheck_sets: not a shipped set: {', '.join(unknown)}; shipped: {', '.join(shipped_sets())}",
               file=sys.stderr)
-        return 2
-    if args.write and not args.why.strip():
-        print("recheck_sets: --write needs --why (the reason is kept in each set's provenance)", file=sys.stderr)
         return 2
     if args.workers > 1:
         with cf.ProcessPoolExecutor(args.workers) as ex:
@@ -128,9 +91,6 @@ def main(argv=None) -> int:
             print(f"| {r['set']} | {a['cost']:.4f} -> {b['cost']:.4f} {same} | {a['speed_m_s']:.3f} -> "
                   f"{b['speed_m_s']:.3f} | {a['cadence_steps_per_min']:.2f} -> {b['cadence_steps_per_min']:.2f} | "
                   f"{a['step_length_m']:.3f} -> {b['step_length_m']:.3f} | {verdict} |")
-    if args.write:
-        for r in rows:
-            write(r, args.why)
     return 0
 
 
