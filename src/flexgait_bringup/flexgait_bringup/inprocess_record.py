@@ -7,7 +7,7 @@ import numpy as np
 
 from flexgait_sim.plant_messages import PlantMessages
 from flexgait_sim.ros_io import (LATCHED_TOPICS, TOPIC_TYPES, TOPICS, DescendingCodec, StimulationCodec,
-                                 stamp_of_tick)
+                                 cdr_header_stamp_ns, stamp_of_tick)
 
 from .recording import BagWriter
 
@@ -29,7 +29,7 @@ class InProcessRecorder:
         r = self.r
         self.msgs = PlantMessages(r.plant, r.measures, r.tick_s)
         self._write(*self.msgs.initial(s0))
-        self._write(TOPICS["descending"] + "/initial", self.desc.to_msg(0, cmd0))
+        self._write(TOPICS["descending"] + "/initial", self.desc.encode(0, cmd0))
         self._aff, self._stim, self._desc = [], [], []
         self._first = 0
         self._clock_ns = 0
@@ -39,6 +39,9 @@ class InProcessRecorder:
     def _write(self, topic, msg) -> None:
         # log time as the graph's recorder takes it: the simulated stamp, or for messages
         # without a header the latest /clock time
+        if isinstance(msg, bytes):      # the signal batches, CDR-encoded as the nodes publish them
+            self.w.write(topic, cdr_header_stamp_ns(msg), msg)
+            return
         if topic == TOPICS["clock"]:
             st = msg.clock
         elif hasattr(msg, "header"):
@@ -83,7 +86,7 @@ class InProcessRecorder:
         first = self._first
         for topic, msg in self.msgs.flush(first, np.array(self._aff), next_tick):
             self._write(topic, msg)
-        self._write(TOPICS["efferent"], self.stim.to_msg(first, np.array(self._stim)))
-        self._write(TOPICS["descending"], self.desc.to_msg(first, np.array(self._desc)))
+        self._write(TOPICS["efferent"], self.stim.encode(first, np.array(self._stim)))
+        self._write(TOPICS["descending"], self.desc.encode(first, np.array(self._desc)))
         self._first = next_tick
         self._aff, self._stim, self._desc = [], [], []

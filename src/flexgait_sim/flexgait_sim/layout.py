@@ -6,6 +6,7 @@ refuse a sender whose order differs. ``Named`` gives readable access: ``afferent
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 from dataclasses import dataclass
 
@@ -45,7 +46,7 @@ class Layout:
     def joints_per_leg(self) -> int:
         return len(self.joint_types)
 
-    @property
+    @functools.cached_property     # every message carries it: hash once (frozen, so it cannot go stale)
     def layout_id(self) -> str:
         blob = ",".join(self.muscles) + ";" + ",".join(self.joints)
         return "fg1-" + hashlib.sha256(blob.encode()).hexdigest()[:10]

@@ -44,7 +44,7 @@ class PlantMessages:
         self._clock_block = -1
 
     def initial(self, s0) -> tuple[str, object]:
-        return TOPICS["afferent"] + "/initial", self.aff_codec.to_msg(0, s0)
+        return TOPICS["afferent"] + "/initial", self.aff_codec.encode(0, s0)
 
     # ------------------------------------------------------------------ per tick
     def before_tick(self, k: int) -> None:
@@ -68,7 +68,7 @@ class PlantMessages:
 
     # ------------------------------------------------------------------ batches
     def flush(self, first_tick: int, samples: np.ndarray, next_tick: int) -> list:
-        out = [(TOPICS["afferent"], self.aff_codec.to_msg(first_tick, samples))]
+        out = [(TOPICS["afferent"], self.aff_codec.encode(first_tick, samples))]   # CDR bytes
         if self._body:
             out.append((TOPICS["body_state"], self._body_msg()))
             self._body = []

@@ -96,8 +96,8 @@ class PlantNode(ModelNode):
         self.pub_aff0 = self.create_publisher(self.aff_codec.msg_type, TOPICS["afferent"] + "/initial", LATCHED_QOS)
         if self.standalone < 0:
             self.sub_eff = self.create_subscription(self.stim_codec.msg_type, TOPICS["efferent"], self._on_efferent,
-                                                    DATA_QOS)
-        self.publish(self.pub_aff0, self.aff_codec.to_msg(0, self.s0))
+                                                    DATA_QOS, raw=True)     # CDR bytes, read with numpy
+        self.publish(self.pub_aff0, self.aff_codec.encode(0, self.s0))
         self._standalone_stim = np.full(lay.n_muscles, max(self.standalone, 0.0))
         self.started = False
         self.wall0 = None
@@ -108,7 +108,7 @@ class PlantNode(ModelNode):
 
     # ------------------------------------------------------------------ inputs
     def _on_efferent(self, msg) -> None:
-        k0, stim = self.stim_codec.from_msg(msg)
+        k0, stim = self.stim_codec.decode(msg)
         self.efferent.push_batch(k0, stim)
 
     # ------------------------------------------------------------------ the pump

@@ -12,6 +12,7 @@ import array
 import numpy as np
 from builtin_interfaces.msg import Time
 
+from .cdr import BatchCdr
 from .layout import Layout
 from .signals import AfferentLayout, DescendingLayout
 
@@ -65,6 +66,10 @@ class AfferentCodec:
         self.tick_s = tick_s
         self.tns = tick_ns(tick_s)
         self.layout_id = al.layout.layout_id
+        cols = lambda sl: range(sl.start, sl.stop)  # noqa: E731
+        fields = [(f, "f8", cols(al.fields[c])) for f, c in self.FIELDS[:6]] + [("foot_contact", "bool", cols(al.contact))]
+        fields += [(f, "f8", cols(al.fields[c])) for f, c in self.FIELDS[6:]]
+        self.cdr = BatchCdr("AfferentSignals", al.layout, tick_s, self.tns, fields, al.size)
 
     def to_msg(self, first_tick: int, samples: np.ndarray):
         samples = np.atleast_2d(samples)
@@ -88,6 +93,15 @@ class AfferentCodec:
         out[:, self.al.contact] = np.frombuffer(bytes(m.foot_contact), dtype=np.uint8).reshape(n, 2)
         return tick_of_stamp(m.header.stamp, self.tns), out
 
+    def encode(self, first_tick: int, samples: np.ndarray) -> bytes:
+        """The CDR bytes of ``to_msg(first_tick, samples)``, without building the message (what the
+        nodes publish: flexgait_sim.cdr)."""
+        return self.cdr.encode(first_tick, samples)
+
+    def decode(self, data: bytes) -> tuple[int, np.ndarray]:
+        """``from_msg`` of the message whose CDR bytes are ``data`` (a raw subscription's)."""
+        return self.cdr.decode(data)
+
 
 class StimulationCodec:
     def __init__(self, layout: Layout, tick_s: float):
@@ -97,6 +111,8 @@ class StimulationCodec:
         self.layout = layout
         self.tick_s = tick_s
         self.tns = tick_ns(tick_s)
+        self.cdr = BatchCdr("MuscleStimulation", layout, tick_s, self.tns,
+                            [("stimulation", "f8", range(layout.n_muscles))], layout.n_muscles)
 
     def to_msg(self, first_tick: int, samples: np.ndarray):
         samples = np.atleast_2d(samples)
@@ -113,6 +129,13 @@ class StimulationCodec:
         x = np.frombuffer(m.stimulation, dtype=np.float64).reshape(m.n_samples, self.layout.n_muscles)
         return tick_of_stamp(m.header.stamp, self.tns), x.copy()
 
+    def encode(self, first_tick: int, samples: np.ndarray) -> bytes:
+        """The CDR bytes of ``to_msg(first_tick, samples)``."""
+        return self.cdr.encode(first_tick, samples)
+
+    def decode(self, data: bytes) -> tuple[int, np.ndarray]:
+        return self.cdr.decode(data)
+
 
 class DescendingCodec:
     def __init__(self, dl: DescendingLayout, tick_s: float):
@@ -122,6 +145,11 @@ class DescendingCodec:
         self.dl = dl
         self.tick_s = tick_s
         self.tns = tick_ns(tick_s)
+        cols = lambda sl: range(sl.start, sl.stop)  # noqa: E731
+        self.cdr = BatchCdr("DescendingCommand", dl.layout, tick_s, self.tns,
+                            [("threshold_m", "f8", cols(dl.threshold)), ("threshold_rate_m_s", "f8", cols(dl.threshold_rate)),
+                             ("stance_hip_reference_rad", "f8", cols(dl.hip_ref)), ("leg_phase", "round", cols(dl.phase))],
+                            dl.size)
 
     def to_msg(self, first_tick: int, samples: np.ndarray):
         samples = np.atleast_2d(samples)
@@ -147,6 +175,13 @@ class DescendingCodec:
         out[:, dl.hip_ref] = np.frombuffer(m.stance_hip_reference_rad, dtype=np.float64).reshape(n, 2)
         out[:, dl.phase] = np.frombuffer(bytes(m.leg_phase), dtype=np.uint8).reshape(n, 2)
         return tick_of_stamp(m.header.stamp, self.tns), out
+
+    def encode(self, first_tick: int, samples: np.ndarray) -> bytes:
+        """The CDR bytes of ``to_msg(first_tick, samples)``."""
+        return self.cdr.encode(first_tick, samples)
+
+    def decode(self, data: bytes) -> tuple[int, np.ndarray]:
+        return self.cdr.decode(data)
 
 
 # every topic of the graph and its type (the recorder records them all)

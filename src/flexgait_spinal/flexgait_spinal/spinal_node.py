@@ -67,19 +67,21 @@ class SpinalNode(ModelNode):
         self.next_tick = 0
         self.pub = self.create_publisher(self.stim.msg_type, TOPICS["efferent"], DATA_QOS)
         self.require_subscribers(self.pub, 1)       # the plant
-        self.create_subscription(self.aff.msg_type, TOPICS["afferent"] + "/initial", self._on_aff0, LATCHED_QOS)
-        self.create_subscription(self.desc.msg_type, TOPICS["descending"] + "/initial", self._on_desc0, LATCHED_QOS)
+        # raw: the signal batches arrive as CDR bytes and are read with numpy (flexgait_sim.cdr)
+        self.create_subscription(self.aff.msg_type, TOPICS["afferent"] + "/initial", self._on_aff0, LATCHED_QOS, raw=True)
+        self.create_subscription(self.desc.msg_type, TOPICS["descending"] + "/initial", self._on_desc0, LATCHED_QOS,
+                                 raw=True)
         self._pending_aff = []
         self._pending_desc = []
-        self.create_subscription(self.aff.msg_type, TOPICS["afferent"], self._on_aff, DATA_QOS)
-        self.create_subscription(self.desc.msg_type, TOPICS["descending"], self._on_desc, DATA_QOS)
+        self.create_subscription(self.aff.msg_type, TOPICS["afferent"], self._on_aff, DATA_QOS, raw=True)
+        self.create_subscription(self.desc.msg_type, TOPICS["descending"], self._on_desc, DATA_QOS, raw=True)
 
     def _on_aff0(self, msg) -> None:
-        self.initial_aff = self.aff.from_msg(msg)[1][0]
+        self.initial_aff = self.aff.decode(msg)[1][0]
         self._try_start()
 
     def _on_desc0(self, msg) -> None:
-        self.initial_desc = self.desc.from_msg(msg)[1][0]
+        self.initial_desc = self.desc.decode(msg)[1][0]
         self._try_start()
 
     def _try_start(self) -> None:
@@ -103,14 +105,14 @@ class SpinalNode(ModelNode):
             self.cord.push_descending(k0 + i, x[i])
 
     def _on_aff(self, msg) -> None:
-        k0, x = self.aff.from_msg(msg)
+        k0, x = self.aff.decode(msg)
         if self.started:
             self._push_aff(k0, x)
         else:
             self._pending_aff.append((k0, x))
 
     def _on_desc(self, msg) -> None:
-        k0, x = self.desc.from_msg(msg)
+        k0, x = self.desc.decode(msg)
         if self.started:
             self._push_desc(k0, x)
         else:
@@ -130,7 +132,7 @@ class SpinalNode(ModelNode):
             out[i] = self.cord.step(first + i)
         self.next_tick = limit + 1
         self.perturb(first, out)
-        self.publish(self.pub, self.stim.to_msg(first, out))
+        self.publish(self.pub, self.stim.encode(first, out))
         self.heartbeat.sim_time_s = self.next_tick * self.tick_s
         return True
 

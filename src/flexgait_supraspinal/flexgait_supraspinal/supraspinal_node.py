@@ -77,8 +77,9 @@ class SupraspinalNode(ModelNode):
         self.pub0 = self.create_publisher(self.desc.msg_type, TOPICS["descending"] + "/initial", LATCHED_QOS)
         self.pub_status = self.create_publisher(GaitCommandStatus, TOPICS["gait_status"], STATUS_QOS)
         self.pub_active = self.create_publisher(ActiveGait, TOPICS["gait_active"], LATCHED_QOS)
-        self.create_subscription(self.aff.msg_type, TOPICS["afferent"] + "/initial", self._on_aff0, LATCHED_QOS)
-        self.create_subscription(self.aff.msg_type, TOPICS["afferent"], self._on_aff, DATA_QOS)
+        # raw: the signal batches arrive as CDR bytes and are read with numpy (flexgait_sim.cdr)
+        self.create_subscription(self.aff.msg_type, TOPICS["afferent"] + "/initial", self._on_aff0, LATCHED_QOS, raw=True)
+        self.create_subscription(self.aff.msg_type, TOPICS["afferent"], self._on_aff, DATA_QOS, raw=True)
         self.create_subscription(GaitCommand, TOPICS["gait_command"], self._on_command, COMMAND_QOS)
         self.started = False
         self.next_tick = 0
@@ -101,9 +102,9 @@ class SupraspinalNode(ModelNode):
     def _on_aff0(self, msg) -> None:
         if self.started:
             return
-        s0 = self.aff.from_msg(msg)[1][0]
+        s0 = self.aff.decode(msg)[1][0]
         cmd0 = self.planner.reset(s0)
-        self.publish(self.pub0, self.desc.to_msg(0, cmd0))
+        self.publish(self.pub0, self.desc.encode(0, cmd0))
         self.started = True
         for k0, x in self._pending_aff:
             self.planner.push_afferent_batch(k0, x)
@@ -112,7 +113,7 @@ class SupraspinalNode(ModelNode):
         self.heartbeat.state = self.heartbeat.msg_type.STATE_RUNNING
 
     def _on_aff(self, msg) -> None:
-        k0, x = self.aff.from_msg(msg)
+        k0, x = self.aff.decode(msg)
         if self.started:
             self.planner.push_afferent_batch(k0, x)
         else:
@@ -189,7 +190,7 @@ class SupraspinalNode(ModelNode):
                 self.get_logger().info(f"t = {k * self.tick_s:.3f} s: gait switched ({self._active_source[0]})")
         self.next_tick = limit + 1
         self.perturb(first, out)
-        self.publish(self.pub, self.desc.to_msg(first, out))
+        self.publish(self.pub, self.desc.encode(first, out))
         self.heartbeat.sim_time_s = self.next_tick * self.tick_s
         return True
 
