@@ -8,8 +8,10 @@ contact debounce. That glue cost about 40 % of the loop (bench/inprocess_speed.p
 ``_run_ticks`` runs consecutive ticks calling the very kernels the Python loop calls
 (``Plant``'s ``_tick``, ``_spinal_step_packed``, ``_heavy_tick_packed``, ``gather_delayed``) on the
 very arrays the Python objects hold, and writes the planner's and the gait measures' few
-Python-side values back when it returns. Every float is computed by the same expression as in
-the Python code, so the fused ticks give the same bits (``test_fused_loop.py`` compares every
+Python-side values back when it returns. The state machine's step and the heavy tick's inputs are
+the same compiled functions the Python objects call (``fsm.next_state``, ``fill_plan_inputs``); the
+bookkeeping around them and the measures' debounce are restated here with the same expressions,
+so the fused ticks give the same bits (``test_fused_loop.py`` compares every
 signal of a walk with a gait switch and the run summaries).
 
 It returns to Python (which then finishes that tick exactly as the Python loop would) at every
@@ -28,8 +30,8 @@ from flexgait_sim.packed_args import Pack, f64_1d, f64_2d, i64_1d
 from flexgait_sim.plant import SA_TRUNK_VEL
 from flexgait_sim.plant import _tick as _plant_tick
 from flexgait_spinal.cord import R_TOTAL, _spinal_step_packed
-from flexgait_supraspinal.fsm import EARLY_FRACTION, S0, S1, S2
-from flexgait_supraspinal.planner import ANKLE, HIP, KNEE, ROLL, _heavy_tick_packed
+from flexgait_supraspinal.fsm import S0, S1, S2, S3, next_state
+from flexgait_supraspinal.planner import ANKLE, HIP, KNEE, ROLL, _heavy_tick_packed, fill_plan_inputs
 
 # why _run_ticks returned (I[I_STOP])
 STOP_END, STOP_MEASURES, STOP_FALL, STOP_SPINAL, STOP_HEAVY, STOP_DELAY = range(6)
@@ -78,7 +80,6 @@ def _run_ticks(k0, k_end, fn, plant_P, spinal_P, heavy_l, heavy_r, L):
     every = int(C[C_MEAS_EVERY])
     T_sw = C[C_T_SW]
     ef = C[C_EARLY_FRACTION]
-    late_frac = 1.0 - ef
     nm = eff_out.shape[0]
     I[I_STOP] = STOP_END
     I[I_ERR] = 0
@@ -90,23 +91,15 @@ def _run_ticks(k0, k_end, fn, plant_P, spinal_P, heavy_l, heavy_r, L):
             I[I_STOP] = STOP_DELAY
             return
         t = k * tick_s
-        st = I[I_FSM_STATE]
         # GaitStateMachine.update
-        switched = False
-        if st == S0 or st == S2:
-            if t - F[F_FSM_ENTERED] >= EARLY_FRACTION * T_sw - 1e-9:
-                st = st + 1
-                F[F_FSM_ENTERED] = t
-                I[I_FSM_TRANSITIONS] += 1
-                switched = True
-        else:
-            contact = a[ci + 1] > 0.5 if st == S1 else a[ci] > 0.5
-            if contact:
-                st = (st + 1) % 4
-                F[F_FSM_ENTERED] = t
-                I[I_FSM_TRANSITIONS] += 1
+        prev = I[I_FSM_STATE]
+        st = next_state(prev, F[F_FSM_ENTERED], t, a[ci] > 0.5, a[ci + 1] > 0.5, T_sw)
+        switched = st != prev
+        if switched:
+            F[F_FSM_ENTERED] = t
+            I[I_FSM_TRANSITIONS] += 1
+            if prev == S1 or prev == S3:
                 F[F_FSM_SWING_STARTED] = t
-                switched = True
         I[I_FSM_STATE] = st
         sw = 1 if (st == S0 or st == S1) else 0          # RIGHT swings in S0, S1
         early = st == S0 or st == S2
@@ -123,29 +116,11 @@ def _run_ticks(k0, k_end, fn, plant_P, spinal_P, heavy_l, heavy_r, L):
                 if early:
                     acc[ROLL] = 0.0
                     acc[ANKLE] = 0.0
-            t_state = t - F[F_FSM_ENTERED]
             P = heavy_r if sw == 1 else heavy_l
-            par = f64_1d(P, 3)
             row = 0 if early else 1
-            par[0] = dt
-            par[1] = alphas[dt_ticks, 0]
-            par[2] = alphas[dt_ticks, 1]
-            par[3] = alphas[dt_ticks, 2]
-            for q in range(4):
-                par[4 + q] = gains[row, q]
-            par[8] = C[C_TARGET_LAT]
-            par[9] = targets[row, 0]
-            par[10] = targets[row, 1]
-            par[11] = targets[row, 2]
-            par[12] = (ef if early else late_frac) * T_sw - t_state
-            par[13] = T_sw - (t - F[F_FSM_SWING_STARTED])
-            par[14] = 1.0 if (not early and t_state >= late_frac * T_sw - 1e-9) else 0.0
-            par[15] = C[C_FREEZE]
-            par[16] = C[C_TEXTBOOK]
-            par[17] = C[C_ACC_LIMIT]
-            par[18] = C[C_PROPULSION]
-            par[19] = alphas[dt_ticks, 3]
-            par[20] = C[C_PROP_LIMIT]
+            fill_plan_inputs(f64_1d(P, 3), dt, alphas[dt_ticks], gains[row], C[C_TARGET_LAT], targets[row], early, ef,
+                             T_sw, t, F[F_FSM_ENTERED], F[F_FSM_SWING_STARTED], C[C_FREEZE], C[C_TEXTBOOK],
+                             C[C_ACC_LIMIT], C[C_PROPULSION], C[C_PROP_LIMIT])
             err = _heavy_tick_packed(fn, sw, early, False, I[I_LAMBDA_FIRST] != 0, dt, a, P)
             if err:
                 I[I_STOP] = STOP_HEAVY
@@ -285,8 +260,7 @@ class FusedLoop:
         C, I, F = self.C, self.I, self.F
         C[C_T_SW], C[C_PROPULSION], C[C_HIP_REF] = cp.swing_duration_s, cp.propulsion_m_s2, cp.stance_hip_reference_rad
         C[C_STOP_ON_FALL] = float(stop_on_fall)
-        targets = pl._targets()
-        self.targets[0], self.targets[1] = targets["early"], targets["late"]
+        self.targets[:] = pl._targets()
         I[I_FSM_STATE], I[I_FSM_TRANSITIONS] = fsm.state, fsm.transitions
         I[I_LAST_HEAVY] = -1 if pl._last_heavy_tick is None else pl._last_heavy_tick
         I[I_LAMBDA_FIRST], I[I_PLANT_TICK] = int(pl._lambda_first), pt.tick_index

@@ -13,12 +13,29 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from flexgait_sim.compiled import kernel
 from flexgait_sim.layout import LEFT, RIGHT
 from flexgait_sim.signals import DescendingLayout
 
 S0, S1, S2, S3 = 0, 1, 2, 3
 STATE_NAMES = ("early swing right", "late swing right", "early swing left", "late swing left")
 EARLY_FRACTION = 0.6
+
+
+@kernel
+def next_state(state: int, entered_s: float, t_s: float, contact_left: bool, contact_right: bool,
+               swing_duration_s: float) -> int:
+    """The state after applying the current state's exit condition at ``t_s`` (``state`` itself if
+    the condition does not hold). Compiled, so that the fused in-process loop runs this very code."""
+    if state == S0 or state == S2:
+        # timed: 0.6 T_sw after entering early swing (1e-9 absorbs float round-off of tick times)
+        if t_s - entered_s >= EARLY_FRACTION * swing_duration_s - 1e-9:
+            return state + 1
+        return state
+    swing_contact = contact_right if state == S1 else contact_left
+    if swing_contact:
+        return (state + 1) % 4
+    return state
 
 
 @dataclass
@@ -53,18 +70,13 @@ class GaitStateMachine:
     def update(self, t_s: float, contact_left: bool, contact_right: bool, swing_duration_s: float) -> bool:
         """Apply the exit condition of the current state at time ``t_s``; True if it switched."""
         st = self.state
-        if st in (S0, S2):
-            # timed: 0.6 T_sw after entering early swing (1e-9 absorbs float round-off of tick times)
-            if t_s - self.entered_s >= EARLY_FRACTION * swing_duration_s - 1e-9:
-                self._enter(st + 1, t_s)
-                return True
+        nxt = next_state(st, self.entered_s, t_s, bool(contact_left), bool(contact_right), swing_duration_s)
+        if nxt == st:
             return False
-        swing_contact = contact_right if st == S1 else contact_left
-        if swing_contact:
-            self._enter((st + 1) % 4, t_s)
+        self._enter(nxt, t_s)
+        if st == S1 or st == S3:      # a foot strike ends late swing: the other leg's swing begins
             self.swing_started_s = t_s
-            return True
-        return False
+        return True
 
     def _enter(self, state: int, t_s: float) -> None:
         self.state = state

@@ -359,6 +359,38 @@ def _heavy_tick_packed(fn, sw, early, first, lam_first, dt, a, P):
         f64_1d(P, 42), k[0], k[1], k[2], f64_1d(P, 43), f64_1d(P, 44), f64_1d(P, 45))
 
 
+@kernel
+def fill_plan_inputs(par, dt, alphas, gains, target_lat, targets, early, early_fraction, T_sw, t, entered_s,
+                     swing_started_s, freeze, textbook, acc_limit, propulsion, prop_limit):
+    """The heavy tick's scalar inputs ``par`` (what _swing_plan and the propulsion read): the interval
+    ``dt`` and its low-pass coefficients ``alphas`` (sensor, heading, target, propulsion), the balance
+    gains and swing targets of the sub-phase, the time left in the sub-phase and in the swing (the
+    minimal-jerk plans' horizons, section 5.3) and whether late swing has run its time. Times are
+    simulated seconds; ``entered_s``/``swing_started_s`` come from the state machine. Compiled, so that
+    the fused in-process loop fills them with this very code."""
+    late = 1.0 - early_fraction
+    t_state = t - entered_s
+    par[0] = dt
+    par[1] = alphas[0]
+    par[2] = alphas[1]
+    par[3] = alphas[2]
+    for q in range(4):
+        par[4 + q] = gains[q]
+    par[8] = target_lat
+    par[9] = targets[0]
+    par[10] = targets[1]
+    par[11] = targets[2]
+    par[12] = (early_fraction if early else late) * T_sw - t_state
+    par[13] = T_sw - (t - swing_started_s)
+    par[14] = 1.0 if (not early and t_state >= late * T_sw - 1e-9) else 0.0
+    par[15] = freeze
+    par[16] = textbook
+    par[17] = acc_limit
+    par[18] = propulsion
+    par[19] = alphas[3]
+    par[20] = prop_limit
+
+
 class Supraspinal:
     """State machine, swing and stance planning and the inverse models for both legs."""
 
@@ -563,19 +595,21 @@ class Supraspinal:
             self.command[self._phase_sl] = self.fsm.leg_phases()
         return self.command
 
-    def _targets(self):
-        """(swh, swk, swa) of early and late swing for the control set in force (cached)."""
+    def _targets(self) -> np.ndarray:
+        """(swh, swk, swa) of early swing (row 0) and late swing (row 1) for the control set in
+        force (cached)."""
         if self._targets_cache is None:
             cp = self.control
-            self._targets_cache = {tag: (t.thigh_flexion_world_rad, t.knee_internal_rad, t.ankle_rad)
-                                   for tag in ("early", "late") for t in [cp.swing_targets(tag)]}
+            self._targets_cache = np.array([(t.thigh_flexion_world_rad, t.knee_internal_rad, t.ankle_rad)
+                                            for t in (cp.swing_targets("early"), cp.swing_targets("late"))])
         return self._targets_cache
 
-    def _alphas(self, dt: float) -> tuple:
+    def _alphas(self, dt: float) -> np.ndarray:
+        """Low-pass coefficients for a heavy-tick interval ``dt``: sensor, heading, target, propulsion."""
         al = self._alpha_cache.get(dt)
         if al is None:
-            al = (lpf_alpha(dt, self.t_sensor), lpf_alpha(dt, self.t_heading), lpf_alpha(dt, self.t_target),
-                  lpf_alpha(dt, self.t_prop))
+            al = np.array((lpf_alpha(dt, self.t_sensor), lpf_alpha(dt, self.t_heading), lpf_alpha(dt, self.t_target),
+                           lpf_alpha(dt, self.t_prop)))
             self._alpha_cache[dt] = al
         return al
 
@@ -596,21 +630,10 @@ class Supraspinal:
                 self._acc[ROLL] = 0.0
                 self._acc[ANKLE] = 0.0
         # ---- balance, targets, minimal-jerk plans, inputs of the swing and stance models
-        T_sw = cp.swing_duration_s
-        t_state = t - fsm.entered_s
-        par = self._par
-        k_sensor, k_heading, k_target, k_prop = self._alphas(dt)
-        swh, swk, swa = self._targets()["early" if early else "late"]
-        g = self._gains_early if early else self._gains_late
-        late = 1.0 - self.early_fraction
-        par[0], par[1], par[2], par[3] = dt, k_sensor, k_heading, k_target
-        par[4], par[5], par[6], par[7] = g[0], g[1], g[2], g[3]
-        par[8], par[9], par[10], par[11] = self.target_lat, swh, swk, swa
-        par[12] = (self.early_fraction if early else late) * T_sw - t_state
-        par[13] = T_sw - (t - fsm.swing_started_s)
-        par[14] = 1.0 if (not early and t_state >= late * T_sw - 1e-9) else 0.0
-        par[15], par[16], par[17] = self.freeze, self.textbook_flag, self.acc_limit
-        par[18], par[19], par[20] = cp.propulsion_m_s2, k_prop, self.prop_limit
+        fill_plan_inputs(self._par, dt, self._alphas(dt), self._gains_early if early else self._gains_late,
+                         self.target_lat, self._targets()[0 if early else 1], early, self.early_fraction,
+                         cp.swing_duration_s, t, fsm.entered_s, fsm.swing_started_s, self.freeze, self.textbook_flag,
+                         self.acc_limit, cp.propulsion_m_s2, self.prop_limit)
         cmd = self.command
         if self._heavy_packs is not None:
             # internal models, swing inverse dynamics, propulsion, network force sharing and the
