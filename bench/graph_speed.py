@@ -8,7 +8,7 @@
   mujoco       mj_step alone on the same body, replaying every mj_step input of the in-process run
                (torques, joint damping, push) from compiled code (mujoco_native.replay_inputs)
 
-Usage: python bench/graph_speed.py [--duration 10] [--params FILE] [--repeats 3]
+Usage: python bench/graph_speed.py [--duration 10] [--params FILE] [--repeats 3] [--node-param NODE:NAME=VALUE ...]
 The wall time of a graph run counts from the plant's first tick to its last (start-up and
 shutdown of the processes are reported separately).
 """
@@ -29,11 +29,11 @@ from flexgait_bringup.verbs.walk import default_parameter_set
 from flexgait_sim.mujoco_native import MJ_STEP, address, function_table, replay_inputs
 
 
-def graph_run(ps, duration, record):
+def graph_run(ps, duration, record, overrides=None):
     tmp = pathlib.Path(tempfile.mkdtemp(prefix="fg-graph-bench-"))
     t0 = time.monotonic()
     g = GraphLauncher(tmp / "work", ps, duration_s=duration, pace="fast", record=record, bag_dir=tmp / "bags",
-                      run_id="bench")
+                      run_id="bench", node_overrides=overrides)
     g.start()
     res = g.wait(timeout_s=600)
     total = time.monotonic() - t0
@@ -54,7 +54,20 @@ def main():
     ap.add_argument("--duration", type=float, default=10.0)
     ap.add_argument("--params", default=None)
     ap.add_argument("--repeats", type=int, default=3, help="graph runs per configuration (median reported)")
+    ap.add_argument("--node-param", action="append", default=[], metavar="NODE:NAME=VALUE",
+                    help="a ROS parameter for one node of the graph runs, e.g. recorder:drain_period_s=0.0 "
+                         "(repeatable; the value is read as YAML)")
     args = ap.parse_args()
+    overrides = {}
+    for item in args.node_param:
+        import yaml
+
+        try:
+            node, rest = item.split(":", 1)
+            name, value = rest.split("=", 1)
+        except ValueError:
+            ap.error(f"--node-param {item!r}: expected NODE:NAME=VALUE")
+        overrides.setdefault(node, {})[name] = yaml.safe_load(value)
     ps = ParameterSet.load(args.params or default_parameter_set())
     rows = []
     profiles = {}
@@ -63,7 +76,7 @@ def main():
     runs = {True: [], False: []}
     for _ in range(args.repeats):
         for rec in (True, False):
-            runs[rec].append(graph_run(ps, args.duration, rec))
+            runs[rec].append(graph_run(ps, args.duration, rec, overrides))
     for label, rec in (("graph (recording)", True), ("graph (no recorder)", False)):
         got = sorted(runs[rec], key=lambda g: g[0] / g[1] if g[1] == g[1] else 0.0)
         sim, wall, total, ok, fell, cpu = got[len(got) // 2]
@@ -93,11 +106,13 @@ def main():
     r.plant.tick = orig
     qpos_end = r.plant.data.qpos.copy()
     p = r.plant
-    p.reset(initial_speed=ps.control.initial_speed_m_s)
     m, d = p.model, p.data
+    Q, D, X = np.array(Q), np.array(D), np.array(X)
+    args = (d.qfrc_applied, m.dof_damping, d.xfrc_applied, int(function_table()[MJ_STEP]), address(m), address(d))
+    replay_inputs(Q[:2], D[:2], X[:2], *args)     # compile (or load) the replay kernel outside the timing
+    p.reset(initial_speed=ps.control.initial_speed_m_s)
     t0 = time.perf_counter()
-    replay_inputs(np.array(Q), np.array(D), np.array(X), d.qfrc_applied, m.dof_damping, d.xfrc_applied,
-                  int(function_table()[MJ_STEP]), address(m), address(d))
+    replay_inputs(Q, D, X, *args)
     same = "the same trajectory bit for bit" if np.array_equal(d.qpos, qpos_end) else "did NOT retrace the run"
     rows.append(("mujoco only", len(Q) * 0.001, time.perf_counter() - t0,
                  f"same body, the in-process run's mj_step inputs replayed from compiled code: {same}"))

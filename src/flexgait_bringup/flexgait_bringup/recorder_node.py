@@ -10,7 +10,9 @@ the last written chunk stays readable (flexgait_bringup.recording).
 from __future__ import annotations
 
 import json
+import os
 import pathlib
+import time
 
 from flexgait_sim.node_base import ModelNode, run_node
 from flexgait_sim.qos import qos_for
@@ -26,7 +28,15 @@ class RecorderNode(ModelNode):
         self.declare_parameter("bag_dir", "bags")
         self.declare_parameter("run_id", "")
         self.declare_parameter("manifest_path", "")
+        # the recorder is off the simulation's critical path (plant -> cord -> plant every 3 ms):
+        # at a lower priority it takes the CPU the model nodes leave instead of delaying their
+        # messages; it keeps up on average (measured: bench/graph_speed.py, docs/TIMING.md)
+        self.declare_parameter("nice_increment", 10)
+        self.declare_parameter("drain_period_s", 0.02)
         g = lambda n: self.get_parameter(n).value  # noqa: E731
+        self.drain_period_s = float(g("drain_period_s"))
+        if int(g("nice_increment")) > 0:
+            os.nice(int(g("nice_increment")))
         manifest = json.loads(pathlib.Path(g("manifest_path")).read_text()) if g("manifest_path") else {}
         self.writer = BagWriter(g("bag_dir"), run_id=g("run_id") or None, manifest=manifest)
         self.clock_ns = 0
@@ -56,6 +66,19 @@ class RecorderNode(ModelNode):
 
     def advance(self) -> bool:
         return False
+
+    def idle_wait(self, ex) -> None:
+        """Take the messages in bursts: sleep ``drain_period_s``, then take what has arrived
+        (DDS holds it meanwhile: reliable, keep-all). Waking once per message instead (about
+        1,600 a simulated second) costs the model nodes a context switch each on a 2-core machine."""
+        if self.drain_period_s <= 0:
+            return super().idle_wait(ex)
+        time.sleep(self.drain_period_s)
+        quiet = 0
+        while quiet < 3:     # a timer or a heartbeat may be the event taken: stop after 3 without data
+            before = self.count
+            ex.spin_once(timeout_sec=0.0)
+            quiet = quiet + 1 if self.count == before else 0
 
     def finish(self) -> None:
         self.writer.close()

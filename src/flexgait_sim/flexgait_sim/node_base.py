@@ -102,6 +102,11 @@ class ModelNode(Node):
     def advance(self) -> bool:  # pragma: no cover - abstract
         raise NotImplementedError
 
+    def idle_wait(self, ex) -> None:
+        """What the loop does when the last round found no work: wait for the next event (at
+        most 2 ms, so that the loop's own checks keep running)."""
+        ex.spin_once(timeout_sec=0.002)
+
     def spin_until_done(self) -> int:
         ex = self.executor_
         idle = 0
@@ -113,7 +118,10 @@ class ModelNode(Node):
         while rclpy.ok() and not self.done:
             # take what has arrived without blocking, then compute; block briefly only when idle
             c0 = clock()
-            ex.spin_once(timeout_sec=0.0 if idle == 0 else 0.002)
+            if idle == 0:
+                ex.spin_once(timeout_sec=0.0)
+            else:
+                self.idle_wait(ex)
             c1 = clock()
             worked = self.advance()
             cpu_advance += clock() - c1
