@@ -3,18 +3,34 @@
 planner's share of the in-process loop.
 
 A 5 s in-process walk records the ascending stream; the planner then replays it alone: every
-tick (state machine; the heavy part every planner period and at every phase switch).
+tick (state machine; the heavy part every planner period and at every phase switch). Also timed:
+the heavy tick's MuJoCo calls on the internal models alone, the part of the planner that is MuJoCo.
 
 Usage: python bench/planner_tick.py [--params FILE] [--duration 5]
 """
 import argparse
 import time
 
+import numba
 import numpy as np
 
 from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
+from flexgait_sim.layout import LEFT
+from flexgait_sim.mujoco_native import (MJ_FULL_M, MJ_FWD_POSITION, MJ_INVERSE, MJ_JAC_SITE, MJ_KINEMATICS, address,
+                                        call_full_m, call_jac_site, call_model_data, function_table)
+
+
+@numba.njit
+def _internal_model_calls(fn, st_m, st_d, sw_m, sw_d, ch_m, ch_d, jacp, jacr, M, site, n):
+    """The MuJoCo calls of n heavy ticks on the internal models, as _internal_models makes them."""
+    for _ in range(n):
+        call_model_data(fn[MJ_KINEMATICS], st_m, st_d)
+        call_model_data(fn[MJ_INVERSE], sw_m, sw_d)
+        call_model_data(fn[MJ_FWD_POSITION], ch_m, ch_d)
+        call_jac_site(fn[MJ_JAC_SITE], ch_m, ch_d, jacp, jacr, site)
+        call_full_m(fn[MJ_FULL_M], ch_m, ch_d, M)
 
 
 def main():
@@ -44,6 +60,17 @@ def main():
             heavy += pl._last_heavy_tick != last
         dt = time.perf_counter() - t0
         out.append((method, dt, heavy))
+    # the MuJoCo share of a heavy tick: the same five calls on the internal models, left swing,
+    # in the state the replay left them in (no Python between them)
+    st, sw = 1 - LEFT, LEFT
+    sm_st, sm_sw, ch = pl.swing_models[st], pl.swing_models[sw], pl.stance_chains[st]
+    mj_args = (function_table(), address(sm_st.model), address(sm_st.data), address(sm_sw.model), address(sm_sw.data),
+               address(ch.model), address(ch.data), ch.jacp, ch.jacr, ch.M, int(ch.com_site))
+    _internal_model_calls(*mj_args, 10)
+    n_mj = 20000
+    t0 = time.perf_counter()
+    _internal_model_calls(*mj_args, n_mj)
+    t_mj = (time.perf_counter() - t0) / n_mj
     print(f"parameter set {ps.name}; planner period {ps.planner.constants['planner_period_s'] * 1e3:g} ms; "
           f"{n} ticks replayed")
     print("| force sharing | us per 1 ms tick (average) | heavy ticks | us per heavy tick (approx.) | share of the in-process loop |")
@@ -51,6 +78,9 @@ def main():
     for method, dt, heavy in out:
         print(f"| {method} | {dt / n * 1e6:.1f} | {heavy} | {dt / heavy * 1e6:.1f} | "
               f"{dt / t_loop * 100:.0f} % of {t_loop / n * 1e6:.1f} us |")
+    print(f"\nof a heavy tick, the internal models' MuJoCo calls alone (mj_kinematics, mj_inverse, mj_fwdPosition, "
+          f"mj_jacSite, mj_fullM; compiled, {n_mj} times): {t_mj * 1e6:.1f} us, i.e. "
+          f"{t_mj * out[0][2] / n * 1e6:.1f} us per 1 ms tick at this run's heavy-tick rate")
 
 
 if __name__ == "__main__":
