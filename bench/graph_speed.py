@@ -108,11 +108,11 @@ def main():
     p = r.plant
     m, d = p.model, p.data
     Q, D, X = np.array(Q), np.array(D), np.array(X)
-    args = (d.qfrc_applied, m.dof_damping, d.xfrc_applied, int(function_table()[MJ_STEP]), address(m), address(d))
-    replay_inputs(Q[:2], D[:2], X[:2], *args)     # compile (or load) the replay kernel outside the timing
+    mj_args = (d.qfrc_applied, m.dof_damping, d.xfrc_applied, int(function_table()[MJ_STEP]), address(m), address(d))
+    replay_inputs(Q[:2], D[:2], X[:2], *mj_args)     # compile (or load) the replay kernel outside the timing
     p.reset(initial_speed=ps.control.initial_speed_m_s)
     t0 = time.perf_counter()
-    replay_inputs(Q, D, X, *args)
+    replay_inputs(Q, D, X, *mj_args)
     same = "the same trajectory bit for bit" if np.array_equal(d.qpos, qpos_end) else "did NOT retrace the run"
     rows.append(("mujoco only", len(Q) * 0.001, time.perf_counter() - t0,
                  f"same body, the in-process run's mj_step inputs replayed from compiled code: {same}"))

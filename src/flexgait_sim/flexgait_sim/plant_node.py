@@ -43,6 +43,9 @@ class PlantNode(ModelNode):
         dp("initial_speed_m_s", -1.0)
         dp("pace", "fast")
         dp("realtime_rate", 1.0)
+        # compute a batch only once this many ticks can be computed (-1: the shortest loop through
+        # the plant in the pathway table, 3 ticks), see advance()
+        dp("min_batch_ticks", -1)
         dp("body_state_every_ticks", 10)
         dp("viz_every_ticks", 10)
         dp("markers_every_ticks", 33)
@@ -74,6 +77,13 @@ class PlantNode(ModelNode):
         self.s0 = self.plant.reset(initial_speed=None if v0 < 0 else v0).copy()
         self.end_tick = int(round(self.duration_s / self.tick_s)) if self.duration_s > 0 else None
         lay = self.plant.layout
+        mb = int(g("min_batch_ticks"))
+        if mb < 0:
+            pw = self.pathways
+            mb = min(pw.efferent_ticks + int(pw.afferent_ticks(self.plant.afferent_layout).min()),
+                     pw.efferent_ticks + pw.descending_ticks + pw.ascending_ticks)
+        self.min_batch = max(1, mb)
+        self._batch_wait_since = None
         self.aff_codec = AfferentCodec(self.plant.afferent_layout, self.tick_s)
         self.stim_codec = StimulationCodec(lay, self.tick_s)
         self.efferent = DelayLine(lay.n_muscles, self.pathways.efferent_ticks,
@@ -125,9 +135,25 @@ class PlantNode(ModelNode):
         limit = self.efferent.readable_until() if self.standalone < 0 else self.next_tick + self.max_batch - 1
         if self.end_tick is not None:
             limit = min(limit, self.end_tick - 1)
+        limit = min(limit, self.next_tick + self.max_batch - 1)
         if self.pace == "realtime":
             limit = min(limit, int((time.monotonic() - self.wall0) * self.rate / self.tick_s))
-        limit = min(limit, self.next_tick + self.max_batch - 1)
+        # Wait for a whole batch: computing each tick as soon as it can be lets the graph settle
+        # into one-tick messages (each node's output then allows one more tick downstream), three
+        # times the messages of the batches the loop allows, which on two cores costs more than real
+        # time (docs/TIMING.md, "What the graph's messages cost"). After publishing through k - 1 the
+        # plant is always given k .. k + loop - 1 without further input, so waiting cannot deadlock;
+        # the 5 ms bound only guards a loop shorter than min_batch_ticks (a misconfiguration).
+        n, want = limit - self.next_tick + 1, self.min_batch
+        if self.end_tick is not None:
+            want = min(want, self.end_tick - self.next_tick)
+        if 0 < n < want:
+            now = time.monotonic()
+            if self._batch_wait_since is None:
+                self._batch_wait_since = now
+            if now - self._batch_wait_since < 0.005:
+                return False
+        self._batch_wait_since = None
         if self.next_tick > limit:
             if self.end_tick is not None and self.next_tick >= self.end_tick:
                 self._finish_run("duration reached")
