@@ -94,8 +94,10 @@ class Streams:
         codecs = {"/afferent": AfferentCodec(self.al, TICK_S), "/efferent": StimulationCodec(lay, TICK_S),
                   "/descending": DescendingCodec(self.dl, TICK_S)}
         self.ticks = {t: {} for t in codecs}
+        self.batches = {t: [] for t in codecs}       # samples per message, in order
         for topic, _, msg in BagReader(bag).messages(topics=list(codecs)):
             k0, x = codecs[topic].from_msg(msg)
+            self.batches[topic].append(x.shape[0])
             for i in range(x.shape[0]):
                 self.ticks[topic][k0 + i] = x[i]
 

@@ -43,6 +43,30 @@ def test_two_graph_runs_give_identical_physics(baseline):
         assert np.array_equal(x, y, equal_nan=True), f"{topic} differs between two identical runs"
 
 
+def test_the_plant_publishes_whole_batches(graph, baseline):
+    # the shortest loops through the plant are 3 ticks (efferent 1 + hip afferent 2; efferent 1 +
+    # descending 1 + ascending 1), so a batch of the plant can hold 3 ticks, and the plant waits
+    # for them (min_batch_ticks) even when its input comes one tick per message, as it does once a
+    # graph has fallen into one-tick messages (forced here: the spinal cord publishes every tick
+    # alone). Without the wait the plant answers each efferent tick with a one-tick batch and the
+    # graph stays there, with three times the messages. Exceptions: the first tick (nothing before
+    # it to batch with), the run's remainder, and a batch cut short by the 5 ms bound if a peer
+    # stalls (a loaded CI machine): at most a tenth. Batching never changes the values.
+    pw = Pathways.load()
+    assert pw.efferent_ticks + pw.descending_ticks + pw.ascending_ticks == 3
+    r = graph("one_tick_cord", DURATION_S, overrides={"spinal_cord": {"max_batch_ticks": 1}}).start()
+    r.wait()
+    r.check_clean()
+    got = Streams(r.bag)
+    assert max(got.batches["/efferent"]) == 1
+    for sizes in (got.batches["/afferent"], Streams(baseline[0].bag).batches["/afferent"]):
+        assert max(sizes) == 3
+        assert sum(n == 3 for n in sizes) >= 0.9 * len(sizes), sizes
+    base = Streams(baseline[0].bag)
+    for topic in ("/afferent", "/efferent", "/descending"):
+        assert np.array_equal(got.array(topic), base.array(topic), equal_nan=True), topic
+
+
 def test_graph_and_inprocess_runner_are_bit_identical(baseline, tmp_path):
     runner = InProcessRunner(walking_parameters())
     w = BagWriter(tmp_path, run_id="inproc")
