@@ -199,6 +199,9 @@ class BatchCdr:
     def decode(self, data: bytes) -> tuple[int, np.ndarray]:
         """(first tick, samples [n, sample_size]); channels that no field carries are NaN.
         Raises ValueError naming what is wrong for a truncated, foreign or corrupt message."""
+        return self._decode(data, retry=True)
+
+    def _decode(self, data: bytes, retry: bool) -> tuple[int, np.ndarray]:
         n = self._by_length.get(len(data))
         if n is not None and data[:2] == b"\x00\x01":
             # our own shape (the same strings, count and sequence lengths as the template's)
@@ -223,6 +226,11 @@ class BatchCdr:
             raise ValueError(f"{self.what}: stamp is not a whole number of {self.tns} ns ticks")
         if n > 100_000:
             raise ValueError(f"{self.what}: n_samples {n} is implausible (corrupt message?)")
+        if retry and n not in self._templates:
+            # a receiver that never encoded this batch size: make its template, then read the
+            # message the fast way if it has our shape (every later one of this size will)
+            self._template(n)
+            return self._decode(data, retry=False)
         # another shape than ours (a frame_id, big endian, ...): read field by field
         out = np.full(n * self.size, np.nan)
         rows = np.arange(n, dtype=np.intp)[:, None] * self.size

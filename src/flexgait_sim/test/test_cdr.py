@@ -59,6 +59,29 @@ def test_our_bytes_are_the_message_and_rclpys_bytes_read_back(codecs, name, n):
         np.testing.assert_array_equal(y, x_ref)
 
 
+def test_a_receiver_reads_our_shape_through_the_template(codecs):
+    # a receiver has never encoded (so never built a template for) the batch size it receives:
+    # the first message makes the template, and messages of our shape then take the template path
+    # (the field-by-field reader is not called), with the same samples
+    from flexgait_sim.cdr import CdrReader as Reader
+
+    codec, size = codecs["afferent"]
+    fresh = type(codec)(codec.al, 0.001)
+    x = _batch(codec, size, 4, np.random.default_rng(3))
+    data = codec.encode(9, x)
+    calls = []
+    orig = Reader.seq_f64
+    Reader.seq_f64 = lambda self, *a, **k: calls.append(1) or orig(self, *a, **k)
+    try:
+        for _ in range(2):
+            k, y = fresh.decode(data)
+            assert k == 9
+            np.testing.assert_array_equal(y, codec.decode(data)[1])
+    finally:
+        Reader.seq_f64 = orig
+    assert calls == []
+
+
 def test_a_foreign_shape_is_read_field_by_field(codecs):
     # a sender that sets frame_id (e.g. a hand-made message) shifts every offset: the template
     # does not apply and the generic reader must give the same samples
