@@ -97,7 +97,18 @@ class ModelNode(Node):
     def outputs_ready(self) -> bool:
         if not self._outputs_ready:
             self._outputs_ready = all(p.get_subscription_count() >= n for p, n in self._outputs)
+            if self._outputs_ready:
+                self.get_logger().info("outputs matched: data flows")
         return self._outputs_ready
+
+    def report_running(self) -> None:
+        """Heartbeat state RUNNING from now on: this node has its initial inputs and its outputs
+        have matched their subscribers, so what it is sent will flow on at once. The plant starts
+        simulated time only when every peer says so (before, it started on seeing the peers'
+        heartbeats, and a peer still waiting for a subscriber to match held the run for up to 2 s,
+        which realtime pace then carried as a lag)."""
+        if self.heartbeat.state == self.heartbeat.msg_type.STATE_STARTING:
+            self.heartbeat.state = self.heartbeat.msg_type.STATE_RUNNING
 
     def advance(self) -> bool:  # pragma: no cover - abstract
         raise NotImplementedError

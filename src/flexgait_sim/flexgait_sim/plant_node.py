@@ -123,7 +123,9 @@ class PlantNode(ModelNode):
 
     # ------------------------------------------------------------------ the pump
     def _ready_to_start(self) -> bool:
-        return self.outputs_ready() and all(self.heartbeat.seen(p) for p in self.peers)
+        running = self.heartbeat.msg_type.STATE_RUNNING
+        return self.outputs_ready() and all(self.heartbeat.seen(p) and self.heartbeat.peer_state.get(p) == running
+                                            for p in self.peers)
 
     def advance(self) -> bool:
         if not self.started:
@@ -187,6 +189,7 @@ class PlantNode(ModelNode):
             return
         self.done = True
         self.stop_reason = why
+        self.wall_end = time.monotonic()     # the run's wall time ends here, not after the linger of spin_until_done
         self.heartbeat.state = self.heartbeat.msg_type.STATE_DONE
         self.heartbeat.detail = why
         self.get_logger().info(f"plant: run over ({why})")
@@ -200,7 +203,7 @@ class PlantNode(ModelNode):
                "fall_reason": self.plant.fallen, "duration_s": t_end, **m.summary(t_end),
                "steps": [vars(s) for s in m.steps],
                "stop_reason": getattr(self, "stop_reason", None),
-               "wall_s": None if self.wall0 is None else time.monotonic() - self.wall0}
+               "wall_s": None if self.wall0 is None else getattr(self, "wall_end", time.monotonic()) - self.wall0}
         pathlib.Path(self.summary_path).write_text(json.dumps(out, default=float))
 
 

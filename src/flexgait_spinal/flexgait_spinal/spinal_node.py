@@ -94,7 +94,6 @@ class SpinalNode(ModelNode):
         for k0, x in self._pending_desc:
             self._push_desc(k0, x)
         self._pending_aff, self._pending_desc = [], []
-        self.heartbeat.state = self.heartbeat.msg_type.STATE_RUNNING
 
     def _push_aff(self, k0, x) -> None:
         for i in range(x.shape[0]):
@@ -121,6 +120,7 @@ class SpinalNode(ModelNode):
     def advance(self) -> bool:
         if not self.started or not self.outputs_ready():
             return False
+        self.report_running()
         limit = min(self.cord.ready_until(), self.next_tick + self.max_batch - 1)
         if self.end_tick is not None:
             limit = min(limit, self.end_tick)

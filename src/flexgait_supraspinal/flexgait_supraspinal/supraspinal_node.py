@@ -110,7 +110,6 @@ class SupraspinalNode(ModelNode):
             self.planner.push_afferent_batch(k0, x)
         self._pending_aff = []
         self._publish_active(0)
-        self.heartbeat.state = self.heartbeat.msg_type.STATE_RUNNING
 
     def _on_aff(self, msg) -> None:
         k0, x = self.aff.decode(msg)
@@ -168,6 +167,7 @@ class SupraspinalNode(ModelNode):
     def advance(self) -> bool:
         if not self.started or not self.outputs_ready():
             return False
+        self.report_running()
         limit = min(self.planner.ready_until(), self.next_tick + self.max_batch - 1)
         if self.end_tick is not None:
             limit = min(limit, self.end_tick)
