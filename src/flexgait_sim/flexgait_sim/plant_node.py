@@ -141,9 +141,9 @@ class PlantNode(ModelNode):
         if self.pace == "realtime":
             limit = min(limit, int((time.monotonic() - self.wall0) * self.rate / self.tick_s))
         # Wait for a whole batch: computing each tick as soon as it can be lets the graph settle
-        # into one-tick messages (each node's output then allows one more tick downstream), three
-        # times the messages of the batches the loop allows, which on two cores costs more than real
-        # time (docs/TIMING.md, "What the graph's messages cost"). After publishing through k - 1 the
+        # into one-tick messages (each node's output then allows one more tick downstream), two to
+        # three times the messages of the batches the loop allows, which on two cores costs more than
+        # real time (docs/TIMING.md, "What the graph's messages cost"). After publishing through k - 1 the
         # plant is always given k .. k + loop - 1 without further input, so waiting cannot deadlock;
         # the 5 ms bound only guards a loop shorter than min_batch_ticks (a misconfiguration).
         n, want = limit - self.next_tick + 1, self.min_batch
