@@ -17,6 +17,7 @@ there is at least one).
 from __future__ import annotations
 
 import struct
+from typing import NamedTuple
 
 import numpy as np
 
@@ -126,6 +127,21 @@ class CdrReader:
         return np.frombuffer(self.data, dtype=np.uint8, count=n, offset=p)
 
 
+class _Template(NamedTuple):
+    """One batch size's message: zeroed bytes with every constant in place, and where each value goes."""
+    buf: np.ndarray          # uint8, padded to whole float64 words after the 4-byte encapsulation
+    length: int              # bytes of the message
+    head_end: int            # end of n_samples
+    words: np.ndarray        # byte positions of the sequences' length words
+    f_pos: np.ndarray        # float64 word index (counted from byte 4) of each float value
+    f_src: np.ndarray        # its index in the flattened samples
+    u_pos: np.ndarray        # byte position of each uint8 value
+    u_src: np.ndarray        # its index in the flattened samples
+    u_round: np.ndarray      # rounded (True) or thresholded at 0.5 (False)
+    head: bytes              # bytes 12 .. head_end (after the stamp), to recognise our shape
+    word_bytes: bytes        # the length words' bytes
+
+
 class BatchCdr:
     """CDR of one batched signal message type (header, layout_id, sample_period_s, n_samples,
     then one sequence per field holding ``n_samples x width`` values, sample-major), written and
@@ -141,10 +157,10 @@ class BatchCdr:
         self.what, self.layout, self.tick_s, self.tns = what, layout, tick_s, tns
         self.fields = [(name, kind, np.asarray(cols, dtype=np.intp)) for name, kind, cols in fields]
         self.size = sample_size
-        self._templates: dict[int, tuple] = {}
+        self._templates: dict[int, _Template] = {}
         self._by_length: dict[int, int] = {}      # message length -> n_samples of our own shape
 
-    def _template(self, n: int):
+    def _template(self, n: int) -> _Template:
         t = self._templates.get(n)
         if t is not None:
             return t
@@ -176,8 +192,8 @@ class BatchCdr:
         buf[:length] = np.frombuffer(bytes(w.buf), dtype=np.uint8)
         words = np.concatenate([np.arange(p, p + 4) for p in len_words])
         cat = lambda parts, dt: np.concatenate(parts).astype(dt) if parts else np.empty(0, dt)  # noqa: E731
-        t = (buf, length, head_end, words, cat(f_pos, np.intp), cat(f_src, np.intp), cat(u_pos, np.intp),
-             cat(u_src, np.intp), cat(u_round, bool), buf[12:head_end].tobytes(), buf[words].tobytes())
+        t = _Template(buf, length, head_end, words, cat(f_pos, np.intp), cat(f_src, np.intp), cat(u_pos, np.intp),
+                      cat(u_src, np.intp), cat(u_round, bool), buf[12:head_end].tobytes(), buf[words].tobytes())
         self._templates[n] = t
         self._by_length[length] = n
         return t
@@ -185,16 +201,16 @@ class BatchCdr:
     def encode(self, first_tick: int, samples: np.ndarray) -> bytes:
         samples = np.atleast_2d(samples)
         n = samples.shape[0]
-        buf, length, _, _, f_pos, f_src, u_pos, u_src, u_round, _, _ = self._template(n)
-        out = buf.copy()
+        t = self._template(n)
+        out = t.buf.copy()
         flat = np.ascontiguousarray(samples, dtype=np.float64).ravel()
-        out[4:].view("<f8")[f_pos] = flat[f_src]
-        if u_pos.size:
-            u = flat[u_src]
-            out[u_pos] = np.where(u_round, np.rint(u), u > 0.5)
+        out[4:].view("<f8")[t.f_pos] = flat[t.f_src]
+        if t.u_pos.size:
+            u = flat[t.u_src]
+            out[t.u_pos] = np.where(t.u_round, np.rint(u), u > 0.5)
         ns = first_tick * self.tns
         struct.pack_into("<iI", out, 4, ns // 1_000_000_000, ns % 1_000_000_000)
-        return out[:length].tobytes()
+        return out[:t.length].tobytes()
 
     def decode(self, data: bytes) -> tuple[int, np.ndarray]:
         """(first tick, samples [n, sample_size]); channels that no field carries are NaN.
@@ -204,16 +220,17 @@ class BatchCdr:
     def _decode(self, data: bytes, retry: bool) -> tuple[int, np.ndarray]:
         n = self._by_length.get(len(data))
         if n is not None and data[:2] == b"\x00\x01":
-            # our own shape (the same strings, count and sequence lengths as the template's)
-            buf, length, head_end, words, f_pos, f_src, u_pos, u_src, _, head, word_bytes = self._templates[n]
+            # our own shape (the same strings, count and sequence lengths as the template's; the
+            # padding too, so rclpy's bytes, whose padding is garbage, take the reader below)
+            t = self._templates[n]
             raw = np.frombuffer(data, dtype=np.uint8)
-            if data[12:head_end] == head and raw[words].tobytes() == word_bytes:
+            if data[12:t.head_end] == t.head and raw[t.words].tobytes() == t.word_bytes:
                 sec, nsec = struct.unpack_from("<iI", data, 4)
                 k, rem = divmod(sec * 1_000_000_000 + nsec, self.tns)
                 if not rem:
                     out = np.full(n * self.size, np.nan)
-                    out[f_src] = np.frombuffer(data, dtype="<f8", count=(length - 4) // 8, offset=4)[f_pos]
-                    out[u_src] = raw[u_pos]
+                    out[t.f_src] = np.frombuffer(data, dtype="<f8", count=(t.length - 4) // 8, offset=4)[t.f_pos]
+                    out[t.u_src] = raw[t.u_pos]
                     return int(k), out.reshape(n, self.size)
         r = CdrReader(data, self.what)
         sec, nsec = r.i32(), r.u32()

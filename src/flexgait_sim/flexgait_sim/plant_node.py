@@ -111,6 +111,7 @@ class PlantNode(ModelNode):
         self._standalone_stim = np.full(lay.n_muscles, max(self.standalone, 0.0))
         self.started = False
         self.wall0 = None
+        self.wall_end = None       # when the run ended (not after the linger of spin_until_done)
         self.fall_tick = None
         self.heartbeat.state = self.heartbeat.msg_type.STATE_RUNNING
         self.get_logger().info(f"plant: model {self.params.name} ({self.params.digest()}), tick {self.tick_s} s, "
@@ -189,7 +190,7 @@ class PlantNode(ModelNode):
             return
         self.done = True
         self.stop_reason = why
-        self.wall_end = time.monotonic()     # the run's wall time ends here, not after the linger of spin_until_done
+        self.wall_end = time.monotonic()
         self.heartbeat.state = self.heartbeat.msg_type.STATE_DONE
         self.heartbeat.detail = why
         self.get_logger().info(f"plant: run over ({why})")
@@ -203,7 +204,7 @@ class PlantNode(ModelNode):
                "fall_reason": self.plant.fallen, "duration_s": t_end, **m.summary(t_end),
                "steps": [vars(s) for s in m.steps],
                "stop_reason": getattr(self, "stop_reason", None),
-               "wall_s": None if self.wall0 is None else getattr(self, "wall_end", time.monotonic()) - self.wall0}
+               "wall_s": None if self.wall0 is None else (self.wall_end or time.monotonic()) - self.wall0}
         pathlib.Path(self.summary_path).write_text(json.dumps(out, default=float))
 
 

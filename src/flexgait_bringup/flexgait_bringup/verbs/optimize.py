@@ -67,6 +67,11 @@ def ensemble_factors(n: int) -> list[float]:
     return [0.995 + 0.01 * k / (n - 1) for k in range(n)]
 
 
+def _turned(r, max_turn_deg: float) -> bool:
+    """Whether a check walk turned more than ``max_turn_deg`` off +x over some 10 s."""
+    return math.isfinite(r.max_turn_deg) and r.max_turn_deg > max_turn_deg
+
+
 def _check_ensemble(check_objective, z, n: int, max_turn_deg: float, nominal):
     """(every perturbed walk passes, the first failing walk's result or ``nominal``)."""
     from ..optimize.evaluation import evaluate
@@ -76,7 +81,7 @@ def _check_ensemble(check_objective, z, n: int, max_turn_deg: float, nominal):
     for f in ensemble_factors(n):
         ps.control = c0.replace(initial_speed_m_s=c0.initial_speed_m_s * f)
         r = evaluate(ps.to_vector(), check_objective.cfg, check_objective.base)
-        if r.fell or (math.isfinite(r.max_turn_deg) and r.max_turn_deg > max_turn_deg):
+        if r.fell or _turned(r, max_turn_deg):
             print(f"  check ensemble: v_init x {f:.4f} fails", flush=True)
             return False, r
     return True, nominal
@@ -165,12 +170,12 @@ def main(args) -> int:
                 return True
             r = check_objective(z)
             checks[z.tobytes()] = r
-            turned = math.isfinite(r.max_turn_deg) and r.max_turn_deg > args.max_turn_deg
+            turned = _turned(r, args.max_turn_deg)
             ok = not r.fell and not turned
             if ok and args.check_ensemble:
                 ok, r = _check_ensemble(check_objective, z, args.check_ensemble, args.max_turn_deg, r)
                 checks[z.tobytes()] = r
-                turned = math.isfinite(r.max_turn_deg) and r.max_turn_deg > args.max_turn_deg
+                turned = _turned(r, args.max_turn_deg)
             verdict = (f"falls at {r.fall_time_s:.1f} s" if r.fell else
                        f"turns {r.max_turn_deg:.0f} deg off +x" if turned else
                        f"walks (at most {r.max_turn_deg:.0f} deg off +x)")
