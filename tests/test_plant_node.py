@@ -59,12 +59,23 @@ def test_plant_node_publishes_its_topics_at_the_declared_rates(tmp_path):
     t_end = stamps[-1] + got["afferent"][-1].n_samples * 0.001
     assert t_end > 0.2, log
     assert n_samples == round(t_end / 0.001)                       # one afferent sample per 1 ms tick
-    clocks = [c.clock.sec + c.clock.nanosec * 1e-9 for c in got["clock"]]
-    assert len(clocks) == pytest.approx(t_end / 0.010, abs=1)      # /clock every 10 ms
+    # the other topics: no gap within each stream (one message per declared period between its first
+    # and its last stamp: reliable delivery), and the stream covers the run to within one period at
+    # the end. The plant waits only for /afferent's reader (afferent_subscribers): a topic whose
+    # subscription of the probe matched a few ms later may have lost its first messages, as DDS
+    # drops samples published before a reader matches
+    def stamps_of(msgs, get=lambda m: m.header.stamp):
+        return np.array([get(m).sec + get(m).nanosec * 1e-9 for m in msgs])
+
+    clocks = stamps_of(got["clock"], lambda m: m.clock)
+    # a body-state message carries every 10 ms sample of its batch
+    body = np.concatenate([s + 0.010 * np.arange(m.n_samples) for s, m in zip(stamps_of(got["body"]), got["body"])])
+    for name, st, period in (("clock", clocks, 0.010), ("body", body, 0.010),
+                             ("js", stamps_of(got["js"]), 0.010), ("wl", stamps_of(got["wl"]), 0.010),
+                             ("markers", stamps_of(got["markers"], lambda m: m.markers[0].header.stamp), 0.033)):
+        assert len(st) >= 3, name
+        assert len(st) == round((st[-1] - st[0]) / period) + 1, name            # every period, no gap
+        assert np.allclose(np.diff(st), period, atol=1.5e-3), name
+        assert st[0] < 0.1 and t_end - st[-1] <= period + 2e-3, (name, st[0], st[-1], t_end)
     assert max(clocks) <= t_end + 1e-9
-    body = sum(m.n_samples for m in got["body"])
-    assert body == pytest.approx(t_end / 0.010, abs=1)             # every 10 ms
-    assert len(got["js"]) == pytest.approx(t_end / 0.010, abs=1)
-    assert len(got["wl"]) == pytest.approx(t_end / 0.010, abs=1)
-    assert len(got["markers"]) == pytest.approx(t_end / 0.033, abs=1)
     assert len(got["js"][0].name) == 8 and got["body"][0].nq == 15

@@ -75,12 +75,13 @@ class PlantMessages:
         out += self._out
         self._out = []
         # /clock every clock_every ticks of simulated time (each message costs a publish and a
-        # receive in every listener; 10 ms is far finer than any consumer of /clock needs)
-        if next_tick // self.clock_every != self._clock_block:
-            self._clock_block = next_tick // self.clock_every
+        # receive in every listener; 10 ms is far finer than any consumer of /clock needs), one
+        # message per period even when a batch spans several (a realtime plant catching up)
+        for block in range(self._clock_block + 1, next_tick // self.clock_every + 1):
             clock = Clock()
-            clock.clock = stamp_of_tick(self._clock_block * self.clock_every, self.tns)
+            clock.clock = stamp_of_tick(block * self.clock_every, self.tns)
             out.append((TOPICS["clock"], clock))
+        self._clock_block = max(self._clock_block, next_tick // self.clock_every)
         return out
 
     def _body_msg(self) -> BodyState:

@@ -101,8 +101,10 @@ class PlantNode(ModelNode):
         n_subs = int(g("afferent_subscribers"))
         if n_subs < 0:
             n_subs = 2 if self.standalone < 0 else 0    # spinal cord and supraspinal
-        if n_subs > 0:
-            self.require_subscribers(self.pub_aff, n_subs)
+        # every data topic waits for the recorder when the run is recorded (the bag would miss the
+        # first /clock, /body_state, ... messages otherwise); /afferent also for its model readers
+        for topic, pub in self.pubs.items():
+            self.require_subscribers(pub, max(n_subs, 0) if pub is self.pub_aff else 0)
         self.pub_aff0 = self.create_publisher(self.aff_codec.msg_type, TOPICS["afferent"] + "/initial", LATCHED_QOS)
         if self.standalone < 0:
             self.sub_eff = self.create_subscription(self.stim_codec.msg_type, TOPICS["efferent"], self._on_efferent,
