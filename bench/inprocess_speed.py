@@ -18,8 +18,9 @@ fused loop saves is that Python.
 The body is kept walking or standing by the parameters; if it falls the loop continues to the
 end (stop_on_fall=False) so every figure covers the same number of ticks.
 
-Every part is timed ``--repeats`` times; the table gives the median (the spread of the full loop
-is printed below it), so one slow moment of a shared machine does not decide the figure.
+Every repeat times every part in turn; the table gives the medians (the spread of the full loop
+is printed below it) and the loop-to-MuJoCo ratio is the median of the repeats' own ratios, so one
+slow moment of a shared machine does not decide the figure.
 
 Usage: python bench/inprocess_speed.py [--duration 20] [--repeats 3] [--params FILE] [--period-ms 2]
 """
@@ -61,13 +62,6 @@ def main():
 
     r.run(0.2, stop_on_fall=False)   # warm caches
     r_py.run(0.2, stop_on_fall=False)
-    fulls, pys = [], []
-    for _ in range(args.repeats):     # interleaved, so a slow moment of the machine hits both
-        res = r.run(args.duration, stop_on_fall=False)
-        fulls.append(res.wall_s)
-        pys.append(r_py.run(args.duration, stop_on_fall=False).wall_s)
-    t_full, t_py = statistics.median(fulls), statistics.median(pys)
-    n = res.ticks
     # record the streams of one run (separately: recording costs time)
     stims, descs, qfrcs, damps, xfrcs = [], [], [], [], []
     orig_tick = r.plant.tick
@@ -90,7 +84,8 @@ def main():
         return c
 
     r.planner.step = rec_step
-    r.run(args.duration, stop_on_fall=False, on_tick=on_tick)
+    res = r.run(args.duration, stop_on_fall=False, on_tick=on_tick)
+    n = res.ticks
     r.plant.tick, r.planner.step = orig_tick, orig_step
     qpos_end = r.plant.data.qpos.copy()
     aff = np.array(rec["aff"])
@@ -137,11 +132,21 @@ def main():
             pl.push_afferent(k, aff[k])
         return time.perf_counter() - t0
 
-    def median_of(part):
-        return statistics.median(part() for _ in range(args.repeats))
+    def full_loop():
+        return r.run(args.duration, stop_on_fall=False).wall_s
 
-    t_mj, t_plant, t_spinal, t_planner = (median_of(f) for f in (mujoco_alone, plant_alone, spinal_alone,
-                                                                  planner_alone))
+    def python_loop():
+        return r_py.run(args.duration, stop_on_fall=False).wall_s
+
+    # Every repeat times every part, one after the other, so a slow moment of this shared machine
+    # (its speed drifts by up to 1.7x within minutes) hits a repeat's parts alike; the ratio to
+    # MuJoCo alone is taken within each repeat and its median reported.
+    parts = (full_loop, python_loop, mujoco_alone, plant_alone, spinal_alone, planner_alone)
+    times = [[f() for f in parts] for _ in range(args.repeats)]
+    fulls = [t[0] for t in times]
+    pys = [t[1] for t in times]
+    ratios = [t[0] / t[2] for t in times]
+    t_full, t_py, t_mj, t_plant, t_spinal, t_planner = (statistics.median(col) for col in zip(*times))
     mujoco_alone()
     same = bool(np.array_equal(d.qpos, qpos_end))
     D = args.duration
@@ -159,7 +164,8 @@ def main():
           f"{other / t_py * 100:.0f} % |")
     print(f"| **full in-process loop (fused ticks, the default)** | {t_full / n * 1e6:.1f} | {D / t_full:.1f} | "
           f"{t_full / t_py * 100:.0f} % |")
-    print(f"full loop / mujoco alone = {t_full / t_mj:.2f}; Python loop / mujoco alone = {t_py / t_mj:.2f} (the "
+    print(f"full loop / mujoco alone = {statistics.median(ratios):.2f} (median of the repeats' ratios: "
+          + ", ".join(f"{x:.2f}" for x in ratios) + f"); Python loop / mujoco alone = {t_py / t_mj:.2f} (the "
           f"mujoco-alone replay ends in the loop's final state bit for bit: {'yes' if same else 'NO'})")
     print("full loop over the repeats: " + ", ".join(f"{D / t:.1f}x" for t in fulls) + " real time; Python loop: "
           + ", ".join(f"{D / t:.1f}x" for t in pys))
