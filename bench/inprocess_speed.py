@@ -142,6 +142,7 @@ def main():
     # (its speed drifts by up to 1.7x within minutes) hits a repeat's parts alike; the ratio to
     # MuJoCo alone is taken within each repeat and its median reported.
     parts = (full_loop, python_loop, mujoco_alone, plant_alone, spinal_alone, planner_alone)
+    mujoco_alone()     # compiles replay_inputs (not among the warmed-up kernels) before any timing
     times = [[f() for f in parts] for _ in range(args.repeats)]
     fulls = [t[0] for t in times]
     pys = [t[1] for t in times]

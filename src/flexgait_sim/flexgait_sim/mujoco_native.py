@@ -24,7 +24,7 @@ import pathlib
 import mujoco
 import numpy as np
 from llvmlite import ir
-from numba import types
+from numba import cfunc, types
 from numba.extending import intrinsic
 
 from .compiled import kernel
@@ -128,3 +128,26 @@ def replay_inputs(Q, D, X, qfrc, damping, xfrc, step_fn, m, d):
         damping[:] = D[k]
         xfrc[:, :] = X[k]
         call_model_data(step_fn, m, d)
+
+
+@cfunc("float64()", cache=True)
+def _no_time():
+    return 0.0
+
+
+def no_stage_timers() -> None:
+    """Stop MuJoCo from reading the clock around each stage of every step (call after making an
+    ``MjData``).
+
+    The Python bindings install a default ``mjcb_time`` (a steady-clock read) when they make an
+    MjData, and MuJoCo then times each stage of mj_step, mj_forward and mj_inverse into
+    ``mjData.timer``: about 20 clock reads a step, 5 % of the in-process loop's time here
+    (measured with perf: ``clock_gettime`` under ``mj_fwdPosition`` and ``mj_invPosition``, 2026-12-17).
+    Nothing in flexgait reads those timers. This installs a compiled timer that returns 0, so the
+    stage durations read 0 (their counts still count) and the bindings leave it in place for later
+    MjData (they install theirs only where none is set). A timer set from Python
+    (``mujoco.set_mjcb_time``) is kept. The physics does not depend on it: the same bits.
+    """
+    if mujoco.get_mjcb_time() is not None:
+        return
+    ctypes.c_void_p.in_dll(_library(), "mjcb_time").value = _no_time.address

@@ -24,7 +24,7 @@ from . import mjcf
 from .angles import AngleMap
 from .compiled import kernel
 from .layout import LEFT, RIGHT, Layout
-from .mujoco_native import MJ_STEP, address, call_model_data, function_table
+from .mujoco_native import MJ_STEP, address, call_model_data, function_table, no_stage_timers
 from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, joint_torques, mtu_geometry,
                       muscle_state_outputs, soft_limit_torques)
 from .packed_args import SLOT, Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
@@ -245,6 +245,7 @@ class Plant:
         self.fixed_trunk = bool(fixed_trunk)
         self.model = mjcf.build_model(params, fixed_trunk=self.fixed_trunk)
         self.data = mujoco.MjData(self.model)
+        no_stage_timers()
         m = self.model
         w = params.section("world")
         self.dt = float(m.opt.timestep)

@@ -218,3 +218,42 @@ def test_the_compiled_tick_equals_mj_step_through_the_bindings(params):
         assert np.array_equal(sa, b.sample)
     assert np.array_equal(a.data.qpos, b.data.qpos) and np.array_equal(a.l_ce, b.l_ce)
     assert a.time == b.time and np.abs(a.data.qvel).max() > 0.1   # it moved
+
+
+def test_the_stage_timers_are_off_and_the_physics_does_not_depend_on_them(params):
+    """A Plant turns MuJoCo's stage timers off (mujoco_native.no_stage_timers): after steps the
+    timers count their calls but read no time. A plant stepped with the bindings' own clock back
+    in place follows the same trajectory bit for bit (the timers only write mjData.timer), and a
+    timer set from Python is left alone."""
+    from flexgait_sim.mujoco_native import _library, no_stage_timers
+    import ctypes
+
+    a = Plant(params)
+    a.reset(initial_speed=1.2)
+    s = np.full(a.muscles.n, 0.2)
+    for _ in range(50):
+        a.tick(s)
+    step = mujoco.mjtTimer.mjTIMER_STEP
+    assert a.data.timer[step].number == 50 and a.data.timer[step].duration == 0.0
+    # a clock of our own, read through Python: MuJoCo times with it again
+    calls = []
+
+    def clock():
+        calls.append(1)
+        return float(len(calls))
+
+    var = ctypes.c_void_p.in_dll(_library(), "mjcb_time")
+    ours = var.value
+    mujoco.set_mjcb_time(clock)
+    try:
+        no_stage_timers()              # keeps the Python timer
+        assert mujoco.get_mjcb_time() is clock
+        b = Plant(params)
+        b.reset(initial_speed=1.2)
+        for _ in range(50):
+            b.tick(s)
+        assert len(calls) > 50 and b.data.timer[step].duration > 0.0
+    finally:
+        mujoco.set_mjcb_time(None)
+        var.value = ours
+    assert np.array_equal(a.data.qpos, b.data.qpos) and np.array_equal(a.l_ce, b.l_ce)

@@ -21,6 +21,7 @@ import numpy as np
 
 from flexgait_sim import mjcf
 from flexgait_sim.angles import AngleMap
+from flexgait_sim.mujoco_native import no_stage_timers
 from flexgait_sim.params import ModelParams
 
 LEG_JOINTS = ("hip_flex", "hip_abd", "knee", "ankle")   # internal-angle order of one leg
@@ -58,6 +59,7 @@ class SwingModel:
 </mujoco>"""
         self.model = mujoco.MjModel.from_xml_string(xml)
         self.data = mujoco.MjData(self.model)
+        no_stage_timers()
         am = AngleMap(p)
         sl = slice(4 * self.li, 4 * self.li + 4)
         self.sign = am.sign[sl].copy()
@@ -165,6 +167,7 @@ class StanceChain:
 </mujoco>"""
         self.model = mujoco.MjModel.from_xml_string(xml)
         self.data = mujoco.MjData(self.model)
+        no_stage_timers()
         am = AngleMap(p)
         sl = slice(4 * self.li, 4 * self.li + 4)
         self.sign = am.sign[sl].copy()      # hip_flex, hip_abd, knee, ankle
