@@ -18,7 +18,7 @@ from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
 from flexgait_sim.layout import LEFT
-from flexgait_sim.mujoco_native import (MJ_FULL_M, MJ_FWD_POSITION, MJ_INVERSE, MJ_JAC_SITE, MJ_KINEMATICS, address,
+from flexgait_sim.mujoco_native import (MJ_COM_POS, MJ_FULL_M, MJ_INVERSE, MJ_JAC_SITE, MJ_KINEMATICS, MJ_MAKE_M, address,
                                         call_full_m, call_jac_site, call_model_data, function_table)
 
 
@@ -28,7 +28,9 @@ def _internal_model_calls(fn, st_m, st_d, sw_m, sw_d, ch_m, ch_d, jacp, jacr, M,
     for _ in range(n):
         call_model_data(fn[MJ_KINEMATICS], st_m, st_d)
         call_model_data(fn[MJ_INVERSE], sw_m, sw_d)
-        call_model_data(fn[MJ_FWD_POSITION], ch_m, ch_d)
+        call_model_data(fn[MJ_KINEMATICS], ch_m, ch_d)
+        call_model_data(fn[MJ_COM_POS], ch_m, ch_d)
+        call_model_data(fn[MJ_MAKE_M], ch_m, ch_d)
         call_jac_site(fn[MJ_JAC_SITE], ch_m, ch_d, jacp, jacr, site)
         call_full_m(fn[MJ_FULL_M], ch_m, ch_d, M)
 
@@ -78,7 +80,7 @@ def main():
     for method, dt, heavy in out:
         print(f"| {method} | {dt / n * 1e6:.1f} | {heavy} | {dt / heavy * 1e6:.1f} | "
               f"{dt / t_loop * 100:.0f} % of {t_loop / n * 1e6:.1f} us |")
-    print(f"\nof a heavy tick, the internal models' MuJoCo calls alone (mj_kinematics, mj_inverse, mj_fwdPosition, "
+    print(f"\nof a heavy tick, the internal models' MuJoCo calls alone (mj_kinematics, mj_inverse, mj_kinematics + mj_comPos + mj_makeM, "
           f"mj_jacSite, mj_fullM; compiled, {n_mj} times): {t_mj * 1e6:.1f} us, i.e. "
           f"{t_mj * out[0][2] / n * 1e6:.1f} us per 1 ms tick at this run's heavy-tick rate")
 

@@ -173,6 +173,9 @@ class StanceChain:
         self.sign = am.sign[sl].copy()      # hip_flex, hip_abd, knee, ankle
         self.offset = am.offset[sl].copy()
         m = self.model
+        if m.ntendon or m.nflex or m.ncam or m.nlight:
+            raise ValueError("the stance chain must have no tendons, flexes, cameras or lights: configure() "
+                             "computes only kinematics, com positions and the mass matrix")
         self.trunk_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
         self.com_site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "trunk_com")
         self.ref_site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "trunk_ref")
@@ -189,7 +192,12 @@ class StanceChain:
         q = (np.asarray(phi) - self.offset) * self.sign
         d.qpos[0] = foot_pitch
         d.qpos[self.leg_dof] = q
-        mujoco.mj_fwdPosition(m, d)
+        # of mj_fwdPosition only the stages the Jacobian (xpos, cdof, subtree_com) and the mass
+        # matrix read: collision, constraints and transmission are empty here and cost a third
+        # more (the chain has no tendons, flexes or cameras: __init__ checks)
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_makeM(m, d)
         mujoco.mj_jacSite(m, d, self.jacp, self.jacr, self.com_site)
         mujoco.mj_fullM(m, d, self.M)
 

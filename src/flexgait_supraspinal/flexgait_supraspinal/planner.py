@@ -31,7 +31,7 @@ from flexgait_sim.compiled import kernel
 from flexgait_sim.delays import DelayLine, Pathways
 from flexgait_sim.layout import LEFT, RIGHT, Layout
 from flexgait_sim.muscles import C_ECC, C_K, C_N, C_RES, C_W, MuscleSet, force_length, force_velocity
-from flexgait_sim.mujoco_native import (MJ_FULL_M, MJ_FWD_POSITION, MJ_INVERSE, MJ_JAC_SITE, MJ_KINEMATICS, address,
+from flexgait_sim.mujoco_native import (MJ_COM_POS, MJ_FULL_M, MJ_INVERSE, MJ_JAC_SITE, MJ_KINEMATICS, MJ_MAKE_M, address,
                                         call_full_m, call_jac_site, call_model_data, function_table)
 from flexgait_sim.packed_args import SLOT, Pack, f64_1d, f64_2d, i32_1d, i64_1d
 from flexgait_sim.params import ModelParams, load_model
@@ -290,7 +290,10 @@ def _internal_models(fn, sw, early, first, a, O, jsw, jst, par,
     call_model_data(fn[MJ_INVERSE], sw_m, sw_d)
     for k in range(4):
         tau[sw, k] = sw_qfrc_inverse[sw_dadr[k]] * sw_sign[k]
-    call_model_data(fn[MJ_FWD_POSITION], ch_m, ch_d)
+    # of mj_fwdPosition only what the Jacobian and the mass matrix read (StanceChain.configure)
+    call_model_data(fn[MJ_KINEMATICS], ch_m, ch_d)
+    call_model_data(fn[MJ_COM_POS], ch_m, ch_d)
+    call_model_data(fn[MJ_MAKE_M], ch_m, ch_d)
     call_jac_site(fn[MJ_JAC_SITE], ch_m, ch_d, jacp, jacr, com_site)
     call_full_m(fn[MJ_FULL_M], ch_m, ch_d, M)
     _propulsion_torques(jacp, jacr, M, par[18], ch_dof, ch_sign, tau_st)
