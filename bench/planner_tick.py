@@ -80,8 +80,8 @@ def main():
     for method, dt, heavy in out:
         print(f"| {method} | {dt / n * 1e6:.1f} | {heavy} | {dt / heavy * 1e6:.1f} | "
               f"{dt / t_loop * 100:.0f} % of {t_loop / n * 1e6:.1f} us |")
-    print(f"\nof a heavy tick, the internal models' MuJoCo calls alone (mj_kinematics, mj_inverse, mj_kinematics + mj_comPos + mj_makeM, "
-          f"mj_jacSite, mj_fullM; compiled, {n_mj} times): {t_mj * 1e6:.1f} us, i.e. "
+    print(f"\nof a heavy tick, the internal models' MuJoCo calls alone (mj_kinematics, mj_inverse, "
+          f"mj_kinematics + mj_comPos + mj_makeM, mj_jacSite, mj_fullM; compiled, {n_mj} times): {t_mj * 1e6:.1f} us, i.e. "
           f"{t_mj * out[0][2] / n * 1e6:.1f} us per 1 ms tick at this run's heavy-tick rate")
 
 

@@ -139,14 +139,15 @@ def no_stage_timers() -> None:
     """Stop MuJoCo from reading the clock around each stage of every step (call after making an
     ``MjData``).
 
-    The Python bindings install a default ``mjcb_time`` (a steady-clock read) when they make an
-    MjData, and MuJoCo then times each stage of mj_step, mj_forward and mj_inverse into
-    ``mjData.timer``: about 20 clock reads a step, 5 % of the in-process loop's time here
-    (measured with perf: ``clock_gettime`` under ``mj_fwdPosition`` and ``mj_invPosition``, 2026-12-17).
-    Nothing in flexgait reads those timers. This installs a compiled timer that returns 0, so the
-    stage durations read 0 (their counts still count) and the bindings leave it in place for later
-    MjData (they install theirs only where none is set). A timer set from Python
-    (``mujoco.set_mjcb_time``) is kept. The physics does not depend on it: the same bits.
+    The Python bindings install a default ``mjcb_time`` (a steady-clock read; mujoco 4.0.1 does it
+    once, later sources again for an MjData made while none is set), and MuJoCo then times each
+    stage of mj_step, mj_forward and mj_inverse into ``mjData.timer``: about 20 clock reads a
+    step, 5 % of the in-process loop's time here (perf, 2026-12-17: ``clock_gettime`` under
+    ``mj_fwdPosition`` and ``mj_invPosition``; the loop ran 1.056x faster without, median of 16
+    interleaved pairs). Nothing in flexgait reads those timers. This installs a compiled timer that
+    returns 0, so the stage durations read 0 (their counts still count), and the bindings never
+    replace a timer that is set. A timer set from Python (``mujoco.set_mjcb_time``) is kept. The
+    physics does not depend on it: the same bits.
     """
     if mujoco.get_mjcb_time() is not None:
         return
