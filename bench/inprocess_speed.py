@@ -25,12 +25,14 @@ slow moment of a shared machine does not decide the figure.
 Usage: python bench/inprocess_speed.py [--duration 20] [--repeats 3] [--params FILE] [--period-ms 2]
 """
 import argparse
+import math
 import statistics
 import time
 
 import mujoco
 import numpy as np
 
+from flexgait_bringup import state_snapshot
 from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
@@ -150,6 +152,36 @@ def main():
     t_full, t_py, t_mj, t_plant, t_spinal, t_planner = (statistics.median(col) for col in zip(*times))
     mujoco_alone()
     same = bool(np.array_equal(d.qpos, qpos_end))
+
+    # The loop-to-MuJoCo ratio once more, in 1 s chunks that alternate between the two: each
+    # chunk of the loop resumes from a snapshot, and MuJoCo alone replays the same chunk's inputs
+    # from the same snapshot's state (the replay must end in the loop chunk's state bit for bit).
+    # A chunk lasts 15-45 ms of wall time. This machine's speed still varies between neighbouring
+    # chunks (single-pass chunk ratios spread over 1.8-4.0), so every chunk is timed --repeats
+    # times both ways, and each way's fastest time stands for its cost: the fastest of several
+    # runs of the same work is the one least slowed by whatever else shared the processor.
+    chunk_ticks = int(round(1.0 / r.tick_s))
+    starts = list(range(chunk_ticks, n - chunk_ticks + 1, chunk_ticks))
+    snaps = r.snapshots_at([k * r.tick_s for k in starts])
+    best_loop = [math.inf] * len(starts)
+    best_mj = [math.inf] * len(starts)
+    chunk_same = True
+    for rep in range(args.repeats):
+        for i, k0 in enumerate(starts):
+            snap = snaps[k0 * r.tick_s]
+            k1 = k0 + chunk_ticks
+            for way in ((0, 1) if (i + rep) % 2 == 0 else (1, 0)):
+                if way == 0:
+                    best_loop[i] = min(best_loop[i], r.run(k1 * r.tick_s, resume=snap, stop_on_fall=False).wall_s)
+                    q_loop = d.qpos.copy()
+                else:
+                    state_snapshot.restore(snap.record)
+                    t0 = time.perf_counter()
+                    replay_inputs(Q[k0:k1], D[k0:k1], X[k0:k1], qf, damp, xf, step_fn, m_adr, d_adr)
+                    best_mj[i] = min(best_mj[i], time.perf_counter() - t0)
+                    q_mj = d.qpos.copy()
+            chunk_same &= bool(np.array_equal(q_loop, q_mj))
+    chunk_ratios = [a / b for a, b in zip(best_loop, best_mj)]
     D = args.duration
     print(f"parameter set {ps.name}; planner period {ps.planner.constants['planner_period_s'] * 1e3:g} ms, force sharing "
           f"{ps.planner.constants['force_sharing']}; {D} s simulated ({n} ticks); fell: {res.fell}; "
@@ -168,6 +200,12 @@ def main():
     print(f"full loop / mujoco alone = {statistics.median(ratios):.2f} (median of the repeats' ratios: "
           + ", ".join(f"{x:.2f}" for x in ratios) + f"); Python loop / mujoco alone = {t_py / t_mj:.2f} (the "
           f"mujoco-alone replay ends in the loop's final state bit for bit: {'yes' if same else 'NO'})")
+    q1, q2, q3 = np.percentile(chunk_ratios, [25, 50, 75])
+    print(f"full loop / mujoco alone in {len(chunk_ratios)} alternating 1 s chunks, fastest of {args.repeats} each: "
+          f"{sum(best_loop) / sum(best_mj):.2f} over all chunks, per chunk median {q2:.2f} (quartiles {q1:.2f}-{q3:.2f}, "
+          f"range {min(chunk_ratios):.2f}-{max(chunk_ratios):.2f}); loop {sum(best_loop) / len(starts) / chunk_ticks * 1e6:.1f}"
+          f" us and mujoco {sum(best_mj) / len(starts) / chunk_ticks * 1e6:.1f} us per tick; each replay ends in its "
+          f"loop chunk's state bit for bit: {'yes' if chunk_same else 'NO'}")
     print("full loop over the repeats: " + ", ".join(f"{D / t:.1f}x" for t in fulls) + " real time; Python loop: "
           + ", ".join(f"{D / t:.1f}x" for t in pys))
 
