@@ -16,6 +16,7 @@ Usage: python bench/plant_speed.py [--duration 5] [--repeat 3] [--variants]
 Pin to one core for a clean figure: taskset -c 0 python bench/plant_speed.py
 """
 import argparse
+import math
 import time
 
 import mujoco
@@ -57,8 +58,6 @@ def measure(params, duration, repeat):
             plant.tick(stim)
         return time.perf_counter() - t0
 
-    t_plant = best_of(plant_loop, repeat)
-    fell = plant.fallen
     m, d = plant.model, plant.data
     # one more (untimed) pass records what each tick's mj_step uses: joint torques, the soft
     # limits' implicit damping, the initial push (prepared by the tick before)
@@ -68,6 +67,7 @@ def measure(params, duration, repeat):
         Q[k], D[k], X[k] = d.qfrc_applied, m.dof_damping, d.xfrc_applied
         plant.tick(stim)
     qpos_end = d.qpos.copy()
+    fell = plant.fallen
     step_fn, m_adr, d_adr = int(function_table()[MJ_STEP]), address(m), address(d)
 
     def mujoco_loop():
@@ -76,7 +76,12 @@ def measure(params, duration, repeat):
         replay_inputs(Q, D, X, d.qfrc_applied, m.dof_damping, d.xfrc_applied, step_fn, m_adr, d_adr)
         return time.perf_counter() - t0
 
-    t_mj = best_of(mujoco_loop, repeat)
+    # the plant and its replay alternate, so that a slow phase of a shared machine (its speed
+    # drifts within seconds) slows both alike; the fastest run of each stands for its cost
+    t_plant = t_mj = math.inf
+    for _ in range(repeat):
+        t_plant = min(t_plant, plant_loop())
+        t_mj = min(t_mj, mujoco_loop())
     same = bool(np.array_equal(d.qpos, qpos_end))
     zeros_q, zeros_x = np.zeros((n, m.nv)), np.zeros((n, m.nbody, 6))
 
