@@ -328,12 +328,14 @@ def test_optimize_cli_writes_a_parameter_set_with_provenance(tmp_path):
     out = tmp_path / "t.yaml"
     cmd = [sys.executable, "-m", "flexgait_bringup.cli", "optimize", "--stage", "target", "--cadence", "115",
            "--step-length", "0.75", "--generations", "1", "--popsize", "3", "--duration", "1.0", "--check-duration", "2", "--workers", "1",
-           "--seed", "7", "--out", str(out)]
+           "--seed", "7", "--start-control", "swing_duration_s=0.58", "--out", str(out)]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert "gen    1" in p.stdout + p.stderr
     data = yaml.safe_load(out.read_text())
     prov = data["provenance"]
+    # the start was the default set with its swing duration changed, and the provenance says so
+    assert prov["started_from"] == "default with swing_duration_s=0.58"
     for key in ("stage", "cost", "measures", "seed", "evaluations", "wall_s", "cores", "code_version"):
         assert key in prov, key
     assert prov["seed"] == 7 and prov["evaluations"] == 3 and prov["stage"] == "target"
@@ -359,6 +361,12 @@ def test_optimize_cli_writes_a_parameter_set_with_provenance(tmp_path):
     (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--check-all-switches"],
      "--check-all-switches needs --switch-from"),
     (["--stage", "self-selected", "--check-ensemble", "3"], "--check-ensemble"),
+    (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--start-control", "swing_duration_s=fast"],
+     "--start-control"),
+    (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--start-control", "no_such_parameter=1"],
+     "no_such_parameter"),
+    (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--start-control", "swing_duration_s=nan"],
+     "swing_duration_s"),
     (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--switch-from", "self_selected",
       "--check-ensemble", "2"], "--check-ensemble"),
 ])

@@ -20,6 +20,9 @@ def add_arguments(p) -> None:
     p.add_argument("--cadence", type=float, help="target cadence [steps/min] (stage target)")
     p.add_argument("--step-length", type=float, help="target step length [m] (stage target)")
     p.add_argument("--from", dest="start", default=None, help="starting parameter set (default: shipped default)")
+    p.add_argument("--start-control", action="append", default=[], metavar="NAME=VALUE",
+                   help="change one control parameter of the starting set before the search (repeatable), e.g. "
+                        "swing_duration_s=0.58: a start shifted toward another gait, reproducible from the command line")
     p.add_argument("--workers", type=int, default=None, help="parallel evaluations (default: all cores)")
     p.add_argument("--ray-address", default=None, help="evaluate on Ray: 'local' or a cluster address")
     p.add_argument("--generations", type=int, default=100)
@@ -96,6 +99,7 @@ def main(args) -> int:
     from ..parameter_set import ParameterSet, ParameterSetError
     from ..report import code_version
     from .walk import default_parameter_set
+    from flexgait_supraspinal.control_parameters import ControlParameterError
 
     version = code_version()      # the code the run started with (the tree may change while it runs)
     out = pathlib.Path(args.out)
@@ -113,6 +117,23 @@ def main(args) -> int:
     except ParameterSetError as exc:
         print(f"flexgait optimize: {exc}", file=sys.stderr)
         return 2
+    started_from = str(args.start or "default")
+    if args.start_control:
+        changes = {}
+        for item in args.start_control:
+            name, _, value = item.partition("=")
+            try:
+                changes[name.strip()] = float(value)
+            except ValueError:
+                print(f"flexgait optimize: --start-control: '{item}' is not allowed (NAME=VALUE, a control parameter "
+                      f"name and a number)", file=sys.stderr)
+                return 2
+        try:
+            start.control = start.control.replace(**changes)
+        except (ControlParameterError, ValueError) as exc:
+            print(f"flexgait optimize: --start-control: {exc}", file=sys.stderr)
+            return 2
+        started_from += " with " + ", ".join(f"{k}={v!r}" for k, v in changes.items())
     switch_at: tuple = ()
     frozen: tuple = ()
     if args.switch_from:
@@ -202,7 +223,7 @@ def main(args) -> int:
                 cores=backend.workers, backend=backend.name, code_version=version,
                 check=(checks[st.best_z.tobytes()].to_dict() if st.best_z.tobytes() in checks else None),
                 rejected_by_check=st.rejected, check_ensemble=args.check_ensemble,
-                started_from=str(args.start or "default"), sigma0=args.sigma,
+                started_from=started_from, sigma0=args.sigma,
                 target={"cadence_steps_per_min": args.cadence, "step_length_m": args.step_length}
                 if args.stage == "target" else None, sagittal=args.sagittal,
                 switch_in={"from": str(args.switch_from), "at_s": list(switch_at), "with_rest": bool(args.switch_with_rest),
