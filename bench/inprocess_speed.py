@@ -140,9 +140,10 @@ def main():
     def python_loop():
         return r_py.run(args.duration, stop_on_fall=False).wall_s
 
-    # Every repeat times every part, one after the other, so a slow moment of this shared machine
-    # (its speed drifts by up to 1.7x within minutes) hits a repeat's parts alike; the ratio to
-    # MuJoCo alone is taken within each repeat and its median reported.
+    # Every repeat times every part, one after the other, so that a slow phase of this shared
+    # machine (its speed varies within seconds) tends to hit a repeat's parts alike; the ratio to
+    # MuJoCo alone is taken within each repeat and its median reported (the chunked ratio below is
+    # the one to quote).
     parts = (full_loop, python_loop, mujoco_alone, plant_alone, spinal_alone, planner_alone)
     mujoco_alone()     # compiles replay_inputs (not among the warmed-up kernels) before any timing
     times = [[f() for f in parts] for _ in range(args.repeats)]
@@ -182,20 +183,20 @@ def main():
                     q_mj = d.qpos.copy()
             chunk_same &= bool(np.array_equal(q_loop, q_mj))
     chunk_ratios = [a / b for a, b in zip(best_loop, best_mj)]
-    D = args.duration
+    dur = args.duration
     print(f"parameter set {ps.name}; planner period {ps.planner.constants['planner_period_s'] * 1e3:g} ms, force sharing "
-          f"{ps.planner.constants['force_sharing']}; {D} s simulated ({n} ticks); fell: {res.fell}; "
+          f"{ps.planner.constants['force_sharing']}; {dur} s simulated ({n} ticks); fell: {res.fell}; "
           f"median of {args.repeats} repeats")
     print("| part | us per 1 ms tick | x real time | share of the Python loop |")
     print("|---|---|---|---|")
     for name, t in (("mujoco (mj_step alone)", t_mj), ("plant (MuJoCo + MTUs + sensors), from Python", t_plant),
                     ("spinal cord, from Python", t_spinal), ("planner, from Python", t_planner),
                     ("Python loop (one call per core and tick)", t_py)):
-        print(f"| {name} | {t / n * 1e6:.1f} | {D / t:.1f} | {t / t_py * 100:.0f} % |")
+        print(f"| {name} | {t / n * 1e6:.1f} | {dur / t:.1f} | {t / t_py * 100:.0f} % |")
     other = t_py - t_plant - t_spinal - t_planner
     print(f"| runner glue of the Python loop (delay lines, measures, loop) | {other / n * 1e6:.1f} | | "
           f"{other / t_py * 100:.0f} % |")
-    print(f"| **full in-process loop (fused ticks, the default)** | {t_full / n * 1e6:.1f} | {D / t_full:.1f} | "
+    print(f"| **full in-process loop (fused ticks, the default)** | {t_full / n * 1e6:.1f} | {dur / t_full:.1f} | "
           f"{t_full / t_py * 100:.0f} % |")
     print(f"full loop / mujoco alone = {statistics.median(ratios):.2f} (median of the repeats' ratios: "
           + ", ".join(f"{x:.2f}" for x in ratios) + f"); Python loop / mujoco alone = {t_py / t_mj:.2f} (the "
@@ -206,8 +207,8 @@ def main():
           f"range {min(chunk_ratios):.2f}-{max(chunk_ratios):.2f}); loop {sum(best_loop) / len(starts) / chunk_ticks * 1e6:.1f}"
           f" us and mujoco {sum(best_mj) / len(starts) / chunk_ticks * 1e6:.1f} us per tick; each replay ends in its "
           f"loop chunk's state bit for bit: {'yes' if chunk_same else 'NO'}")
-    print("full loop over the repeats: " + ", ".join(f"{D / t:.1f}x" for t in fulls) + " real time; Python loop: "
-          + ", ".join(f"{D / t:.1f}x" for t in pys))
+    print("full loop over the repeats: " + ", ".join(f"{dur / t:.1f}x" for t in fulls) + " real time; Python loop: "
+          + ", ".join(f"{dur / t:.1f}x" for t in pys))
 
 
 if __name__ == "__main__":

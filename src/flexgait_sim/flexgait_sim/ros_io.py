@@ -48,7 +48,26 @@ def _to_array(values: np.ndarray, typecode: str = "d") -> array.array:
     return a
 
 
-class AfferentCodec:
+class _BatchCodec:
+    """What the three signal codecs share: ``encode``/``decode`` through their ``cdr``
+    (flexgait_sim.cdr.BatchCdr), the bytes the nodes publish and take from raw subscriptions."""
+
+    cdr: BatchCdr
+
+    def encode(self, first_tick: int, samples: np.ndarray) -> bytes:
+        """The CDR bytes of ``to_msg(first_tick, samples)``, without building the message."""
+        return self.cdr.encode(first_tick, samples)
+
+    def decode(self, data: bytes) -> tuple[int, np.ndarray]:
+        """``from_msg`` of the message whose CDR bytes are ``data``."""
+        return self.cdr.decode(data)
+
+
+def _columns(sl: slice) -> range:
+    return range(sl.start, sl.stop)
+
+
+class AfferentCodec(_BatchCodec):
     """AfferentSignals <-> afferent samples [n, AfferentLayout.size]."""
 
     FIELDS = (("muscle_length_m", "l_ce"), ("muscle_velocity_m_s", "v_ce"), ("muscle_force_n", "force"),
@@ -66,9 +85,9 @@ class AfferentCodec:
         self.tick_s = tick_s
         self.tns = tick_ns(tick_s)
         self.layout_id = al.layout.layout_id
-        cols = lambda sl: range(sl.start, sl.stop)  # noqa: E731
-        fields = [(f, "f8", cols(al.fields[c])) for f, c in self.FIELDS[:6]] + [("foot_contact", "bool", cols(al.contact))]
-        fields += [(f, "f8", cols(al.fields[c])) for f, c in self.FIELDS[6:]]
+        fields = [(f, "f8", _columns(al.fields[c])) for f, c in self.FIELDS[:6]]
+        fields += [("foot_contact", "bool", _columns(al.contact))]
+        fields += [(f, "f8", _columns(al.fields[c])) for f, c in self.FIELDS[6:]]
         self.cdr = BatchCdr("AfferentSignals", al.layout, tick_s, self.tns, fields, al.size)
 
     def to_msg(self, first_tick: int, samples: np.ndarray):
@@ -93,17 +112,8 @@ class AfferentCodec:
         out[:, self.al.contact] = np.frombuffer(bytes(m.foot_contact), dtype=np.uint8).reshape(n, 2)
         return tick_of_stamp(m.header.stamp, self.tns), out
 
-    def encode(self, first_tick: int, samples: np.ndarray) -> bytes:
-        """The CDR bytes of ``to_msg(first_tick, samples)``, without building the message (what the
-        nodes publish: flexgait_sim.cdr)."""
-        return self.cdr.encode(first_tick, samples)
 
-    def decode(self, data: bytes) -> tuple[int, np.ndarray]:
-        """``from_msg`` of the message whose CDR bytes are ``data`` (a raw subscription's)."""
-        return self.cdr.decode(data)
-
-
-class StimulationCodec:
+class StimulationCodec(_BatchCodec):
     def __init__(self, layout: Layout, tick_s: float):
         from flexgait_msgs.msg import MuscleStimulation
 
@@ -129,15 +139,8 @@ class StimulationCodec:
         x = np.frombuffer(m.stimulation, dtype=np.float64).reshape(m.n_samples, self.layout.n_muscles)
         return tick_of_stamp(m.header.stamp, self.tns), x.copy()
 
-    def encode(self, first_tick: int, samples: np.ndarray) -> bytes:
-        """The CDR bytes of ``to_msg(first_tick, samples)``."""
-        return self.cdr.encode(first_tick, samples)
 
-    def decode(self, data: bytes) -> tuple[int, np.ndarray]:
-        return self.cdr.decode(data)
-
-
-class DescendingCodec:
+class DescendingCodec(_BatchCodec):
     def __init__(self, dl: DescendingLayout, tick_s: float):
         from flexgait_msgs.msg import DescendingCommand
 
@@ -145,10 +148,11 @@ class DescendingCodec:
         self.dl = dl
         self.tick_s = tick_s
         self.tns = tick_ns(tick_s)
-        cols = lambda sl: range(sl.start, sl.stop)  # noqa: E731
         self.cdr = BatchCdr("DescendingCommand", dl.layout, tick_s, self.tns,
-                            [("threshold_m", "f8", cols(dl.threshold)), ("threshold_rate_m_s", "f8", cols(dl.threshold_rate)),
-                             ("stance_hip_reference_rad", "f8", cols(dl.hip_ref)), ("leg_phase", "round", cols(dl.phase))],
+                            [("threshold_m", "f8", _columns(dl.threshold)),
+                             ("threshold_rate_m_s", "f8", _columns(dl.threshold_rate)),
+                             ("stance_hip_reference_rad", "f8", _columns(dl.hip_ref)),
+                             ("leg_phase", "round", _columns(dl.phase))],
                             dl.size)
 
     def to_msg(self, first_tick: int, samples: np.ndarray):
@@ -175,13 +179,6 @@ class DescendingCodec:
         out[:, dl.hip_ref] = np.frombuffer(m.stance_hip_reference_rad, dtype=np.float64).reshape(n, 2)
         out[:, dl.phase] = np.frombuffer(bytes(m.leg_phase), dtype=np.uint8).reshape(n, 2)
         return tick_of_stamp(m.header.stamp, self.tns), out
-
-    def encode(self, first_tick: int, samples: np.ndarray) -> bytes:
-        """The CDR bytes of ``to_msg(first_tick, samples)``."""
-        return self.cdr.encode(first_tick, samples)
-
-    def decode(self, data: bytes) -> tuple[int, np.ndarray]:
-        return self.cdr.decode(data)
 
 
 # every topic of the graph and its type (the recorder records them all)

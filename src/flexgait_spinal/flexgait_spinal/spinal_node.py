@@ -96,12 +96,10 @@ class SpinalNode(ModelNode):
         self._pending_aff, self._pending_desc = [], []
 
     def _push_aff(self, k0, x) -> None:
-        for i in range(x.shape[0]):
-            self.cord.push_afferent(k0 + i, x[i])
+        self.cord.push_afferent(k0, x)       # the whole batch (n, size), checked once
 
     def _push_desc(self, k0, x) -> None:
-        for i in range(x.shape[0]):
-            self.cord.push_descending(k0 + i, x[i])
+        self.cord.push_descending(k0, x)
 
     def _on_aff(self, msg) -> None:
         k0, x = self.aff.decode(msg)
