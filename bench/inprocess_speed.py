@@ -37,6 +37,16 @@ from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
 from flexgait_sim.mujoco_native import MJ_STEP, address, function_table, replay_inputs
+from flexgait_sim.plant import _tick as plant_tick
+from numba import njit
+
+
+@njit
+def plant_replay(P, S, k0, dt):
+    """The plant's ticks k0 + 1 ... on the recorded stimulation rows S, from compiled code (the
+    very kernel Plant.tick calls): the plant's share of the loop without any Python cost."""
+    for i in range(S.shape[0]):
+        plant_tick(P, S[i], (k0 + i + 1) * dt, dt)
 
 
 def main():
@@ -164,24 +174,36 @@ def main():
     chunk_ticks = int(round(1.0 / r.tick_s))
     starts = list(range(chunk_ticks, n - chunk_ticks + 1, chunk_ticks))
     snaps = r.snapshots_at([k * r.tick_s for k in starts])
+    # The plant's ticks from compiled code on the recorded stimulation are a third way: they split
+    # the loop into physics (mj_step), the plant's own arithmetic (22 MTUs, sensors, soft limits)
+    # and the rest (spinal cord, planner, delay lines, measures), without Python in any of them.
     best_loop = [math.inf] * len(starts)
     best_mj = [math.inf] * len(starts)
+    best_plant = [math.inf] * len(starts)
+    S = np.array(stims)
+    plant_replay(p._pack.P, S[:1], 0, p.dt)    # compile it before any timing (the state is restored below)
     chunk_same = True
     for rep in range(args.repeats):
         for i, k0 in enumerate(starts):
             snap = snaps[k0 * r.tick_s]
             k1 = k0 + chunk_ticks
-            for way in ((0, 1) if (i + rep) % 2 == 0 else (1, 0)):
+            for way in ((0, 1, 2) if (i + rep) % 2 == 0 else (2, 1, 0)):
                 if way == 0:
                     best_loop[i] = min(best_loop[i], r.run(k1 * r.tick_s, resume=snap, stop_on_fall=False).wall_s)
                     q_loop = d.qpos.copy()
-                else:
+                elif way == 1:
                     state_snapshot.restore(snap.record)
                     t0 = time.perf_counter()
                     replay_inputs(Q[k0:k1], D[k0:k1], X[k0:k1], qf, damp, xf, step_fn, m_adr, d_adr)
                     best_mj[i] = min(best_mj[i], time.perf_counter() - t0)
                     q_mj = d.qpos.copy()
-            chunk_same &= bool(np.array_equal(q_loop, q_mj))
+                else:
+                    state_snapshot.restore(snap.record)
+                    t0 = time.perf_counter()
+                    plant_replay(p._pack.P, S[k0:k1], k0, p.dt)
+                    best_plant[i] = min(best_plant[i], time.perf_counter() - t0)
+                    q_plant = d.qpos.copy()
+            chunk_same &= bool(np.array_equal(q_loop, q_mj) and np.array_equal(q_loop, q_plant))
     chunk_ratios = [a / b for a, b in zip(best_loop, best_mj)]
     dur = args.duration
     print(f"parameter set {ps.name}; planner period {ps.planner.constants['planner_period_s'] * 1e3:g} ms, force sharing "
@@ -207,6 +229,12 @@ def main():
           f"range {min(chunk_ratios):.2f}-{max(chunk_ratios):.2f}); loop {sum(best_loop) / len(starts) / chunk_ticks * 1e6:.1f}"
           f" us and mujoco {sum(best_mj) / len(starts) / chunk_ticks * 1e6:.1f} us per tick; each replay ends in its "
           f"loop chunk's state bit for bit: {'yes' if chunk_same else 'NO'}")
+    us = 1e6 / len(starts) / chunk_ticks
+    t_l, t_m, t_p = sum(best_loop) * us, sum(best_mj) * us, sum(best_plant) * us
+    print(f"where the loop's {t_l:.1f} us a tick go (the same chunks, from compiled code, fastest of each): "
+          f"mj_step {t_m:.1f} us ({t_m / t_l * 100:.0f} %); the plant's own arithmetic (MTUs, sensors, soft limits) "
+          f"{t_p - t_m:.1f} us ({(t_p - t_m) / t_l * 100:.0f} %; plant / mujoco {t_p / t_m:.2f}); spinal cord, planner, "
+          f"delay lines and measures {t_l - t_p:.1f} us ({(t_l - t_p) / t_l * 100:.0f} %)")
     print("full loop over the repeats: " + ", ".join(f"{dur / t:.1f}x" for t in fulls) + " real time; Python loop: "
           + ", ".join(f"{dur / t:.1f}x" for t in pys))
 
