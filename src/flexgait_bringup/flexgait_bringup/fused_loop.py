@@ -18,11 +18,29 @@ It returns to Python (which then finishes that tick exactly as the Python loop w
 tick the gait measures must look at the body (a heel strike, the onset of double support, the
 10 ms sample, a debounced contact change), at a fall when the run stops on falls, and on an
 error; ticks with a gait transition or a pending command run in Python (InProcessRunner.run).
+
+Two threads (``InProcessRunner(threads=2)``): the tick splits into a nervous side (the planner's
+step, the descending push, the spinal cord's step, the efferent push: ``_nervous_ticks``) and a
+body side (the efferent read, the plant's tick, the afferent pushes, the measures' debounce:
+``_body_ticks``), each on its own thread. The delays allow it: the planner reads the sample of
+tick k - 1 (ascending delay one tick), the cord that of k - 2 or older (its shortest afferent
+delay is two ticks) and the plant the stimulation of k - 1 (efferent delay one tick), so tick k of
+either side needs only tick k - 1 of the other. Each side publishes the last tick it has done in
+a counter (release store) and waits, spinning, until the other's counter (acquire load) allows
+its next tick; everything a side wrote before publishing tick k is then visible to the other.
+Each side calls the same kernels on the same arrays in the same order as one thread, so the bits
+are the same (``test_fused_loop.py``). It pays where the second thread has a core of its own: it
+keeps both cores busy, so the optimizer (whose workers fill the cores) and recorded runs (the
+Python loop) do not use it. On an error of the nervous side at tick k the plant may already have
+done tick k as well; the run ends with the same error.
 """
 from __future__ import annotations
 
+import threading
+
 import numpy as np
 
+from flexgait_sim.atomics import cpu_pause, load_acquire, store_release
 from flexgait_sim.compiled import kernel
 from flexgait_sim.delays import gather_delayed
 from flexgait_sim.gait_measures import DEBOUNCE_S
@@ -60,165 +78,279 @@ _LOOP_SPEC = ((_F, 2), (_I, 1), (_I, 1), (_F, 1), (_F, 1),       # ascending: ri
               (_F, 1), (_I, 1), (_F, 2))                         # sensordata, point addresses, quiet samples
 
 
+@kernel(inline="always")
+def _planner_tick(k, fn, heavy_l, heavy_r, asc_ring, asc_rows, asc_delays, asc_init, a, cmd, acc, alphas, targets,
+                  gains, C, IA, FA, sp_desc, sp_desc_rows):
+    """Supraspinal.step at tick k (no pending command, no transition) and the descending push;
+    0, or STOP_DELAY / STOP_HEAVY (IA[I_ERR] the heavy tick's error)."""
+    if not gather_delayed(asc_ring, asc_rows, asc_delays, k, asc_init, a):
+        return STOP_DELAY
+    tick_s = C[C_TICK_S]
+    ci = int(C[C_CI])
+    hip_at, phase_at = int(C[C_HIP_REF_AT]), int(C[C_PHASE_AT])
+    T_sw = C[C_T_SW]
+    t = k * tick_s
+    # GaitStateMachine.update
+    prev = IA[I_FSM_STATE]
+    st = next_state(prev, FA[F_FSM_ENTERED], t, a[ci] > 0.5, a[ci + 1] > 0.5, T_sw)
+    switched = st != prev
+    if switched:
+        FA[F_FSM_ENTERED] = t
+        IA[I_FSM_TRANSITIONS] += 1
+        if prev == S1 or prev == S3:
+            FA[F_FSM_SWING_STARTED] = t
+    IA[I_FSM_STATE] = st
+    sw = 1 if (st == S0 or st == S1) else 0          # RIGHT swings in S0, S1
+    early = st == S0 or st == S2
+    ph_sw = 1.0 if early else 2.0                    # DescendingLayout.PHASE_EARLY/LATE_SWING
+    if switched or k % int(C[C_PERIOD]) == 0:
+        # Supraspinal._plan
+        last = IA[I_LAST_HEAVY]
+        dt_ticks = 1 if last < 0 else k - last
+        dt = tick_s if last < 0 else (k - last) * tick_s
+        IA[I_LAST_HEAVY] = k
+        if switched:
+            acc[HIP] = 0.0
+            acc[KNEE] = 0.0
+            if early:
+                acc[ROLL] = 0.0
+                acc[ANKLE] = 0.0
+        P = heavy_r if sw == 1 else heavy_l
+        row = 0 if early else 1
+        fill_plan_inputs(f64_1d(P, 3), dt, alphas[dt_ticks], gains[row], C[C_TARGET_LAT], targets[row], early,
+                         C[C_EARLY_FRACTION], T_sw, t, FA[F_FSM_ENTERED], FA[F_FSM_SWING_STARTED], C[C_FREEZE],
+                         C[C_TEXTBOOK], C[C_ACC_LIMIT], C[C_PROPULSION], C[C_PROP_LIMIT])
+        err = _heavy_tick_packed(fn, sw, early, False, IA[I_LAMBDA_FIRST] != 0, dt, a, P)
+        if err:
+            IA[I_ERR] = err
+            return STOP_HEAVY
+        IA[I_LAMBDA_FIRST] = 0
+        cmd[hip_at] = C[C_HIP_REF]
+        cmd[hip_at + 1] = C[C_HIP_REF]
+    if sw == 1:
+        cmd[phase_at] = 0.0
+        cmd[phase_at + 1] = ph_sw
+    else:
+        cmd[phase_at] = ph_sw
+        cmd[phase_at + 1] = 0.0
+    # the descending pathway: the command of tick k into the spinal cord's delay line
+    row_d = k % sp_desc.shape[0]
+    for c in range(cmd.shape[0]):
+        sp_desc[row_d, c] = cmd[c]
+    sp_desc_rows[row_d] = k
+    return 0
+
+
+@kernel(inline="always")
+def _spinal_tick(k, spinal_P, sp_out, eff_ring, eff_rows, C, I):
+    """The spinal cord's step at tick k (its command already pushed) and the efferent push of
+    its stimulation; 0, or STOP_SPINAL (I[I_ERR] the spinal cord's error)."""
+    err = _spinal_step_packed(spinal_P, k, int(C[C_FORM]))
+    if err != 0:
+        I[I_ERR] = err
+        return STOP_SPINAL
+    row_e = k % eff_ring.shape[0]
+    for i in range(sp_out.shape[1]):
+        eff_ring[row_e, i] = sp_out[R_TOTAL, i]
+    eff_rows[row_e] = k
+    return 0
+
+
+@kernel(inline="always")
+def _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows, asc_ring, asc_rows,
+               sample, fall, C, I, F, sd, pts, samples):
+    """The plant's tick k on the delayed stimulation and the gait measures' debounce; 0 to go
+    on, or the STOP_* reason (I[I_LAST_TICK] = k once the plant's sample is out)."""
+    tick_s = C[C_TICK_S]
+    ci = int(C[C_CI])
+    t = k * tick_s
+    if not gather_delayed(eff_ring, eff_rows, eff_delays, k, eff_init, eff_out):
+        return STOP_DELAY
+    I[I_PLANT_TICK] += 1
+    _plant_tick(plant_P, eff_out, I[I_PLANT_TICK] * C[C_PLANT_DT], C[C_PLANT_DT])
+    # ---- the afferent sample of tick k to both nervous layers
+    row_a = k % sp_aff.shape[0]
+    for c in range(sample.shape[0]):
+        sp_aff[row_a, c] = sample[c]
+    sp_aff_rows[row_a] = k
+    row_a = k % asc_ring.shape[0]
+    for c in range(sample.shape[0]):
+        asc_ring[row_a, c] = sample[c]
+    asc_rows[row_a] = k
+    I[I_LAST_TICK] = k
+    if fall[0] != 0:
+        I[I_FELL_AT] = k
+        F[F_FALL_TIME] = I[I_PLANT_TICK] * C[C_PLANT_DT]
+        if C[C_STOP_ON_FALL] != 0.0:
+            return STOP_FALL
+    # ---- GaitMeasures.update's contact debounce: a quiet tick only moves the last-contact
+    # times and the tick count; any other tick goes back to Python, which runs update() whole
+    raw_l = sample[ci] > 0.5
+    raw_r = sample[ci + 1] > 0.5
+    if raw_l:
+        on_l = True
+    else:
+        on_l = t - F[F_LAST_ON_L] < DEBOUNCE_S - 1e-9
+    if raw_r:
+        on_r = True
+    else:
+        on_r = t - F[F_LAST_ON_R] < DEBOUNCE_S - 1e-9
+    prev_l = I[I_MEAS_PREV_L] != 0
+    prev_r = I[I_MEAS_PREV_R] != 0
+    double = on_l and on_r
+    if on_l != prev_l or on_r != prev_r or (double and I[I_MEAS_PREV_DOUBLE] == 0) or I[I_MEAS_X0_UNSET] != 0:
+        return STOP_MEASURES
+    if I[I_MEAS_TICK] % int(C[C_MEAS_EVERY]) == 0:
+        # the 10 ms sample alone: keep what update() would read of the body, for quiet_samples
+        n = I[I_N_SAMPLES]
+        if n == samples.shape[0]:
+            return STOP_MEASURES
+        for p in range(4):
+            for q in range(3):
+                samples[n, 3 * p + q] = sd[pts[p] + q]
+        I[I_N_SAMPLES] = n + 1
+    if raw_l:
+        F[F_LAST_ON_L] = t
+    if raw_r:
+        F[F_LAST_ON_R] = t
+    I[I_MEAS_TICK] += 1
+    return 0
+
+
+@kernel(inline="always")
+def _unpack(L):
+    return (f64_2d(L, 0), i64_1d(L, 1), i64_1d(L, 2), f64_1d(L, 3), f64_1d(L, 4),
+            f64_2d(L, 5), i64_1d(L, 6), i64_1d(L, 7), f64_1d(L, 8), f64_1d(L, 9),
+            f64_2d(L, 10), i64_1d(L, 11), f64_2d(L, 12), i64_1d(L, 13),
+            f64_2d(L, 14), f64_1d(L, 15), f64_1d(L, 16), f64_1d(L, 17), i64_1d(L, 18),
+            f64_2d(L, 19), f64_2d(L, 20), f64_2d(L, 21),
+            f64_1d(L, 22), i64_1d(L, 23), f64_1d(L, 24),
+            f64_1d(L, 25), i64_1d(L, 26), f64_2d(L, 27))
+
+
 @kernel
 def _run_ticks(k0, k_end, fn, plant_P, spinal_P, heavy_l, heavy_r, L):
     """Ticks k0, k0 + 1, ... < k_end of InProcessRunner.run's loop (see the module docstring);
     the last tick done is I[I_LAST_TICK] and why it stopped I[I_STOP]."""
-    asc_ring, asc_rows, asc_delays, asc_init, a = f64_2d(L, 0), i64_1d(L, 1), i64_1d(L, 2), f64_1d(L, 3), f64_1d(L, 4)
-    eff_ring, eff_rows, eff_delays, eff_init, eff_out = (f64_2d(L, 5), i64_1d(L, 6), i64_1d(L, 7), f64_1d(L, 8),
-                                                         f64_1d(L, 9))
-    sp_aff, sp_aff_rows, sp_desc, sp_desc_rows = f64_2d(L, 10), i64_1d(L, 11), f64_2d(L, 12), i64_1d(L, 13)
-    sp_out, cmd, acc, sample, fall = f64_2d(L, 14), f64_1d(L, 15), f64_1d(L, 16), f64_1d(L, 17), i64_1d(L, 18)
-    alphas, targets, gains = f64_2d(L, 19), f64_2d(L, 20), f64_2d(L, 21)
-    C, I, F = f64_1d(L, 22), i64_1d(L, 23), f64_1d(L, 24)
-    sd, pts, samples = f64_1d(L, 25), i64_1d(L, 26), f64_2d(L, 27)
-    tick_s = C[C_TICK_S]
-    period = int(C[C_PERIOD])
-    ci = int(C[C_CI])
-    hip_at, phase_at = int(C[C_HIP_REF_AT]), int(C[C_PHASE_AT])
-    form = int(C[C_FORM])
-    every = int(C[C_MEAS_EVERY])
-    T_sw = C[C_T_SW]
-    ef = C[C_EARLY_FRACTION]
-    nm = eff_out.shape[0]
+    (asc_ring, asc_rows, asc_delays, asc_init, a, eff_ring, eff_rows, eff_delays, eff_init, eff_out,
+     sp_aff, sp_aff_rows, sp_desc, sp_desc_rows, sp_out, cmd, acc, sample, fall, alphas, targets, gains,
+     C, I, F, sd, pts, samples) = _unpack(L)
     I[I_STOP] = STOP_END
     I[I_ERR] = 0
     I[I_LAST_TICK] = k0 - 1
     I[I_N_SAMPLES] = 0
     for k in range(k0, k_end):
-        # ---- planner (Supraspinal.step, no pending command, no transition)
-        if not gather_delayed(asc_ring, asc_rows, asc_delays, k, asc_init, a):
-            I[I_STOP] = STOP_DELAY
+        stop = _planner_tick(k, fn, heavy_l, heavy_r, asc_ring, asc_rows, asc_delays, asc_init, a, cmd, acc, alphas,
+                             targets, gains, C, I, F, sp_desc, sp_desc_rows)
+        if stop == 0:
+            stop = _spinal_tick(k, spinal_P, sp_out, eff_ring, eff_rows, C, I)
+        if stop == 0:
+            stop = _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows,
+                              asc_ring, asc_rows, sample, fall, C, I, F, sd, pts, samples)
+        if stop != 0:
+            I[I_STOP] = stop
             return
-        t = k * tick_s
-        # GaitStateMachine.update
-        prev = I[I_FSM_STATE]
-        st = next_state(prev, F[F_FSM_ENTERED], t, a[ci] > 0.5, a[ci + 1] > 0.5, T_sw)
-        switched = st != prev
-        if switched:
-            F[F_FSM_ENTERED] = t
-            I[I_FSM_TRANSITIONS] += 1
-            if prev == S1 or prev == S3:
-                F[F_FSM_SWING_STARTED] = t
-        I[I_FSM_STATE] = st
-        sw = 1 if (st == S0 or st == S1) else 0          # RIGHT swings in S0, S1
-        early = st == S0 or st == S2
-        ph_sw = 1.0 if early else 2.0                    # DescendingLayout.PHASE_EARLY/LATE_SWING
-        if switched or k % period == 0:
-            # Supraspinal._plan
-            last = I[I_LAST_HEAVY]
-            dt_ticks = 1 if last < 0 else k - last
-            dt = tick_s if last < 0 else (k - last) * tick_s
-            I[I_LAST_HEAVY] = k
-            if switched:
-                acc[HIP] = 0.0
-                acc[KNEE] = 0.0
-                if early:
-                    acc[ROLL] = 0.0
-                    acc[ANKLE] = 0.0
-            P = heavy_r if sw == 1 else heavy_l
-            row = 0 if early else 1
-            fill_plan_inputs(f64_1d(P, 3), dt, alphas[dt_ticks], gains[row], C[C_TARGET_LAT], targets[row], early, ef,
-                             T_sw, t, F[F_FSM_ENTERED], F[F_FSM_SWING_STARTED], C[C_FREEZE], C[C_TEXTBOOK],
-                             C[C_ACC_LIMIT], C[C_PROPULSION], C[C_PROP_LIMIT])
-            err = _heavy_tick_packed(fn, sw, early, False, I[I_LAMBDA_FIRST] != 0, dt, a, P)
-            if err:
-                I[I_STOP] = STOP_HEAVY
-                I[I_ERR] = err
-                return
-            I[I_LAMBDA_FIRST] = 0
-            cmd[hip_at] = C[C_HIP_REF]
-            cmd[hip_at + 1] = C[C_HIP_REF]
-        if sw == 1:
-            cmd[phase_at] = 0.0
-            cmd[phase_at + 1] = ph_sw
-        else:
-            cmd[phase_at] = ph_sw
-            cmd[phase_at + 1] = 0.0
-        # ---- spinal cord: the descending command in, the stimulation of tick k out
-        row_d = k % sp_desc.shape[0]
-        for c in range(cmd.shape[0]):
-            sp_desc[row_d, c] = cmd[c]
-        sp_desc_rows[row_d] = k
-        err = _spinal_step_packed(spinal_P, k, form)
-        if err != 0:
-            I[I_STOP] = STOP_SPINAL
-            I[I_ERR] = err
+
+
+# the two threads' counters in S (one cache line apart, so that one side's stores do not evict
+# the line the other spins on): the last tick each side has done, and the last it will do
+S_NERVOUS_DONE, S_NERVOUS_END, S_BODY_DONE, S_BODY_END = 0, 1, 8, 9
+S_SIZE = 16
+
+
+@kernel(inline="always")
+def _may_start(S, done, end, k):
+    """Wait until the other side has done tick k - 1; False if it ends before tick k. A side
+    publishes its end before its last done tick, so seeing that tick means seeing the end too."""
+    while True:
+        if load_acquire(S, end) < k:
+            return False
+        if load_acquire(S, done) >= k - 1:
+            break
+        cpu_pause()
+    return load_acquire(S, end) >= k
+
+
+@kernel(nogil=True)
+def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S):
+    """The planner's and the spinal cord's part of ticks k0 ... < k_end, on their own thread,
+    with ``_body_ticks`` on another: tick k may run once the body has done tick k - 1, so that
+    the planner has the sample of k - 1 (a one-tick ascending delay) and the cord that of k - 2
+    (its shortest afferent delay is two ticks: FusedLoop checks). Their state is IA and FA (the
+    stop reason IA[I_STOP], the last tick IA[I_LAST_TICK])."""
+    (asc_ring, asc_rows, asc_delays, asc_init, a, eff_ring, eff_rows, _, _, _, _, _, sp_desc, sp_desc_rows, sp_out,
+     cmd, acc, _, _, alphas, targets, gains, C, _, _, _, _, _) = _unpack(L)
+    IA[I_STOP] = STOP_END
+    IA[I_ERR] = 0
+    IA[I_LAST_TICK] = k0 - 1
+    for k in range(k0, k_end):
+        if not _may_start(S, S_BODY_DONE, S_BODY_END, k):
             return
-        # ---- efferent pathway, then the plant's tick
-        row_e = k % eff_ring.shape[0]
-        for i in range(nm):
-            eff_ring[row_e, i] = sp_out[R_TOTAL, i]
-        eff_rows[row_e] = k
-        if not gather_delayed(eff_ring, eff_rows, eff_delays, k, eff_init, eff_out):
-            I[I_STOP] = STOP_DELAY
+        stop = _planner_tick(k, fn, heavy_l, heavy_r, asc_ring, asc_rows, asc_delays, asc_init, a, cmd, acc, alphas,
+                             targets, gains, C, IA, FA, sp_desc, sp_desc_rows)
+        if stop == 0:
+            stop = _spinal_tick(k, spinal_P, sp_out, eff_ring, eff_rows, C, IA)
+        if stop != 0:
+            IA[I_STOP] = stop
+            store_release(S, S_NERVOUS_END, k - 1)
             return
-        I[I_PLANT_TICK] += 1
-        _plant_tick(plant_P, eff_out, I[I_PLANT_TICK] * C[C_PLANT_DT], C[C_PLANT_DT])
-        # ---- the afferent sample of tick k to both nervous layers
-        row_a = k % sp_aff.shape[0]
-        for c in range(sample.shape[0]):
-            sp_aff[row_a, c] = sample[c]
-        sp_aff_rows[row_a] = k
-        row_a = k % asc_ring.shape[0]
-        for c in range(sample.shape[0]):
-            asc_ring[row_a, c] = sample[c]
-        asc_rows[row_a] = k
-        I[I_LAST_TICK] = k
-        if fall[0] != 0:
-            I[I_FELL_AT] = k
-            F[F_FALL_TIME] = I[I_PLANT_TICK] * C[C_PLANT_DT]
-            if C[C_STOP_ON_FALL] != 0.0:
-                I[I_STOP] = STOP_FALL
-                return
-        # ---- GaitMeasures.update's contact debounce: a quiet tick only moves the last-contact
-        # times and the tick count; any other tick goes back to Python, which runs update() whole
-        raw_l = sample[ci] > 0.5
-        raw_r = sample[ci + 1] > 0.5
-        if raw_l:
-            on_l = True
-        else:
-            on_l = t - F[F_LAST_ON_L] < DEBOUNCE_S - 1e-9
-        if raw_r:
-            on_r = True
-        else:
-            on_r = t - F[F_LAST_ON_R] < DEBOUNCE_S - 1e-9
-        prev_l = I[I_MEAS_PREV_L] != 0
-        prev_r = I[I_MEAS_PREV_R] != 0
-        double = on_l and on_r
-        if on_l != prev_l or on_r != prev_r or (double and I[I_MEAS_PREV_DOUBLE] == 0) or I[I_MEAS_X0_UNSET] != 0:
-            I[I_STOP] = STOP_MEASURES
+        IA[I_LAST_TICK] = k
+        store_release(S, S_NERVOUS_DONE, k)
+
+
+@kernel(nogil=True)
+def _body_ticks(k0, k_end, plant_P, L, S):
+    """The plant's part of ticks k0 ... < k_end (and the measures' debounce), with
+    ``_nervous_ticks`` on another thread: tick k may run once that side has done tick k - 1 (the
+    stimulation of k - 1, all that a one-tick efferent delay needs). Stop reason and last tick as
+    _run_ticks."""
+    (asc_ring, asc_rows, _, _, _, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows, _, _, _,
+     _, _, sample, fall, _, _, _, C, I, F, sd, pts, samples) = _unpack(L)
+    I[I_STOP] = STOP_END
+    I[I_ERR] = 0
+    I[I_LAST_TICK] = k0 - 1
+    I[I_N_SAMPLES] = 0
+    for k in range(k0, k_end):
+        if not _may_start(S, S_NERVOUS_DONE, S_NERVOUS_END, k):
             return
-        if I[I_MEAS_TICK] % every == 0:
-            # the 10 ms sample alone: keep what update() would read of the body, for quiet_samples
-            n = I[I_N_SAMPLES]
-            if n == samples.shape[0]:
-                I[I_STOP] = STOP_MEASURES
-                return
-            for p in range(4):
-                for q in range(3):
-                    samples[n, 3 * p + q] = sd[pts[p] + q]
-            I[I_N_SAMPLES] = n + 1
-        if raw_l:
-            F[F_LAST_ON_L] = t
-        if raw_r:
-            F[F_LAST_ON_R] = t
-        I[I_MEAS_TICK] += 1
+        stop = _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows, asc_ring,
+                          asc_rows, sample, fall, C, I, F, sd, pts, samples)
+        if stop != 0:
+            I[I_STOP] = stop
+            store_release(S, S_BODY_END, I[I_LAST_TICK])
+            store_release(S, S_BODY_DONE, I[I_LAST_TICK])
+            return
+        store_release(S, S_BODY_DONE, k)
 
 
 class FusedLoop:
     """Binds ``_run_ticks`` to an InProcessRunner's objects for one run (build it after reset or a
-    restore: the planner's reset makes new arrays)."""
+    restore: the planner's reset makes new arrays). ``threads=2`` runs the planner's and the
+    spinal cord's part of each tick on a second thread (``_nervous_ticks`` beside ``_body_ticks``):
+    the same kernels on the same arrays in the same order per side, so the same bits."""
 
-    def __init__(self, runner):
+    def __init__(self, runner, threads: int = 1):
         self.runner = r = runner
         pl, sp, pt = r.planner, r.spinal, r.plant
         if pl._heavy_packs is None:
             raise ValueError("the fused loop needs the planner's fused network heavy tick")
+        if threads not in (1, 2):
+            raise ValueError(f"threads must be 1 or 2, got {threads!r}")
+        if threads == 2 and (pl.ascending.min_delay < 1 or sp._desc.min_delay < 1 or sp._aff.min_delay < 2
+                             or r.efferent.min_delay < 1):
+            raise ValueError("threads=2 needs ascending, descending and efferent delays of at least one tick and "
+                             f"spinal afferent delays of at least two (got {pl.ascending.min_delay}, "
+                             f"{sp._desc.min_delay}, {r.efferent.min_delay} and {sp._aff.min_delay})")
+        self.threads = threads
         self.asc, self.eff = pl.ascending, r.efferent
         self.C = np.zeros(C_SIZE)
         self.I = np.zeros(I_SIZE, dtype=np.int64)
         self.F = np.zeros(F_SIZE)
+        # the planner's and spinal cord's state: the same arrays with one thread, its own (same
+        # layout, so the other thread never writes its cache lines) with two
+        self.IA = self.I if threads == 1 else np.zeros(I_SIZE, dtype=np.int64)
+        self.FA = self.F if threads == 1 else np.zeros(F_SIZE)
+        self.S = np.zeros(S_SIZE, dtype=np.int64)
         n_al = pl.period_ticks + 1
         self.alphas = np.zeros((n_al, 4))
         for d in range(1, n_al):
@@ -257,27 +389,30 @@ class FusedLoop:
         r = self.runner
         pl, sp, pt, meas = r.planner, r.spinal, r.plant, r.measures
         fsm, cp = pl.fsm, pl.control
-        C, I, F = self.C, self.I, self.F
+        C, I, F, IA, FA = self.C, self.I, self.F, self.IA, self.FA
         C[C_T_SW], C[C_PROPULSION], C[C_HIP_REF] = cp.swing_duration_s, cp.propulsion_m_s2, cp.stance_hip_reference_rad
         C[C_STOP_ON_FALL] = float(stop_on_fall)
         self.targets[:] = pl._targets()
-        I[I_FSM_STATE], I[I_FSM_TRANSITIONS] = fsm.state, fsm.transitions
-        I[I_LAST_HEAVY] = -1 if pl._last_heavy_tick is None else pl._last_heavy_tick
-        I[I_LAMBDA_FIRST], I[I_PLANT_TICK] = int(pl._lambda_first), pt.tick_index
+        IA[I_FSM_STATE], IA[I_FSM_TRANSITIONS] = fsm.state, fsm.transitions
+        IA[I_LAST_HEAVY] = -1 if pl._last_heavy_tick is None else pl._last_heavy_tick
+        IA[I_LAMBDA_FIRST], I[I_PLANT_TICK] = int(pl._lambda_first), pt.tick_index
         I[I_MEAS_TICK] = meas._tick
         I[I_MEAS_PREV_L], I[I_MEAS_PREV_R] = int(meas._prev_contact[0]), int(meas._prev_contact[1])
         I[I_MEAS_PREV_DOUBLE], I[I_MEAS_X0_UNSET] = int(meas._prev_double), int(meas.x0 is None)
         I[I_FELL_AT] = -1
-        F[F_FSM_ENTERED], F[F_FSM_SWING_STARTED] = fsm.entered_s, fsm.swing_started_s
+        FA[F_FSM_ENTERED], FA[F_FSM_SWING_STARTED] = fsm.entered_s, fsm.swing_started_s
         F[F_LAST_ON_L], F[F_LAST_ON_R] = meas._last_raw_on
-        _run_ticks(k0, k_end, self._fn, *self._packs, self._pack.P)
+        if self.threads == 1:
+            _run_ticks(k0, k_end, self._fn, *self._packs, self._pack.P)
+        else:
+            self._run_two_threads(k0, k_end)
         last = int(I[I_LAST_TICK])
         # ---- write the Python-side state back
-        fsm.state, fsm.transitions = int(I[I_FSM_STATE]), int(I[I_FSM_TRANSITIONS])
-        fsm.entered_s, fsm.swing_started_s = float(F[F_FSM_ENTERED]), float(F[F_FSM_SWING_STARTED])
-        if I[I_LAST_HEAVY] >= 0:
-            pl._last_heavy_tick = int(I[I_LAST_HEAVY])
-        pl._lambda_first = bool(I[I_LAMBDA_FIRST])
+        fsm.state, fsm.transitions = int(IA[I_FSM_STATE]), int(IA[I_FSM_TRANSITIONS])
+        fsm.entered_s, fsm.swing_started_s = float(FA[F_FSM_ENTERED]), float(FA[F_FSM_SWING_STARTED])
+        if IA[I_LAST_HEAVY] >= 0:
+            pl._last_heavy_tick = int(IA[I_LAST_HEAVY])
+        pl._lambda_first = bool(IA[I_LAMBDA_FIRST])
         pt.tick_index = int(I[I_PLANT_TICK])
         pt.time = pt.tick_index * pt.dt
         meas._tick = int(I[I_MEAS_TICK])
@@ -302,6 +437,39 @@ class FusedLoop:
         self.fell_at = int(I[I_FELL_AT])
         self.fall_time_s = float(F[F_FALL_TIME])
         return stop
+
+    def _run_two_threads(self, k0: int, k_end: int):
+        """_nervous_ticks on a second thread, _body_ticks on this one; then I holds the stop
+        reason and last tick as _run_ticks would leave them. An error of the planner's or the
+        cord's at tick k wins (as in one thread, where it comes first in the tick); the plant may
+        then have done tick k as well (it needed only the stimulation of k - 1): the run ends with
+        the error either way."""
+        S, I, IA = self.S, self.I, self.IA
+        S[S_NERVOUS_DONE] = S[S_BODY_DONE] = k0 - 1
+        S[S_NERVOUS_END] = S[S_BODY_END] = k_end - 1
+        plant_P, spinal_P, heavy_l, heavy_r = self._packs
+        failed = []
+
+        def nervous_side():
+            try:
+                _nervous_ticks(k0, k_end, self._fn, spinal_P, heavy_l, heavy_r, self._pack.P, IA, self.FA, S)
+            except BaseException as exc:   # an exception, not a stop code: release the body, re-raise below
+                failed.append(exc)
+                S[S_NERVOUS_END] = k0 - 2
+        nervous = threading.Thread(target=nervous_side, name="flexgait-nervous-system", daemon=True)
+        nervous.start()
+        try:
+            _body_ticks(k0, k_end, plant_P, self._pack.P, S)
+        except BaseException:
+            S[S_BODY_END] = k0 - 2     # (KeyboardInterrupt at the call's boundary) release the other side
+            raise
+        finally:
+            # the other side ends at the body's last tick (or at once if the body failed before its first)
+            nervous.join()
+        if failed:
+            raise failed[0]
+        if IA[I_STOP] != STOP_END:
+            I[I_STOP], I[I_ERR], I[I_LAST_TICK] = IA[I_STOP], IA[I_ERR], IA[I_LAST_TICK]
 
     def raise_error(self, stop: int, tick: int):
         """Raise what the Python loop raises at ``tick`` for the stop reason ``stop`` (an error)."""

@@ -91,9 +91,12 @@ class InProcessRunner:
 
     def __init__(self, parameters: ParameterSet | None = None, model: ModelParams | str | None = None, *,
                  pathways: Pathways | None = None, spinal_form: str = "original", sagittal: bool = False,
-                 fused_loop: bool = True):
+                 fused_loop: bool = True, threads: int = 1):
         """``fused_loop``: run the ticks of a run without per-tick callbacks in one compiled call
-        (fused_loop.py; the same bits as the Python loop, which ``False`` forces)."""
+        (fused_loop.py; the same bits as the Python loop, which ``False`` forces). ``threads=2``:
+        the fused loop runs the planner on a second thread, pipelined through the one-tick
+        ascending and descending delays (the same bits; for a single walk on a machine with a
+        core to spare, not for the optimizer, whose workers already fill the cores)."""
         self.parameters = parameters or ParameterSet.reference()
         self.model = model if isinstance(model, ModelParams) else load_model(model or "human_3d", sagittal=sagittal)
         self.pathways = pathways or Pathways.load()
@@ -104,6 +107,9 @@ class InProcessRunner:
                                    spinal_form=spinal_form)
         self.tick_s = self.pathways.tick_s
         self.fused_loop = bool(fused_loop)
+        if threads not in (1, 2):
+            raise ValueError(f"threads must be 1 or 2, got {threads!r}")
+        self.threads = int(threads)
         if abs(self.plant.dt - self.tick_s) > 1e-12:
             raise ValueError(f"the plant's time step {self.plant.dt} s must equal the control tick {self.tick_s} s")
         n = self.plant.layout.n_muscles
@@ -185,7 +191,7 @@ class InProcessRunner:
         fall_t = float("nan")
         fused = None
         if self.fused_loop and on_tick is None and recorder is None and planner._heavy_packs is not None:
-            fused = FusedLoop(self)
+            fused = FusedLoop(self, self.threads)
         tick_s = self.tick_s
         t0 = time.perf_counter()
         k = k0

@@ -55,6 +55,7 @@ def warm() -> float:
         for tb in ("textbook",):
             ps.planner = ps.planner.with_constants(minjerk_form=tb)
             InProcessRunner(ps).run(0.02)
+    InProcessRunner(ParameterSet.reference(), threads=2).run(0.02)    # the two-thread loop's kernels
     from flexgait_sim.plant import Plant
 
     Plant(sagittal=True).step(__import__("numpy").full(22, 0.05), 0.01)

@@ -8,12 +8,14 @@ import math
 import numpy as np
 import pytest
 
-from flexgait_bringup.inprocess import InProcessRunner, ScheduledCommand
+from flexgait_bringup import state_snapshot
+from flexgait_bringup.fused_loop import FusedLoop
+from flexgait_bringup.inprocess import InProcessRunner, RunnerSnapshot, ScheduledCommand
 from flexgait_bringup.parameter_set import ParameterSet
 
 
-def _walk(fused: bool, ps, duration_s, schedule=(), stop_on_fall=True):
-    r = InProcessRunner(ps, fused_loop=fused)
+def _walk(fused: bool, ps, duration_s, schedule=(), stop_on_fall=True, threads=1):
+    r = InProcessRunner(ps, fused_loop=fused, threads=threads)
     res = r.run(duration_s, list(schedule), stop_on_fall=stop_on_fall)
     h = hashlib.sha256()
     for a in (r.plant.data.qpos, r.plant.data.qvel, r.plant.sample, r.planner.command, r.spinal._out,
@@ -52,3 +54,57 @@ def test_a_fall_is_the_same_in_both_loops(stop_on_fall):
     assert a["fell"] and math.isfinite(a["fall_time_s"])
     assert (a["tick"] < 6000) if stop_on_fall else (a["tick"] == 6000)
     assert repr(a) == repr(b)
+
+
+# ---- two threads (threads=2): the planner and the cord on one, the plant on the other; each side
+# runs the same kernels on the same arrays in the same order as one thread, so the same bits
+
+
+def test_two_threads_give_the_bits_of_one_in_a_walk_with_a_gait_switch():
+    ps, to = ParameterSet.load("self_selected"), ParameterSet.load("target_100_0.70")
+    sched = [ScheduledCommand(5.0, to.control, "to 100/0.70")]
+    a, b = _walk(True, ps, 12.0, sched), _walk(True, ps, 12.0, sched, threads=2)
+    assert not a["fell"] and a["applied"] == [(5000, "to 100/0.70")]
+    assert repr(a) == repr(b)
+
+
+@pytest.mark.parametrize("stop_on_fall", [True, False])
+def test_two_threads_give_the_bits_of_one_in_a_fall(stop_on_fall):
+    ps = ParameterSet.load("self_selected")
+    ps.control = ps.control.replace(propulsion_m_s2=3.0 * ps.control.propulsion_m_s2)
+    a = _walk(True, ps, 6.0, stop_on_fall=stop_on_fall)
+    b = _walk(True, ps, 6.0, stop_on_fall=stop_on_fall, threads=2)
+    assert a["fell"] and repr(a) == repr(b)
+
+
+def _poisoned_start(threads: int) -> tuple[InProcessRunner, RunnerSnapshot]:
+    """A runner and a snapshot at 1 s whose planner's ascending delay line holds NaN rows: the
+    next heavy tick's inputs are not finite, which the planner must report as an error."""
+    r = InProcessRunner(ParameterSet.load("self_selected"), threads=threads)
+    snap = r.snapshots_at([1.0])[1.0]
+    state_snapshot.restore(snap.record)
+    r.planner.ascending.ring[:] = np.nan
+    return r, RunnerSnapshot(snap.tick, state_snapshot.capture(r))
+
+
+def test_two_threads_end_an_error_of_the_planners_like_one_thread():
+    # with two threads the plant may have done the failing tick too (it needs only the
+    # stimulation of the tick before); the run must end with the same error either way
+    errors = []
+    for threads in (1, 2):
+        r, start = _poisoned_start(threads)
+        with pytest.raises(Exception) as exc:
+            r.run(2.0, resume=start, stop_on_fall=False)
+        errors.append((type(exc.value), str(exc.value)))
+    assert errors[0] == errors[1]
+    assert "finite" in errors[0][1]
+
+
+def test_two_threads_are_refused_without_the_delays_that_allow_them():
+    r = InProcessRunner(ParameterSet.load("self_selected"), threads=2)
+    r.reset()
+    r.efferent.min_delay = 0      # as a pathway table with a zero efferent delay would build it
+    with pytest.raises(ValueError, match="threads=2 needs"):
+        FusedLoop(r, threads=2)
+    with pytest.raises(ValueError, match="threads must be 1 or 2"):
+        InProcessRunner(ParameterSet.load("self_selected"), threads=3)

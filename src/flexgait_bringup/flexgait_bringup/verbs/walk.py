@@ -26,6 +26,9 @@ def add_arguments(p) -> None:
     p.add_argument("--pace", choices=["realtime", "fast"], default="fast", help="graph pacing (default fast)")
     p.add_argument("--record", default=None, metavar="DIR", help="bag directory (default: bags/ of the repository)")
     p.add_argument("--no-record", action="store_true", help="do not record a bag")
+    p.add_argument("--threads", type=int, choices=[1, 2], default=1,
+                   help="inprocess with --no-record: 2 runs the planner and spinal cord on a second thread beside "
+                        "the plant (the same bits, about 1.3x faster here, two cores busy; default 1)")
     p.add_argument("--seed", type=int, default=0, help="recorded with the run (the model itself is deterministic)")
     p.add_argument("--params", default=None, metavar="FILE",
                    help="walking parameter set (default: the shipped self-selected set)")
@@ -58,6 +61,9 @@ def main(args) -> int:
 
     if not (math.isfinite(args.duration) and args.duration > 0):
         return _fail(f"--duration: {args.duration} is not allowed (a positive number of seconds)")
+    if args.threads == 2 and (args.runner != "inprocess" or not args.no_record):
+        # the graph's nodes are processes already, and a recorded in-process run steps tick by tick in Python
+        return _fail("--threads 2 is for the in-process runner without recording: add --runner inprocess --no-record")
     try:
         model = load_model(args.model)
         ps = ParameterSet.load(args.params or default_parameter_set())
@@ -191,7 +197,7 @@ def _run_inprocess(args, ps, model, bag_dir, run_id, manifest, schedule):
     from ..inprocess_record import InProcessRecorder
     from ..recording import BagWriter
 
-    runner = InProcessRunner(ps, model)
+    runner = InProcessRunner(ps, model, threads=args.threads)
     sched = [ScheduledCommand(c["t_s"], c["control"], label=f"{c['cadence']:g} steps/min, {c['step_length']:g} m")
              for c in schedule]
     writer = None if args.no_record else BagWriter(bag_dir, run_id=run_id, manifest=manifest)

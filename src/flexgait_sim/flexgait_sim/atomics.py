@@ -1,0 +1,70 @@
+"""Two compiled loops that run at once on two threads and wait for each other, tick by tick.
+
+The in-process runner can run the planner on a second thread (flexgait_bringup/fused_loop.py):
+each side publishes the last tick it finished in a shared int64 array and spins until the other
+side's counter allows its next tick. Plain loads of such a counter in a spin loop may be hoisted
+out of the loop by the compiler (nothing in the loop writes it), so the counters are read with an
+acquire load and written with a release store: everything a side wrote before it published tick k
+(ring rows, commands) is visible to the other side once it reads k. ``cpu_pause`` is the x86
+spin-wait hint (other processors: nothing).
+"""
+from __future__ import annotations
+
+import platform
+
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
+
+_X86 = platform.machine().lower() in ("x86_64", "amd64", "i386", "i686")
+
+
+def _element_pointer(context, builder, arrty, arr, idx):
+    ary = context.make_array(arrty)(context, builder, value=arr)
+    return builder.gep(ary.data, [idx])
+
+
+def _int64_array(arr):
+    return isinstance(arr, types.Array) and arr.dtype == types.int64 and arr.ndim == 1
+
+
+@intrinsic
+def load_acquire(typingctx, arr, i):
+    """arr[i] (int64, 1-d) read with acquire ordering."""
+    if not _int64_array(arr):
+        return None
+    sig = types.int64(arr, types.intp)
+
+    def codegen(context, builder, signature, args):
+        a, idx = args
+        return builder.load_atomic(_element_pointer(context, builder, signature.args[0], a, idx), "acquire", 8)
+    return sig, codegen
+
+
+@intrinsic
+def store_release(typingctx, arr, i, v):
+    """arr[i] = v (int64, 1-d) written with release ordering."""
+    if not _int64_array(arr):
+        return None
+    sig = types.void(arr, types.intp, types.int64)
+
+    def codegen(context, builder, signature, args):
+        a, idx, val = args
+        builder.store_atomic(val, _element_pointer(context, builder, signature.args[0], a, idx), "release", 8)
+        return context.get_dummy_value()
+    return sig, codegen
+
+
+@intrinsic
+def cpu_pause(typingctx):
+    """The processor's spin-wait hint (x86 ``pause``), so a waiting thread yields the core's
+    pipeline and leaves the loop quickly when the counter changes."""
+    sig = types.void()
+
+    def codegen(context, builder, signature, args):
+        if _X86:
+            fnty = ir.FunctionType(ir.VoidType(), [])
+            builder.call(cgutils.get_or_insert_function(builder.module, fnty, "llvm.x86.sse2.pause"), [])
+        return context.get_dummy_value()
+    return sig, codegen
