@@ -13,6 +13,9 @@ then replays each layer alone on the recorded inputs to split the cost:
   Python loop everything, one Python call per core and tick (InProcessRunner(fused_loop=False))
   full loop   everything, as the optimizer runs it: the ticks in one compiled call (fused_loop.py),
               the same kernels and bits as the Python loop
+  two threads the full loop with the planner and the spinal cord on a second thread beside the
+              plant (InProcessRunner(threads=2), pipelined through the one-tick delays; same bits),
+              timed in the alternating chunks below
 The parts are stepped from Python, one call a tick, so they add up to the Python loop; what the
 fused loop saves is that Python.
 The body is kept walking or standing by the parameters; if it falls the loop continues to the
@@ -180,6 +183,11 @@ def main():
     best_loop = [math.inf] * len(starts)
     best_mj = [math.inf] * len(starts)
     best_plant = [math.inf] * len(starts)
+    # and the loop on two threads (InProcessRunner(threads=2): the planner and the cord beside the
+    # plant, pipelined through the one-tick delays; the same bits, two cores busy)
+    r2 = InProcessRunner(ps, threads=2)
+    snaps2 = r2.snapshots_at([k * r.tick_s for k in starts])
+    best_two = [math.inf] * len(starts)
     S = np.array(stims)
     plant_replay(p._pack.P, S[:1], 0, p.dt)    # compile it before any timing (the state is restored below)
     chunk_same = True
@@ -187,8 +195,12 @@ def main():
         for i, k0 in enumerate(starts):
             snap = snaps[k0 * r.tick_s]
             k1 = k0 + chunk_ticks
-            for way in ((0, 1, 2) if (i + rep) % 2 == 0 else (2, 1, 0)):
-                if way == 0:
+            for way in ((0, 1, 2, 3) if (i + rep) % 2 == 0 else (3, 2, 1, 0)):
+                if way == 3:
+                    res2 = r2.run(k1 * r.tick_s, resume=snaps2[k0 * r.tick_s], stop_on_fall=False)
+                    best_two[i] = min(best_two[i], res2.wall_s)
+                    q_two = r2.plant.data.qpos.copy()
+                elif way == 0:
                     best_loop[i] = min(best_loop[i], r.run(k1 * r.tick_s, resume=snap, stop_on_fall=False).wall_s)
                     q_loop = d.qpos.copy()
                 elif way == 1:
@@ -203,7 +215,8 @@ def main():
                     plant_replay(p._pack.P, S[k0:k1], k0, p.dt)
                     best_plant[i] = min(best_plant[i], time.perf_counter() - t0)
                     q_plant = d.qpos.copy()
-            chunk_same &= bool(np.array_equal(q_loop, q_mj) and np.array_equal(q_loop, q_plant))
+            chunk_same &= bool(np.array_equal(q_loop, q_mj) and np.array_equal(q_loop, q_plant)
+                               and np.array_equal(q_loop, q_two))
     chunk_ratios = [a / b for a, b in zip(best_loop, best_mj)]
     dur = args.duration
     print(f"parameter set {ps.name}; planner period {ps.planner.constants['planner_period_s'] * 1e3:g} ms, force sharing "
@@ -235,6 +248,13 @@ def main():
           f"mj_step {t_m:.1f} us ({t_m / t_l * 100:.0f} %); the plant's own arithmetic (MTUs, sensors, soft limits) "
           f"{t_p - t_m:.1f} us ({(t_p - t_m) / t_l * 100:.0f} %; plant / mujoco {t_p / t_m:.2f}); spinal cord, planner, "
           f"delay lines and measures {t_l - t_p:.1f} us ({(t_l - t_p) / t_l * 100:.0f} %)")
+    two = [a / b for a, b in zip(best_two, best_mj)]
+    q1, q2, q3 = np.percentile(two, [25, 50, 75])
+    print(f"the loop on two threads (threads=2), the same chunks: {sum(best_two) / sum(best_mj):.2f} x mujoco alone "
+          f"in wall time over all chunks (per chunk median {q2:.2f}, quartiles {q1:.2f}-{q3:.2f}, range "
+          f"{min(two):.2f}-{max(two):.2f}), {sum(best_loop) / sum(best_two):.2f} x faster than one thread, "
+          f"{sum(best_two) * us:.1f} us a tick, {dur * len(starts) * chunk_ticks / n / (sum(best_two)):.1f} x real time; "
+          f"two cores busy (mujoco alone uses one)")
     print("full loop over the repeats: " + ", ".join(f"{dur / t:.1f}x" for t in fulls) + " real time; Python loop: "
           + ", ".join(f"{dur / t:.1f}x" for t in pys))
 
