@@ -158,9 +158,11 @@ def _spinal_tick(k, spinal_P, sp_out, eff_ring, eff_rows, C, I):
 
 @kernel(inline="always")
 def _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows, asc_ring, asc_rows,
-               sample, fall, C, I, F, sd, pts, samples):
+               sample, fall, C, I, F, sd, pts, samples, push_spinal):
     """The plant's tick k on the delayed stimulation and the gait measures' debounce; 0 to go
-    on, or the STOP_* reason (I[I_LAST_TICK] = k once the plant's sample is out)."""
+    on, or the STOP_* reason (I[I_LAST_TICK] = k once the plant's sample is out). The sample goes
+    into the planner's ascending delay line, and with ``push_spinal`` into the cord's afferent one
+    (on two threads the nervous side copies it there: see _nervous_ticks)."""
     tick_s = C[C_TICK_S]
     ci = int(C[C_CI])
     t = k * tick_s
@@ -169,10 +171,11 @@ def _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp
     I[I_PLANT_TICK] += 1
     _plant_tick(plant_P, eff_out, I[I_PLANT_TICK] * C[C_PLANT_DT], C[C_PLANT_DT])
     # ---- the afferent sample of tick k to both nervous layers
-    row_a = k % sp_aff.shape[0]
-    for c in range(sample.shape[0]):
-        sp_aff[row_a, c] = sample[c]
-    sp_aff_rows[row_a] = k
+    if push_spinal:
+        row_a = k % sp_aff.shape[0]
+        for c in range(sample.shape[0]):
+            sp_aff[row_a, c] = sample[c]
+        sp_aff_rows[row_a] = k
     row_a = k % asc_ring.shape[0]
     for c in range(sample.shape[0]):
         asc_ring[row_a, c] = sample[c]
@@ -246,7 +249,7 @@ def _run_ticks(k0, k_end, fn, plant_P, spinal_P, heavy_l, heavy_r, L):
             stop = _spinal_tick(k, spinal_P, sp_out, eff_ring, eff_rows, C, I)
         if stop == 0:
             stop = _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows,
-                              asc_ring, asc_rows, sample, fall, C, I, F, sd, pts, samples)
+                              asc_ring, asc_rows, sample, fall, C, I, F, sd, pts, samples, True)
         if stop != 0:
             I[I_STOP] = stop
             return
@@ -271,6 +274,22 @@ def _may_start(S, done, end, k):
     return load_acquire(S, end) >= k
 
 
+@kernel(inline="always")
+def _copy_row(src, src_rows, dst, dst_rows, j):
+    """Row of tick j of one delay line's ring into another's (rings of any capacity)."""
+    rs = j % src.shape[0]
+    rd = j % dst.shape[0]
+    for c in range(src.shape[1]):
+        dst[rd, c] = src[rs, c]
+    dst_rows[rd] = src_rows[rs]
+
+
+@kernel
+def _copy_rows(src, src_rows, dst, dst_rows, j0, j1):
+    for j in range(j0, j1 + 1):
+        _copy_row(src, src_rows, dst, dst_rows, j)
+
+
 @kernel(nogil=True)
 def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S):
     """The planner's and the spinal cord's part of ticks k0 ... < k_end, on their own thread,
@@ -278,14 +297,19 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S):
     the planner has the sample of k - 1 (a one-tick ascending delay) and the cord that of k - 2
     (its shortest afferent delay is two ticks: FusedLoop checks). Their state is IA and FA (the
     stop reason IA[I_STOP], the last tick IA[I_LAST_TICK])."""
-    (asc_ring, asc_rows, asc_delays, asc_init, a, eff_ring, eff_rows, _, _, _, _, _, sp_desc, sp_desc_rows, sp_out,
-     cmd, acc, _, _, alphas, targets, gains, C, _, _, _, _, _) = _unpack(L)
+    (asc_ring, asc_rows, asc_delays, asc_init, a, eff_ring, eff_rows, _, _, _, sp_aff, sp_aff_rows, sp_desc,
+     sp_desc_rows, sp_out, cmd, acc, _, _, alphas, targets, gains, C, _, _, _, _, _) = _unpack(L)
     IA[I_STOP] = STOP_END
     IA[I_ERR] = 0
     IA[I_LAST_TICK] = k0 - 1
     for k in range(k0, k_end):
         if not _may_start(S, S_BODY_DONE, S_BODY_END, k):
             return
+        # the body's sample of tick k - 1 into the cord's afferent delay line (the cord reads
+        # samples of k - 2 and older): copied here, where there is time to spare, so that the
+        # body thread, the slower one, writes one ring a tick instead of two
+        if k >= 1:
+            _copy_row(asc_ring, asc_rows, sp_aff, sp_aff_rows, k - 1)
         stop = _planner_tick(k, fn, heavy_l, heavy_r, asc_ring, asc_rows, asc_delays, asc_init, a, cmd, acc, alphas,
                              targets, gains, C, IA, FA, sp_desc, sp_desc_rows)
         if stop == 0:
@@ -314,7 +338,7 @@ def _body_ticks(k0, k_end, plant_P, L, S):
         if not _may_start(S, S_NERVOUS_DONE, S_NERVOUS_END, k):
             return
         stop = _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows, asc_ring,
-                          asc_rows, sample, fall, C, I, F, sd, pts, samples)
+                          asc_rows, sample, fall, C, I, F, sd, pts, samples, False)
         if stop != 0:
             I[I_STOP] = stop
             store_release(S, S_BODY_END, I[I_LAST_TICK])
@@ -466,6 +490,11 @@ class FusedLoop:
         finally:
             # the other side ends at the body's last tick (or at once if the body failed before its first)
             nervous.join()
+        # the samples the nervous side had no tick left to copy into the cord's delay line
+        # (it copies tick k - 1 at its tick k, and ends at most one tick behind the body)
+        body_last = int(I[I_LAST_TICK])
+        asc, aff = self.asc, self.runner.spinal._aff
+        _copy_rows(asc.ring, asc.tick_of_row, aff.ring, aff.tick_of_row, max(k0, body_last - 2), body_last)
         if failed:
             raise failed[0]
         if IA[I_STOP] != STOP_END:
