@@ -5,6 +5,7 @@
                pace fast, recording on: flexgait walk's default configuration
   graph -rec   the same without the recorder
   in-process   the same cores and delay lines in one process (what the optimizer runs)
+  two threads  the in-process runner with the planner and cord on a second thread (threads=2)
   mujoco       mj_step alone on the same body, replaying every mj_step input of the in-process run
                (torques, joint damping, push) from compiled code (mujoco_native.replay_inputs)
 
@@ -97,8 +98,20 @@ def main():
         X.append(r.plant._xfrc.copy())
         return orig(stim)
 
-    res = r.run(args.duration)
-    rows.append(("in-process", res.duration_s, res.wall_s, f"fell={res.fell}"))
+    # the in-process runs and the MuJoCo replay alternate, --repeats times each, and each keeps its
+    # fastest run: this machine's speed changes within seconds (bench/inprocess_speed.py)
+    r2 = InProcessRunner(ps, threads=2)
+    r2.run(0.1)
+    ip_runs, ip2_runs = [], []
+    for _ in range(args.repeats):
+        ip_runs.append(r.run(args.duration))
+        ip2_runs.append(r2.run(args.duration))
+    res = min(ip_runs, key=lambda x: x.wall_s)
+    res2 = min(ip2_runs, key=lambda x: x.wall_s)
+    rows.append(("in-process", res.duration_s, res.wall_s, f"fell={res.fell}; fastest of {args.repeats}"))
+    same2 = "the same bits" if np.array_equal(r2.plant.data.qpos, r.plant.data.qpos) else "NOT the same bits"
+    rows.append(("in-process, two threads", res2.duration_s, res2.wall_s,
+                 f"threads=2: planner and cord beside the plant, two cores busy; {same2}; fastest of {args.repeats}"))
     r.plant.tick = tick
     r.fused_loop = False        # the recording needs Plant.tick called per tick (the same bits either way)
     r.run(args.duration)
@@ -110,12 +123,16 @@ def main():
     Q, D, X = np.array(Q), np.array(D), np.array(X)
     mj_args = (d.qfrc_applied, m.dof_damping, d.xfrc_applied, int(function_table()[MJ_STEP]), address(m), address(d))
     replay_inputs(Q[:2], D[:2], X[:2], *mj_args)     # compile (or load) the replay kernel outside the timing
-    p.reset(initial_speed=ps.control.initial_speed_m_s)
-    t0 = time.perf_counter()
-    replay_inputs(Q, D, X, *mj_args)
+    mj_walls = []
+    for _ in range(args.repeats):
+        p.reset(initial_speed=ps.control.initial_speed_m_s)
+        t0 = time.perf_counter()
+        replay_inputs(Q, D, X, *mj_args)
+        mj_walls.append(time.perf_counter() - t0)
     same = "the same trajectory bit for bit" if np.array_equal(d.qpos, qpos_end) else "did NOT retrace the run"
-    rows.append(("mujoco only", len(Q) * 0.001, time.perf_counter() - t0,
-                 f"same body, the in-process run's mj_step inputs replayed from compiled code: {same}"))
+    rows.append(("mujoco only", len(Q) * 0.001, min(mj_walls),
+                 f"same body, the in-process run's mj_step inputs replayed from compiled code: {same}; "
+                 f"fastest of {args.repeats}"))
     print(f"parameter set {ps.name}, {args.duration} s requested")
     print("| runner | simulated [s] | wall [s] | x real time | note |")
     print("|---|---|---|---|---|")
@@ -132,8 +149,10 @@ def main():
         tot = sum(c[0] for c in cpu.values())
         print(f"| {label} | all nodes | {tot / sim:.2f} | | | (wall {wall / sim:.2f} s per sim s) |")
     ip = rows[2][1] / rows[2][2]
-    mj = rows[3][1] / rows[3][2]
-    print(f"in-process / mujoco-only speed ratio: {ip / mj:.2f} (target >= 0.5, i.e. within 2x)")
+    ip2 = rows[3][1] / rows[3][2]
+    mj = rows[4][1] / rows[4][2]
+    print(f"in-process / mujoco-only speed ratio: {ip / mj:.2f} on one thread, {ip2 / mj:.2f} on two "
+          f"(target >= 0.5, i.e. within 2x); bench/inprocess_speed.py gives the ratio from alternating chunks")
 
 
 if __name__ == "__main__":
