@@ -16,7 +16,6 @@ is listed as refused. Deterministic: the same arguments print the same table.
 from __future__ import annotations
 
 import argparse
-import concurrent.futures as cf
 import json
 import math
 
@@ -26,6 +25,7 @@ from flexgait_supraspinal.control_parameters import ControlParameters
 
 from ..inprocess import InProcessRunner
 from ..parameter_set import ParameterSet
+from . import map_jobs
 
 AXES = {"cadence": 10.0, "step_length": 0.1}     # the unit of each direction [steps/min, m]
 
@@ -106,11 +106,7 @@ def main(argv=None) -> int:
         print(" ".join(f"--start-control {n}={c[n]:.9g}" for n in c if d.get(n, 0.0) != 0.0))
         return 0
     jobs = [(n, a.along, alpha, a.duration, a.max_turn_deg) for n in a.sets for alpha in a.alphas]
-    if a.workers > 1:
-        with cf.ProcessPoolExecutor(a.workers) as ex:
-            rows = list(ex.map(walk, jobs))
-    else:
-        rows = [walk(j) for j in jobs]
+    rows = map_jobs(walk, jobs, a.workers)
     if a.json:
         print(json.dumps({"direction": d, "rows": rows}, indent=1))
         return 0

@@ -10,7 +10,6 @@ ones (test_shipped_sets requires them equal to the last bit).
 from __future__ import annotations
 
 import argparse
-import concurrent.futures as cf
 import json
 import math
 import sys
@@ -19,6 +18,7 @@ import yaml
 
 from ..optimize.evaluation import EvalConfig, evaluate
 from ..parameter_set import ParameterSet, shipped_path
+from . import map_jobs
 
 KEYS = ("cost", "x_fall_m", "speed_m_s", "cadence_steps_per_min", "step_length_m", "d_steady")
 
@@ -41,6 +41,10 @@ def evaluation_config(prov: dict, duration_s: float = 20.0) -> EvalConfig:
 
 def shipped_sets() -> list[str]:
     return sorted(p.stem for p in shipped_path("x").parent.glob("*.yaml"))
+
+
+def _one_job(job) -> dict:
+    return _one(*job)
 
 
 def _one(name: str, check_s: float) -> dict:
@@ -71,11 +75,7 @@ def main(argv=None) -> int:
         print(f"recheck_sets: not a shipped set: {', '.join(unknown)}; shipped: {', '.join(shipped_sets())}",
               file=sys.stderr)
         return 2
-    if args.workers > 1:
-        with cf.ProcessPoolExecutor(args.workers) as ex:
-            rows = list(ex.map(_one, names, [args.check_duration] * len(names)))
-    else:
-        rows = [_one(n, args.check_duration) for n in names]
+    rows = map_jobs(_one_job, [(n, args.check_duration) for n in names], args.workers)
     if args.json:
         print(json.dumps(rows, indent=1, default=float))
     else:

@@ -12,7 +12,6 @@ spread evenly over [low, 2 - low]. Deterministic: the same arguments print the s
 from __future__ import annotations
 
 import argparse
-import concurrent.futures as cf
 import json
 import math
 
@@ -20,6 +19,7 @@ import numpy as np
 
 from ..inprocess import InProcessRunner
 from ..parameter_set import ParameterSet
+from . import map_jobs
 
 
 def factors(members: int, low: float) -> list[float]:
@@ -54,11 +54,7 @@ def main(argv=None) -> int:
     if a.members < 1 or not (0.9 <= a.low <= 1.0) or not (math.isfinite(a.duration) and a.duration > 0):
         ap.error("--members >= 1, --low in [0.9, 1] and a positive --duration are allowed")
     jobs = [(n, f, a.duration, a.max_turn_deg) for n in a.sets for f in factors(a.members, a.low)]
-    if a.workers > 1:
-        with cf.ProcessPoolExecutor(a.workers) as ex:
-            rows = list(ex.map(walk, jobs))
-    else:
-        rows = [walk(j) for j in jobs]
+    rows = map_jobs(walk, jobs, a.workers)
     if a.json:
         print(json.dumps(rows, indent=1))
         return 0
@@ -66,8 +62,10 @@ def main(argv=None) -> int:
         mine = [r for r in rows if r["set"] == name]
         print(f"{name}: {sum(r['walks'] for r in mine)} of {len(mine)} walks of {a.duration:g} s walk on")
         for r in mine:
+            # the heading needs a 10 s window: shorter walks have none (None)
+            turn = "-" if r["max_turn_deg"] is None else f"{r['max_turn_deg']:.0f} deg"
             what = (f"falls at {r['fall_time_s']:.1f} s" if r["fell"] else
-                    f"turns {r['max_turn_deg']:.0f} deg" if not r["walks"] else f"walks ({r['max_turn_deg']:.0f} deg)")
+                    f"turns {turn}" if not r["walks"] else f"walks ({turn})")
             print(f"  x {r['factor']:.5f}: {what}; last 10 s {r['cadence_steps_per_min']:.1f} steps/min, "
                   f"{r['step_length_m']:.3f} m, {r['speed_m_s']:.3f} m/s")
     return 0
