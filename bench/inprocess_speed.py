@@ -250,7 +250,7 @@ def main():
           f"delay lines and measures {t_l - t_p:.1f} us ({(t_l - t_p) / t_l * 100:.0f} %)")
     two = [a / b for a, b in zip(best_two, best_mj)]
     q1, q2, q3 = np.percentile(two, [25, 50, 75])
-    print(f"the loop on two threads (threads=2), the same chunks: {sum(best_two) / sum(best_mj):.2f} x mujoco alone "
+    print(f"the loop on two threads (threads=2: the planner, the cord and half the muscles beside the plant), the same chunks: {sum(best_two) / sum(best_mj):.2f} x mujoco alone "
           f"in wall time over all chunks (per chunk median {q2:.2f}, quartiles {q1:.2f}-{q3:.2f}, range "
           f"{min(two):.2f}-{max(two):.2f}), {sum(best_loop) / sum(best_two):.2f} x faster than one thread, "
           f"{sum(best_two) * us:.1f} us a tick, {dur * len(starts) * chunk_ticks / n / (sum(best_two)):.1f} x real time; "

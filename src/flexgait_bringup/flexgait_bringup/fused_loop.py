@@ -28,8 +28,15 @@ delay is two ticks) and the plant the stimulation of k - 1 (efferent delay one t
 either side needs only tick k - 1 of the other. Each side publishes the last tick it has done in
 a counter (release store) and waits, spinning, until the other's counter (acquire load) allows
 its next tick; everything a side wrote before publishing tick k is then visible to the other.
-Each side calls the same kernels on the same arrays in the same order as one thread, so the bits
-are the same (``test_fused_loop.py``). It pays where the second thread has a core of its own: it
+The plant's tick is the longer part, so the nervous side, once its own tick is done, also takes
+half of the plant's muscles: the body thread runs the tick in parts (``_tick_head``: mj_step and
+the sample; the muscle integration in two ranges, ``_muscles_part``; ``_tick_tail``: the coming
+step's torques), publishes that the muscles may start, integrates the first half and then claims
+the second with a compare-and-swap; the nervous side tries the same claim, and whichever gets it
+integrates that half (on heavy ticks the body usually does, the nervous side being late). The
+muscles are independent, so who integrates which changes no bit. Each side calls the same kernels
+on the same arrays as one thread, so the bits are the same (``test_fused_loop.py``;
+``test_plant.py`` for the tick in parts). It pays where the second thread has a core of its own: it
 keeps both cores busy, so the optimizer (whose workers fill the cores) and recorded runs (the
 Python loop) do not use it. On an error of the nervous side at tick k the plant may already have
 done tick k as well; the run ends with the same error.
@@ -40,12 +47,13 @@ import threading
 
 import numpy as np
 
-from flexgait_sim.atomics import cpu_pause, load_acquire, store_release
+from flexgait_sim.atomics import compare_exchange, cpu_pause, load_acquire, store_release
 from flexgait_sim.compiled import kernel
 from flexgait_sim.delays import gather_delayed
 from flexgait_sim.gait_measures import DEBOUNCE_S
 from flexgait_sim.packed_args import Pack, f64_1d, f64_2d, i64_1d
 from flexgait_sim.plant import SA_TRUNK_VEL
+from flexgait_sim.plant import _muscles_part, _tick_head, _tick_tail
 from flexgait_sim.plant import _tick as _plant_tick
 from flexgait_spinal.cord import R_TOTAL, _spinal_step_packed
 from flexgait_supraspinal.fsm import S0, S1, S2, S3, next_state
@@ -158,7 +166,7 @@ def _spinal_tick(k, spinal_P, sp_out, eff_ring, eff_rows, C, I):
 
 @kernel(inline="always")
 def _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows, asc_ring, asc_rows,
-               sample, fall, C, I, F, sd, pts, samples, push_spinal):
+               sample, fall, C, I, F, sd, pts, samples, push_spinal, S, split, phi_buf):
     """The plant's tick k on the delayed stimulation and the gait measures' debounce; 0 to go
     on, or the STOP_* reason (I[I_LAST_TICK] = k once the plant's sample is out). The sample goes
     into the planner's ascending delay line, and with ``push_spinal`` into the cord's afferent one
@@ -169,7 +177,22 @@ def _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp
     if not gather_delayed(eff_ring, eff_rows, eff_delays, k, eff_init, eff_out):
         return STOP_DELAY
     I[I_PLANT_TICK] += 1
-    _plant_tick(plant_P, eff_out, I[I_PLANT_TICK] * C[C_PLANT_DT], C[C_PLANT_DT])
+    if split <= 0:
+        _plant_tick(plant_P, eff_out, I[I_PLANT_TICK] * C[C_PLANT_DT], C[C_PLANT_DT])
+    else:
+        # the plant's tick with its muscles in two halves: this side integrates muscles
+        # 0 ... split - 1 and the second half too unless the nervous side has claimed it first
+        dt = C[C_PLANT_DT]
+        _tick_head(plant_P, eff_out, I[I_PLANT_TICK] * dt, dt, 0)
+        store_release(S, S_GO, k)
+        nm = eff_out.shape[0]
+        _muscles_part(plant_P, dt, 0, split, phi_buf)
+        if compare_exchange(S, S_CLAIM, k - 1, k):
+            _muscles_part(plant_P, dt, split, nm, phi_buf)
+        else:
+            while load_acquire(S, S_DONE) < k:
+                cpu_pause()
+        _tick_tail(plant_P, dt)
     # ---- the afferent sample of tick k to both nervous layers
     if push_spinal:
         row_a = k % sp_aff.shape[0]
@@ -249,7 +272,7 @@ def _run_ticks(k0, k_end, fn, plant_P, spinal_P, heavy_l, heavy_r, L):
             stop = _spinal_tick(k, spinal_P, sp_out, eff_ring, eff_rows, C, I)
         if stop == 0:
             stop = _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows,
-                              asc_ring, asc_rows, sample, fall, C, I, F, sd, pts, samples, True)
+                              asc_ring, asc_rows, sample, fall, C, I, F, sd, pts, samples, True, I, 0, C)
         if stop != 0:
             I[I_STOP] = stop
             return
@@ -258,7 +281,10 @@ def _run_ticks(k0, k_end, fn, plant_P, spinal_P, heavy_l, heavy_r, L):
 # the two threads' counters in S (one cache line apart, so that one side's stores do not evict
 # the line the other spins on): the last tick each side has done, and the last it will do
 S_NERVOUS_DONE, S_NERVOUS_END, S_BODY_DONE, S_BODY_END = 0, 1, 8, 9
-S_SIZE = 16
+# the muscle split of the body's tick k: GO = k once its sample is out (the muscles may start),
+# CLAIM = k once one side has taken the second half, DONE = k once the nervous side finished it
+S_GO, S_CLAIM, S_DONE = 16, 24, 32
+S_SIZE = 40
 
 
 @kernel(inline="always")
@@ -291,7 +317,7 @@ def _copy_rows(src, src_rows, dst, dst_rows, j0, j1):
 
 
 @kernel(nogil=True)
-def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S):
+def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, split, phi_buf):
     """The planner's and the spinal cord's part of ticks k0 ... < k_end, on their own thread,
     with ``_body_ticks`` on another: tick k may run once the body has done tick k - 1, so that
     the planner has the sample of k - 1 (a one-tick ascending delay) and the cord that of k - 2
@@ -320,10 +346,22 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S):
             return
         IA[I_LAST_TICK] = k
         store_release(S, S_NERVOUS_DONE, k)
+        if split > 0:
+            # then the second half of the body's muscles of tick k, unless the body takes it
+            # first (it does when this side is late, as on heavy ticks) or stops before
+            while True:
+                if load_acquire(S, S_GO) >= k:
+                    if compare_exchange(S, S_CLAIM, k - 1, k):
+                        _muscles_part(plant_P, C[C_PLANT_DT], split, sp_out.shape[1], phi_buf)
+                        store_release(S, S_DONE, k)
+                    break
+                if load_acquire(S, S_BODY_DONE) >= k or load_acquire(S, S_BODY_END) < k:
+                    break
+                cpu_pause()
 
 
 @kernel(nogil=True)
-def _body_ticks(k0, k_end, plant_P, L, S):
+def _body_ticks(k0, k_end, plant_P, L, S, split, phi_buf):
     """The plant's part of ticks k0 ... < k_end (and the measures' debounce), with
     ``_nervous_ticks`` on another thread: tick k may run once that side has done tick k - 1 (the
     stimulation of k - 1, all that a one-tick efferent delay needs). Stop reason and last tick as
@@ -338,7 +376,7 @@ def _body_ticks(k0, k_end, plant_P, L, S):
         if not _may_start(S, S_NERVOUS_DONE, S_NERVOUS_END, k):
             return
         stop = _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows, asc_ring,
-                          asc_rows, sample, fall, C, I, F, sd, pts, samples, False)
+                          asc_rows, sample, fall, C, I, F, sd, pts, samples, False, S, split, phi_buf)
         if stop != 0:
             I[I_STOP] = stop
             store_release(S, S_BODY_END, I[I_LAST_TICK])
@@ -375,6 +413,13 @@ class FusedLoop:
         self.IA = self.I if threads == 1 else np.zeros(I_SIZE, dtype=np.int64)
         self.FA = self.F if threads == 1 else np.zeros(F_SIZE)
         self.S = np.zeros(S_SIZE, dtype=np.int64)
+        # two threads share the plant's muscles too: muscles 0 ... split - 1 on the body thread,
+        # the rest on whichever thread takes them first (0: the body does all); the body's joint
+        # buffer is the plant's own, so that the plant's arrays end a tick as with one thread
+        nj = pt._kargs[5].shape[0]                                   # the joints _advance works on
+        self.split = pt.layout.n_muscles // 2 if threads == 2 else 0
+        self._phi_buf_body = pt._kargs[21][11, :nj]
+        self._phi_buf_nervous = np.zeros(nj)
         n_al = pl.period_ticks + 1
         self.alphas = np.zeros((n_al, 4))
         for d in range(1, n_al):
@@ -469,21 +514,23 @@ class FusedLoop:
         then have done tick k as well (it needed only the stimulation of k - 1): the run ends with
         the error either way."""
         S, I, IA = self.S, self.I, self.IA
-        S[S_NERVOUS_DONE] = S[S_BODY_DONE] = k0 - 1
+        S[S_NERVOUS_DONE] = S[S_BODY_DONE] = S[S_GO] = S[S_CLAIM] = S[S_DONE] = k0 - 1
         S[S_NERVOUS_END] = S[S_BODY_END] = k_end - 1
         plant_P, spinal_P, heavy_l, heavy_r = self._packs
         failed = []
+        split = self.split
 
         def nervous_side():
             try:
-                _nervous_ticks(k0, k_end, self._fn, spinal_P, heavy_l, heavy_r, self._pack.P, IA, self.FA, S)
+                _nervous_ticks(k0, k_end, self._fn, spinal_P, heavy_l, heavy_r, self._pack.P, IA, self.FA, S,
+                               plant_P, split, self._phi_buf_nervous)
             except BaseException as exc:   # an exception, not a stop code: release the body, re-raise below
                 failed.append(exc)
                 S[S_NERVOUS_END] = k0 - 2
         nervous = threading.Thread(target=nervous_side, name="flexgait-nervous-system", daemon=True)
         nervous.start()
         try:
-            _body_ticks(k0, k_end, plant_P, self._pack.P, S)
+            _body_ticks(k0, k_end, plant_P, self._pack.P, S, split, self._phi_buf_body)
         except BaseException:
             S[S_BODY_END] = k0 - 2     # (KeyboardInterrupt at the call's boundary) release the other side
             raise

@@ -68,3 +68,20 @@ def cpu_pause(typingctx):
             builder.call(cgutils.get_or_insert_function(builder.module, fnty, "llvm.x86.sse2.pause"), [])
         return context.get_dummy_value()
     return sig, codegen
+
+
+@intrinsic
+def compare_exchange(typingctx, arr, i, expected, new):
+    """Atomically: if arr[i] == expected, arr[i] = new and True; else False (int64, 1-d;
+    acquire-release ordering). Two threads that both try to claim the same piece of work get one
+    True between them."""
+    if not _int64_array(arr):
+        return None
+    sig = types.boolean(arr, types.intp, types.int64, types.int64)
+
+    def codegen(context, builder, signature, args):
+        a, idx, exp, val = args
+        ptr = _element_pointer(context, builder, signature.args[0], a, idx)
+        res = builder.cmpxchg(ptr, exp, val, "acq_rel", "acquire")
+        return builder.extract_value(res, 1)
+    return sig, codegen

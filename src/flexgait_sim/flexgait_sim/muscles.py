@@ -194,8 +194,13 @@ def mtu_geometry(phi, MP, PJ, PM, PP, l_mtu, r_tau, with_arms=True):
     Constant arm: Delta l = r0 (phi - phi_ref). Variable arm: r = r_max - c0 (phi - phi_max)^2,
     Delta l = c1 + r_max phi - (c0/3)(phi - phi_max)^3 (zero at phi_ref).
     """
-    n = MP.shape[0]
-    for i in range(n):
+    mtu_geometry_range(phi, MP, PJ, PM, PP, l_mtu, r_tau, with_arms, 0, MP.shape[0])
+
+
+@kernel(inline="always")
+def mtu_geometry_range(phi, MP, PJ, PM, PP, l_mtu, r_tau, with_arms, i0, i1):
+    """:func:`mtu_geometry` for muscles i0 ... i1 - 1 only (each muscle's geometry is its own)."""
+    for i in range(i0, i1):
         L = MP[i, L_OPT] + MP[i, L_SLACK]
         for k in range(2):
             model = PM[i, k]
@@ -264,7 +269,16 @@ def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu
     processor overlaps their division and exp chains, where one muscle's two stages in a row would
     be one long dependent chain (0.3 us less per tick; the same operations, the same bits).
     """
-    n = A.shape[0]
+    integrate_muscles_range(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_buf, phi_buf, work,
+                            0, A.shape[0])
+
+
+@kernel(inline="always")
+def integrate_muscles_range(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_buf, phi_buf, work,
+                            i0, i1):
+    """:func:`integrate_muscles` for muscles i0 ... i1 - 1 only: the muscles are independent, so
+    two threads may each integrate a range (each with its own ``phi_buf``; the per-muscle rows of
+    ``A``, ``l_ce``, ``l_mtu_buf`` and ``work`` they write are disjoint), with the bits of one call."""
     nj = phi0.shape[0]
     h = dt / nsub
     decay = math.exp(-h / C[C_TAU])
@@ -273,15 +287,15 @@ def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu
     # geometry at the first sub-step's start
     for j in range(nj):
         phi_buf[j] = phi0[j]
-    mtu_geometry(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf, False)
-    for i in range(n):
+    mtu_geometry_range(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf, False, i0, i1)
+    for i in range(i0, i1):
         lm_start[i] = l_mtu_buf[i]
     for s in range(nsub):
         frac = (s + 1.0) / nsub
         for j in range(nj):
             phi_buf[j] = phi0[j] + (phi1[j] - phi0[j]) * frac
-        mtu_geometry(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf, False)   # l_MTU at the sub-step's end
-        for i in range(n):        # stage 1 at (t_n, l_n)
+        mtu_geometry_range(phi_buf, MP, PJ, PM, PP, l_mtu_buf, r_buf, False, i0, i1)   # l_MTU at the sub-step's end
+        for i in range(i0, i1):        # stage 1 at (t_n, l_n)
             si = min(max(S[i], smin), smax)
             a1[i] = si + (A[i] - si) * decay
             v0, _, _, _, jac = _ce_velocity(A[i], l_ce[i], lm_start[i], MP[i, L_OPT], MP[i, L_SLACK], MP[i, V_MAX],
@@ -290,7 +304,7 @@ def integrate_muscles(A, l_ce, S, phi0, phi1, dt, nsub, MP, PJ, PM, PP, C, l_mtu
                 jac = 0.0
             wgt[i] = 1.0 / (1.0 - _GAMMA * h * jac)
             k1[i] = v0 * wgt[i]
-        for i in range(n):        # stage 2 at (t_n+1, l_n + h k1)
+        for i in range(i0, i1):        # stage 2 at (t_n+1, l_n + h k1)
             v1, _, _, _, _ = _ce_velocity(a1[i], l_ce[i] + h * k1[i], l_mtu_buf[i], MP[i, L_OPT], MP[i, L_SLACK],
                                           MP[i, V_MAX], C, False)
             k2 = (v1 - 2.0 * k1[i]) * wgt[i]

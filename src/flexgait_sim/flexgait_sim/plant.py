@@ -25,7 +25,7 @@ from .angles import AngleMap
 from .compiled import kernel
 from .layout import LEFT, RIGHT, Layout
 from .mujoco_native import MJ_STEP, address, call_model_data, function_table, no_stage_timers
-from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, joint_torques, mtu_geometry,
+from .muscles import (MuscleSet, initial_ce_length, integrate_muscles_range, joint_torques, mtu_geometry,
                       muscle_state_outputs, soft_limit_torques)
 from .packed_args import SLOT, Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
 from .params import ModelParams, load_model
@@ -47,7 +47,7 @@ FALL_REASONS = {FALL_TRUNK_LOW: "trunk reference below the minimum height",
 
 @kernel
 def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi, A, l_ce, S, MP, PJ, PM, PP, C,
-             dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall):
+             dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall, i_end=-1):
     """Everything the plant does between two mj_step calls, in one compiled call.
 
     mode 1 (a tick, right after mj_step t_k -> t_k+1; mjData kinematics, contacts and sensors
@@ -55,6 +55,9 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     step with S held, then (as in mode 0) prepare the coming step.
     mode 0 (prepare, also after reset): muscle outputs at the current joint state, joint
     torques (muscles + soft limits) and the initial push for the coming step, abort checks.
+    modes 2 and 3 are mode 1 in two parts, for two threads (fused_loop.py): 2 completes the sample
+    and integrates muscles 0 ... ``i_end`` - 1 only (the other thread integrates the rest with
+    :func:`_muscles_part`), 3 prepares the coming step once all are done.
 
     W is the plant's float workspace: rows l_mtu, v_ce, F, f_l, f_v (per muscle) and phi, phidot,
     phi_next, tau_muscle, tau_limit, damping, phi_buf (per joint), l_mtu_buf, grf (2 x 3), and four
@@ -72,13 +75,16 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     l_mtu_buf = W[12, :nm]
     grf = W[13, :6]
     muscle_work = W[14:18]       # whole rows: numba keeps the C layout (a column slice would not)
-    if mode == 1:
+    if mode == 1 or mode == 2:
         # --- the sample of t_k: muscle and joint state stored at t_k, the rest from mjData
         _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf)
         # --- muscles over [t_k, t_k+1]
         for j in range(nj):
             phi_next[j] = offset[j] + sign[j] * qpos[JQ[j]] if JQ[j] >= 0 else offset[j]
-        integrate_muscles(A, l_ce, S, phi, phi_next, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_tau, phi_buf, muscle_work)
+        integrate_muscles_range(A, l_ce, S, phi, phi_next, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_tau, phi_buf,
+                                muscle_work, 0, nm if mode == 1 else i_end)
+        if mode == 2:
+            return
     # --- prepare the coming step from the joint state now in qpos/qvel
     for j in range(nj):
         if JQ[j] >= 0:
@@ -173,6 +179,50 @@ def _tick(P, stimulation, t, dt):
              f64_3d(P, 17), f64_1d(P, 18), dt, P[e + 3],
              f64_2d(P, 19), f64_2d(P, 20), f64_1d(P, 21), f64_1d(P, 22), f64_2d(P, 23),
              i64_1d(P, 24), f64_1d(P, 25), i64_1d(P, 26), i64_1d(P, 27), par, i64_1d(P, 29))
+
+
+@kernel(inline="always")
+def _advance_packed(P, mode, dt, i_end):
+    """_advance on the arrays of the pack ``P`` (as _tick calls it)."""
+    e = _TICK_EXTRA
+    _advance(mode, f64_1d(P, 0), f64_1d(P, 1), f64_1d(P, 2), f64_1d(P, 3), f64_2d(P, 4),
+             i64_1d(P, 5), i64_1d(P, 6), f64_1d(P, 7), f64_1d(P, 8), f64_1d(P, 9), f64_1d(P, 10),
+             f64_1d(P, 11), f64_1d(P, 12), f64_1d(P, 13), f64_2d(P, 14), i64_2d(P, 15), i64_2d(P, 16),
+             f64_3d(P, 17), f64_1d(P, 18), dt, P[e + 3],
+             f64_2d(P, 19), f64_2d(P, 20), f64_1d(P, 21), f64_1d(P, 22), f64_2d(P, 23),
+             i64_1d(P, 24), f64_1d(P, 25), i64_1d(P, 26), i64_1d(P, 27), f64_1d(P, 28), i64_1d(P, 29), i_end)
+
+
+@kernel
+def _tick_head(P, stimulation, t, dt, i_end):
+    """_tick up to and with muscles 0 ... i_end - 1 (mode 2): for two threads, the other one
+    integrates the rest (_muscles_part) once this has returned; then _tick_tail."""
+    S = f64_1d(P, 13)
+    for i in range(S.shape[0]):
+        S[i] = stimulation[i]
+    _set_push(f64_1d(P, 28), t)
+    e = _TICK_EXTRA
+    call_model_data(P[e], P[e + 1], P[e + 2])
+    _advance_packed(P, 2, dt, i_end)
+
+
+@kernel
+def _muscles_part(P, dt, i0, i1, phi_buf):
+    """Muscles i0 ... i1 - 1 over the step that _tick_head began (on another thread: its own
+    ``phi_buf``, one value per joint; the muscle rows it writes are not _tick_head's)."""
+    W = f64_2d(P, 19)
+    nm = f64_1d(P, 11).shape[0]
+    nj = i64_1d(P, 5).shape[0]
+    e = _TICK_EXTRA
+    integrate_muscles_range(f64_1d(P, 11), f64_1d(P, 12), f64_1d(P, 13), W[5, :nj], W[7, :nj], dt, P[e + 3],
+                            f64_2d(P, 14), i64_2d(P, 15), i64_2d(P, 16), f64_3d(P, 17), f64_1d(P, 18),
+                            W[12, :nm], f64_2d(P, 20), phi_buf, W[14:18], i0, i1)
+
+
+@kernel
+def _tick_tail(P, dt):
+    """The rest of _tick after _tick_head and _muscles_part: prepare the coming step (mode 3)."""
+    _advance_packed(P, 3, dt, -1)
 
 
 @kernel

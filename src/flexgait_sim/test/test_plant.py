@@ -257,3 +257,33 @@ def test_the_stage_timers_are_off_and_the_physics_does_not_depend_on_them(params
         mujoco.set_mjcb_time(None)
         var.value = ours
     assert np.array_equal(a.data.qpos, b.data.qpos) and np.array_equal(a.l_ce, b.l_ce)
+
+
+def test_a_tick_in_parts_equals_the_whole_tick():
+    # the two-thread loop runs a plant tick as _tick_head, the muscles in two ranges (in any order,
+    # possibly on two threads) and _tick_tail; the muscles are independent, so every array of the
+    # plant must end each tick with the bits of _tick itself
+    from flexgait_sim.plant import _muscles_part, _tick, _tick_head, _tick_tail
+
+    a, b = Plant(), Plant()
+    for p in (a, b):
+        p.reset(initial_speed=1.2)
+    rng = np.random.default_rng(3)
+    n = a.layout.n_muscles
+    phi_other = np.zeros(b._kargs[5].shape[0])
+    for k in range(1, 301):
+        stim = rng.uniform(0.01, 0.6, n)
+        t = k * a.dt
+        _tick(a._pack.P, stim, t, a.dt)
+        _tick_head(b._pack.P, stim, t, b.dt, 0)
+        if k % 2:      # either half first
+            _muscles_part(b._pack.P, b.dt, 0, 11, b._kargs[21][11, :phi_other.size])
+            _muscles_part(b._pack.P, b.dt, 11, n, phi_other)
+        else:
+            _muscles_part(b._pack.P, b.dt, 11, n, phi_other)
+            _muscles_part(b._pack.P, b.dt, 0, 11, b._kargs[21][11, :phi_other.size])
+        _tick_tail(b._pack.P, b.dt)
+    for x, y in zip(a._kargs, b._kargs):
+        if isinstance(x, np.ndarray):
+            assert np.array_equal(x, y, equal_nan=True)
+    assert np.array_equal(a.data.qpos, b.data.qpos) and np.array_equal(a.data.qvel, b.data.qvel)
