@@ -47,7 +47,7 @@ import threading
 
 import numpy as np
 
-from flexgait_sim.atomics import compare_exchange, cpu_pause, load_acquire, store_release
+from flexgait_sim.atomics import compare_exchange, cpu_pause, cpu_yield, load_acquire, store_release
 from flexgait_sim.compiled import kernel
 from flexgait_sim.delays import gather_delayed
 from flexgait_sim.gait_measures import DEBOUNCE_S
@@ -190,8 +190,9 @@ def _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp
         if compare_exchange(S, S_CLAIM, k - 1, k):
             _muscles_part(plant_P, dt, split, nm, phi_buf)
         else:
+            spins = 0
             while load_acquire(S, S_DONE) < k:
-                cpu_pause()
+                spins = _wait_a_little(spins)
         _tick_tail(plant_P, dt)
     # ---- the afferent sample of tick k to both nervous layers
     if push_spinal:
@@ -287,16 +288,32 @@ S_GO, S_CLAIM, S_DONE = 16, 24, 32
 S_SIZE = 40
 
 
+# spins (x86 pause, about 20 ns each here) before a waiting side yields its processor: waits
+# on two processors last a few microseconds; on one they would last the rest of a time slice
+SPINS_BEFORE_YIELD = 2000
+
+
+@kernel(inline="always")
+def _wait_a_little(spins):
+    """One round of a spin-wait that has run ``spins`` rounds: pause, or yield once it is long."""
+    if spins < SPINS_BEFORE_YIELD:
+        cpu_pause()
+    else:
+        cpu_yield()
+    return spins + 1
+
+
 @kernel(inline="always")
 def _may_start(S, done, end, k):
     """Wait until the other side has done tick k - 1; False if it ends before tick k. A side
     publishes its end before its last done tick, so seeing that tick means seeing the end too."""
+    spins = 0
     while True:
         if load_acquire(S, end) < k:
             return False
         if load_acquire(S, done) >= k - 1:
             break
-        cpu_pause()
+        spins = _wait_a_little(spins)
     return load_acquire(S, end) >= k
 
 
@@ -349,6 +366,7 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plan
         if split > 0:
             # then the second half of the body's muscles of tick k, unless the body takes it
             # first (it does when this side is late, as on heavy ticks) or stops before
+            spins = 0
             while True:
                 if load_acquire(S, S_GO) >= k:
                     if compare_exchange(S, S_CLAIM, k - 1, k):
@@ -357,7 +375,7 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plan
                     break
                 if load_acquire(S, S_BODY_DONE) >= k or load_acquire(S, S_BODY_END) < k:
                     break
-                cpu_pause()
+                spins = _wait_a_little(spins)
 
 
 @kernel(nogil=True)

@@ -11,6 +11,7 @@ least one tick, so the order inside a tick does not change any result:
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import dataclass, field
 
@@ -86,6 +87,14 @@ class RunResult:
                 "wall_s": self.wall_s, "realtime_factor": self.realtime_factor}
 
 
+def usable_cpus() -> int:
+    """Processors this process may run on (its affinity mask where the system has one)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:     # no affinity masks on this system
+        return os.cpu_count() or 1
+
+
 class InProcessRunner:
     """One simulation: plant + spinal cord + planner, ticked together."""
 
@@ -109,6 +118,10 @@ class InProcessRunner:
         self.fused_loop = bool(fused_loop)
         if threads not in (1, 2):
             raise ValueError(f"threads must be 1 or 2, got {threads!r}")
+        if threads == 2 and usable_cpus() < 2:
+            # the two sides wait for each other tick by tick: on one processor each wait lasts
+            # until the other is scheduled (measured: 11 x real time against 39 x on one thread)
+            raise ValueError(f"threads=2 needs two processors; this process may use {usable_cpus()}")
         self.threads = int(threads)
         if abs(self.plant.dt - self.tick_s) > 1e-12:
             raise ValueError(f"the plant's time step {self.plant.dt} s must equal the control tick {self.tick_s} s")

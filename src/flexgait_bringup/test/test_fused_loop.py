@@ -10,7 +10,7 @@ import pytest
 
 from flexgait_bringup import state_snapshot
 from flexgait_bringup.fused_loop import FusedLoop
-from flexgait_bringup.inprocess import InProcessRunner, RunnerSnapshot, ScheduledCommand
+from flexgait_bringup.inprocess import InProcessRunner, RunnerSnapshot, ScheduledCommand, usable_cpus
 from flexgait_bringup.parameter_set import ParameterSet
 
 
@@ -59,7 +59,10 @@ def test_a_fall_is_the_same_in_both_loops(stop_on_fall):
 # ---- two threads (threads=2): the planner and the cord on one, the plant on the other; each side
 # runs the same kernels on the same arrays in the same order as one thread, so the same bits
 
+two_cpus = pytest.mark.skipif(usable_cpus() < 2, reason="threads=2 needs two processors")
 
+
+@two_cpus
 def test_two_threads_give_the_bits_of_one_in_a_walk_with_a_gait_switch():
     ps, to = ParameterSet.load("self_selected"), ParameterSet.load("target_100_0.70")
     sched = [ScheduledCommand(5.0, to.control, "to 100/0.70")]
@@ -68,6 +71,7 @@ def test_two_threads_give_the_bits_of_one_in_a_walk_with_a_gait_switch():
     assert repr(a) == repr(b)
 
 
+@two_cpus
 @pytest.mark.parametrize("stop_on_fall", [True, False])
 def test_two_threads_give_the_bits_of_one_in_a_fall(stop_on_fall):
     ps = ParameterSet.load("self_selected")
@@ -87,6 +91,7 @@ def _poisoned_start(threads: int) -> tuple[InProcessRunner, RunnerSnapshot]:
     return r, RunnerSnapshot(snap.tick, state_snapshot.capture(r))
 
 
+@two_cpus
 def test_two_threads_end_an_error_of_the_planners_like_one_thread():
     # with two threads the plant may have done the failing tick too (it needs only the
     # stimulation of the tick before); the run must end with the same error either way
@@ -100,6 +105,7 @@ def test_two_threads_end_an_error_of_the_planners_like_one_thread():
     assert "finite" in errors[0][1]
 
 
+@two_cpus
 def test_two_threads_are_refused_without_the_delays_that_allow_them():
     r = InProcessRunner(ParameterSet.load("self_selected"), threads=2)
     r.reset()

@@ -5,8 +5,10 @@ import json
 import subprocess
 import sys
 
+import pytest
 import yaml
 
+from flexgait_bringup.inprocess import usable_cpus
 from flexgait_bringup.parameter_set import ParameterSet
 
 
@@ -48,6 +50,7 @@ def test_switch_to_another_control_set_changes_the_run(tmp_path):
     assert plain["distance_m"] != switched["distance_m"]
 
 
+@pytest.mark.skipif(usable_cpus() < 2, reason="threads=2 needs two processors")
 def test_threads_two_walks_the_same_walk_and_is_refused_where_it_does_not_apply():
     # the two-thread loop gives the bits of one thread (test_fused_loop), so the summaries match
     # except for the wall time; with recording or on the graph the flag would do nothing, so it

@@ -85,3 +85,17 @@ def compare_exchange(typingctx, arr, i, expected, new):
         res = builder.cmpxchg(ptr, exp, val, "acq_rel", "acquire")
         return builder.extract_value(res, 1)
     return sig, codegen
+
+
+@intrinsic
+def cpu_yield(typingctx):
+    """``sched_yield()`` from the C library (by name, so compiled code that calls it still
+    caches): a thread that has waited long gives its processor to the one it waits for, which
+    matters only where the two share one processor."""
+    sig = types.void()
+
+    def codegen(context, builder, signature, args):
+        fnty = ir.FunctionType(ir.IntType(32), [])
+        builder.call(cgutils.get_or_insert_function(builder.module, fnty, "sched_yield"), [])
+        return context.get_dummy_value()
+    return sig, codegen

@@ -64,6 +64,11 @@ def main(args) -> int:
     if args.threads == 2 and (args.runner != "inprocess" or not args.no_record):
         # the graph's nodes are processes already, and a recorded in-process run steps tick by tick in Python
         return _fail("--threads 2 is for the in-process runner without recording: add --runner inprocess --no-record")
+    if args.threads == 2:
+        from ..inprocess import usable_cpus
+
+        if usable_cpus() < 2:
+            return _fail(f"--threads 2 needs two processors; this process may use {usable_cpus()}")
     try:
         model = load_model(args.model)
         ps = ParameterSet.load(args.params or default_parameter_set())
