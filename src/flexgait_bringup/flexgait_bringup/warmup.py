@@ -55,7 +55,10 @@ def warm() -> float:
         for tb in ("textbook",):
             ps.planner = ps.planner.with_constants(minjerk_form=tb)
             InProcessRunner(ps).run(0.02)
-    InProcessRunner(ParameterSet.reference(), threads=2).run(0.02)    # the two-thread loop's kernels
+    from flexgait_bringup.inprocess import usable_cpus
+
+    if usable_cpus() >= 2:      # the two-thread loop's kernels (threads=2 is refused on one processor)
+        InProcessRunner(ParameterSet.reference(), threads=2).run(0.02)
     from flexgait_sim.plant import Plant
 
     Plant(sagittal=True).step(__import__("numpy").full(22, 0.05), 0.01)
