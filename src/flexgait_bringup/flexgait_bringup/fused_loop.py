@@ -272,6 +272,8 @@ def _run_ticks(k0, k_end, fn, plant_P, spinal_P, heavy_l, heavy_r, L):
         if stop == 0:
             stop = _spinal_tick(k, spinal_P, sp_out, eff_ring, eff_rows, C, I)
         if stop == 0:
+            # one thread: both afferent pushes here, the plant's tick whole (split 0; the counter
+            # array and joint buffer arguments are then unused: I and C stand in for them)
             stop = _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows,
                               asc_ring, asc_rows, sample, fall, C, I, F, sd, pts, samples, True, I, 0, C)
         if stop != 0:
