@@ -56,8 +56,8 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     mode 0 (prepare, also after reset): muscle outputs at the current joint state, joint
     torques (muscles + soft limits) and the initial push for the coming step, abort checks.
     modes 2 and 3 are mode 1 in two parts, for two threads (fused_loop.py): 2 completes the sample
-    and integrates muscles 0 ... ``i_end`` - 1 only (the other thread integrates the rest with
-    :func:`_muscles_part`), 3 prepares the coming step once all are done.
+    and integrates muscles 0 ... ``i_end`` - 1 only (the rest by :func:`_muscles_part`, on either
+    thread), 3 prepares the coming step once all are done.
 
     W is the plant's float workspace: rows l_mtu, v_ce, F, f_l, f_v (per muscle) and phi, phidot,
     phi_next, tau_muscle, tau_limit, damping, phi_buf (per joint), l_mtu_buf, grf (2 x 3), and four
@@ -164,21 +164,21 @@ def _tick(P, stimulation, t, dt):
     """One tick in one compiled call: hold ``stimulation``, mj_step, then _advance in mode 1 on the
     arrays of the pack ``P`` (packed_args: one argument instead of 30, 1.5 us less per call), with
     the initial push on for the step after this one while ``t`` < its end (par[11], par[12])."""
+    _begin_tick(P, stimulation, t)
+    _advance_packed(P, 1, dt, -1)
+
+
+@kernel(inline="always")
+def _begin_tick(P, stimulation, t):
+    """Hold ``stimulation``, set the push flag for the step after this one, mj_step."""
     S = f64_1d(P, 13)
     if stimulation.shape[0] != S.shape[0]:
         raise ValueError("stimulation: one value per muscle expected (22 for the two legs)")
     for i in range(S.shape[0]):
         S[i] = stimulation[i]
-    par = f64_1d(P, 28)
-    _set_push(par, t)
+    _set_push(f64_1d(P, 28), t)
     e = _TICK_EXTRA
     call_model_data(P[e], P[e + 1], P[e + 2])
-    _advance(1, f64_1d(P, 0), f64_1d(P, 1), f64_1d(P, 2), f64_1d(P, 3), f64_2d(P, 4),
-             i64_1d(P, 5), i64_1d(P, 6), f64_1d(P, 7), f64_1d(P, 8), f64_1d(P, 9), f64_1d(P, 10),
-             f64_1d(P, 11), f64_1d(P, 12), S, f64_2d(P, 14), i64_2d(P, 15), i64_2d(P, 16),
-             f64_3d(P, 17), f64_1d(P, 18), dt, P[e + 3],
-             f64_2d(P, 19), f64_2d(P, 20), f64_1d(P, 21), f64_1d(P, 22), f64_2d(P, 23),
-             i64_1d(P, 24), f64_1d(P, 25), i64_1d(P, 26), i64_1d(P, 27), par, i64_1d(P, 29))
 
 
 @kernel(inline="always")
@@ -195,14 +195,9 @@ def _advance_packed(P, mode, dt, i_end):
 
 @kernel
 def _tick_head(P, stimulation, t, dt, i_end):
-    """_tick up to and with muscles 0 ... i_end - 1 (mode 2): for two threads, the other one
-    integrates the rest (_muscles_part) once this has returned; then _tick_tail."""
-    S = f64_1d(P, 13)
-    for i in range(S.shape[0]):
-        S[i] = stimulation[i]
-    _set_push(f64_1d(P, 28), t)
-    e = _TICK_EXTRA
-    call_model_data(P[e], P[e + 1], P[e + 2])
+    """_tick up to and with muscles 0 ... i_end - 1 (mode 2); the other muscles (all with
+    i_end = 0) then by _muscles_part, on either of two threads; then _tick_tail."""
+    _begin_tick(P, stimulation, t)
     _advance_packed(P, 2, dt, i_end)
 
 
