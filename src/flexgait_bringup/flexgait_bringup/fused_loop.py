@@ -183,7 +183,7 @@ def _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp
         # the plant's tick with its muscles in two halves: this side integrates muscles
         # 0 ... split - 1 and the second half too unless the nervous side has claimed it first
         dt = C[C_PLANT_DT]
-        _tick_head(plant_P, eff_out, I[I_PLANT_TICK] * dt, dt, 0)
+        _tick_head(plant_P, eff_out, I[I_PLANT_TICK] * dt, dt)
         store_release(S, S_GO, k)
         nm = eff_out.shape[0]
         _muscles_part(plant_P, dt, 0, split, phi_buf)

@@ -25,8 +25,8 @@ from .angles import AngleMap
 from .compiled import kernel
 from .layout import LEFT, RIGHT, Layout
 from .mujoco_native import MJ_STEP, address, call_model_data, function_table, no_stage_timers
-from .muscles import (MuscleSet, initial_ce_length, integrate_muscles_range, joint_torques, mtu_geometry,
-                      muscle_state_outputs, soft_limit_torques)
+from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, integrate_muscles_range, joint_torques,
+                      mtu_geometry, muscle_state_outputs, soft_limit_torques)
 from .packed_args import SLOT, Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
 from .params import ModelParams, load_model
 from .signals import AfferentLayout
@@ -47,7 +47,7 @@ FALL_REASONS = {FALL_TRUNK_LOW: "trunk reference below the minimum height",
 
 @kernel
 def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi, A, l_ce, S, MP, PJ, PM, PP, C,
-             dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall, i_end=-1):
+             dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall):
     """Everything the plant does between two mj_step calls, in one compiled call.
 
     mode 1 (a tick, right after mj_step t_k -> t_k+1; mjData kinematics, contacts and sensors
@@ -55,9 +55,9 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     step with S held, then (as in mode 0) prepare the coming step.
     mode 0 (prepare, also after reset): muscle outputs at the current joint state, joint
     torques (muscles + soft limits) and the initial push for the coming step, abort checks.
-    modes 2 and 3 are mode 1 in two parts, for two threads (fused_loop.py): 2 completes the sample
-    and integrates muscles 0 ... ``i_end`` - 1 only (the rest by :func:`_muscles_part`, on either
-    thread), 3 prepares the coming step once all are done.
+    modes 2 and 3 are mode 1 without its muscle integration, for two threads (fused_loop.py): 2
+    completes the sample, then :func:`_muscles_part` integrates the muscles in ranges (on either
+    thread), then 3 prepares the coming step.
 
     W is the plant's float workspace: rows l_mtu, v_ce, F, f_l, f_v (per muscle) and phi, phidot,
     phi_next, tau_muscle, tau_limit, damping, phi_buf (per joint), l_mtu_buf, grf (2 x 3), and four
@@ -81,10 +81,9 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
         # --- muscles over [t_k, t_k+1]
         for j in range(nj):
             phi_next[j] = offset[j] + sign[j] * qpos[JQ[j]] if JQ[j] >= 0 else offset[j]
-        integrate_muscles_range(A, l_ce, S, phi, phi_next, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_tau, phi_buf,
-                                muscle_work, 0, nm if mode == 1 else i_end)
         if mode == 2:
             return
+        integrate_muscles(A, l_ce, S, phi, phi_next, dt, nsub, MP, PJ, PM, PP, C, l_mtu_buf, r_tau, phi_buf, muscle_work)
     # --- prepare the coming step from the joint state now in qpos/qvel
     for j in range(nj):
         if JQ[j] >= 0:
@@ -165,7 +164,7 @@ def _tick(P, stimulation, t, dt):
     arrays of the pack ``P`` (packed_args: one argument instead of 30, 1.5 us less per call), with
     the initial push on for the step after this one while ``t`` < its end (par[11], par[12])."""
     _begin_tick(P, stimulation, t)
-    _advance_packed(P, 1, dt, -1)
+    _advance_packed(P, 1, dt)
 
 
 @kernel(inline="always")
@@ -182,7 +181,7 @@ def _begin_tick(P, stimulation, t):
 
 
 @kernel(inline="always")
-def _advance_packed(P, mode, dt, i_end):
+def _advance_packed(P, mode, dt):
     """_advance on the arrays of the pack ``P`` (as _tick calls it)."""
     e = _TICK_EXTRA
     _advance(mode, f64_1d(P, 0), f64_1d(P, 1), f64_1d(P, 2), f64_1d(P, 3), f64_2d(P, 4),
@@ -190,15 +189,15 @@ def _advance_packed(P, mode, dt, i_end):
              f64_1d(P, 11), f64_1d(P, 12), f64_1d(P, 13), f64_2d(P, 14), i64_2d(P, 15), i64_2d(P, 16),
              f64_3d(P, 17), f64_1d(P, 18), dt, P[e + 3],
              f64_2d(P, 19), f64_2d(P, 20), f64_1d(P, 21), f64_1d(P, 22), f64_2d(P, 23),
-             i64_1d(P, 24), f64_1d(P, 25), i64_1d(P, 26), i64_1d(P, 27), f64_1d(P, 28), i64_1d(P, 29), i_end)
+             i64_1d(P, 24), f64_1d(P, 25), i64_1d(P, 26), i64_1d(P, 27), f64_1d(P, 28), i64_1d(P, 29))
 
 
 @kernel
-def _tick_head(P, stimulation, t, dt, i_end):
-    """_tick up to and with muscles 0 ... i_end - 1 (mode 2); the other muscles (all with
-    i_end = 0) then by _muscles_part, on either of two threads; then _tick_tail."""
+def _tick_head(P, stimulation, t, dt):
+    """_tick up to its muscle integration (mode 2); then _muscles_part over the muscles in ranges,
+    on either of two threads, and _tick_tail."""
     _begin_tick(P, stimulation, t)
-    _advance_packed(P, 2, dt, i_end)
+    _advance_packed(P, 2, dt)
 
 
 @kernel
@@ -217,7 +216,7 @@ def _muscles_part(P, dt, i0, i1, phi_buf):
 @kernel
 def _tick_tail(P, dt):
     """The rest of _tick after _tick_head and _muscles_part: prepare the coming step (mode 3)."""
-    _advance_packed(P, 3, dt, -1)
+    _advance_packed(P, 3, dt)
 
 
 @kernel

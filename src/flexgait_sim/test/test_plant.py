@@ -275,7 +275,7 @@ def test_a_tick_in_parts_equals_the_whole_tick():
         stim = rng.uniform(0.01, 0.6, n)
         t = k * a.dt
         _tick(a._pack.P, stim, t, a.dt)
-        _tick_head(b._pack.P, stim, t, b.dt, 0)
+        _tick_head(b._pack.P, stim, t, b.dt)
         if k % 2:      # either half first
             _muscles_part(b._pack.P, b.dt, 0, 11, b._kargs[21][11, :phi_other.size])
             _muscles_part(b._pack.P, b.dt, 11, n, phi_other)
