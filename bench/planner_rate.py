@@ -6,8 +6,11 @@ differences grow, so changing the initial push's target speed by 0.1 % (it acts 
 first second) already moves the measures by up to about 1 step/min, 0.045 m and 0.06 m/s. So each
 period is walked as an ensemble: ``--members`` walks whose v_init is scaled by factors spread evenly
 over +-``--spread`` (the same factors for every period), and the periods are compared by the
-ensemble means of cadence, step length and speed over the last 5 s (per step, from the heel
-strikes), with their standard errors, and by how many members fall. The unperturbed walk's row is
+ensemble means of cadence, step length and speed over the last 5 s, with their standard errors, and
+by how many members fall. Two speeds: the x speed (the trunk's progress along +x per step, from the
+heel strikes) and the heading speed (the mean of v . heading over the 10 ms samples, the quantity
+the original's speed measure averages, for which the paper's 0.02 m/s margin is stated); they differ
+by the direction of travel, which is printed too (the model has no heading goal). The unperturbed walk's row is
 printed too, and the wall time per simulated second, so cost and effect sit on one table
 (docs/PLANNER.md).
 
@@ -30,7 +33,7 @@ from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
 from flexgait_sim.delays import Pathways
 
-KEYS = ("cadence_steps_per_min", "step_length_m", "speed_m_s")
+KEYS = ("cadence_steps_per_min", "step_length_m", "speed_m_s", "heading_speed_m_s", "travel_direction_deg")
 
 
 def walk(job):
@@ -43,7 +46,9 @@ def walk(job):
         pw = Pathways.load(overrides={slower: pw.delay_s(slower) + pw.tick_s})
     res = InProcessRunner(ps, pathways=pw).run(duration_s)
     w = res.measures.window_stats(duration_s / 2, duration_s)
-    return (period_ms, slower), v_scale, bool(res.fell), [float(w[k]) for k in KEYS], res.wall_s / res.duration_s
+    m = [float(w[k]) for k in KEYS]
+    m[4] = abs(m[4])            # the direction's size: the model has no heading goal, left and right alike
+    return (period_ms, slower), v_scale, bool(res.fell), m, res.wall_s / res.duration_s
 
 
 def label(case) -> str:
@@ -55,7 +60,7 @@ def mean_se(rows):
     """Mean and standard error of the mean per measure, over the members that did not fall."""
     a = np.array([r[3] for r in rows if not r[2]], float)
     if len(a) < 2:
-        return np.full(3, math.nan), np.full(3, math.nan)
+        return np.full(len(KEYS), math.nan), np.full(len(KEYS), math.nan)
     return a.mean(0), a.std(0, ddof=1) / math.sqrt(len(a))
 
 
@@ -85,29 +90,33 @@ def main():
     print(f"parameter set {base.name}, {args.duration:g} s walks, measures over the last {args.duration / 2:g} s; "
           f"ensembles of {len(ens[cases[0]])} walks per period (v_init x 1 +- up to {args.spread * 100:g} %)")
     print("\nOne walk each (the unperturbed v_init):\n")
-    print("| planner period [ms] | fell | cadence [steps/min] | step length [m] | speed [m/s] | wall per sim s [s] |")
-    print("|---|---|---|---|---|---|")
+    print("| planner period [ms] | fell | cadence [steps/min] | step length [m] | x speed [m/s] | "
+          "heading speed [m/s] | direction [deg] | wall per sim s [s] |")
+    print("|---|---|---|---|---|---|---|---|")
     for c in cases:
         _, _, fell, m, wall = single[c]
-        print(f"| {label(c)} | {fell} | {m[0]:.2f} | {m[1]:.4f} | {m[2]:.4f} | {wall:.3f} |")
+        print(f"| {label(c)} | {fell} | {m[0]:.2f} | {m[1]:.4f} | {m[2]:.4f} | {m[3]:.4f} | {m[4]:.1f} | {wall:.3f} |")
     ref_m, ref_se = mean_se(ens[default]) if default in ens else mean_se(next(iter(ens.values())))
     print("\nEnsembles (mean +- standard error over the members that walk; d = difference of the means from "
-          f"the {default_ms:g} ms ensemble, +- the combined standard error):\n")
-    print("| planner period [ms] | fell | cadence [steps/min] | step length [m] | speed [m/s] | "
-          "d cadence | d step length [m] | d speed [m/s] |")
-    print("|---|---|---|---|---|---|---|---|")
+          f"the {default_ms:g} ms ensemble, +- the combined standard error; direction = mean |direction of "
+          "travel| over the window):\n")
+    print("| planner period [ms] | fell | cadence [steps/min] | step length [m] | x speed [m/s] | "
+          "heading speed [m/s] | direction [deg] | d cadence | d step length [m] | d x speed [m/s] | "
+          "d heading speed [m/s] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for c, rows in ens.items():
         m, se = mean_se(rows)
         d, dse = m - ref_m, np.sqrt(se ** 2 + ref_se ** 2)
         falls = sum(r[2] for r in rows)
         print(f"| {label(c)} | {falls}/{len(rows)} | {m[0]:.2f} +- {se[0]:.2f} | {m[1]:.4f} +- {se[1]:.4f} | "
-              f"{m[2]:.4f} +- {se[2]:.4f} | {d[0]:+.2f} +- {dse[0]:.2f} | {d[1]:+.4f} +- {dse[1]:.4f} | "
-              f"{d[2]:+.4f} +- {dse[2]:.4f} |")
+              f"{m[2]:.4f} +- {se[2]:.4f} | {m[3]:.4f} +- {se[3]:.4f} | {m[4]:.1f} +- {se[4]:.1f} | "
+              f"{d[0]:+.2f} +- {dse[0]:.2f} | {d[1]:+.4f} +- {dse[1]:.4f} | {d[2]:+.4f} +- {dse[2]:.4f} | "
+              f"{d[3]:+.4f} +- {dse[3]:.4f} |")
     sd = np.array([r[3] for r in ens[default] if not r[2]]).std(0, ddof=1) if default in ens else None
     if sd is not None:
         print(f"\nspread of one walk at {default_ms:g} ms (standard deviation over the ensemble): cadence "
-              f"{sd[0]:.2f} steps/min, step length {sd[1]:.4f} m, speed {sd[2]:.4f} m/s")
-
+              f"{sd[0]:.2f} steps/min, step length {sd[1]:.4f} m, x speed {sd[2]:.4f} m/s, heading speed "
+              f"{sd[3]:.4f} m/s, direction {sd[4]:.1f} deg")
 
 if __name__ == "__main__":
     main()

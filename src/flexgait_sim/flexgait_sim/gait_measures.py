@@ -95,6 +95,8 @@ class GaitMeasures:
         self.x = 0.0
         self.t = 0.0
         self._xy: list[tuple[float, float]] = []     # trunk (x, y) every SAMPLE_PERIOD_S
+        self._vh: list[float] = []                   # trunk velocity . heading, every SAMPLE_PERIOD_S
+        self._t_first_sample = None                  # the time of _xy[0] and _vh[0]
         self.recontacts: list[tuple[float, int]] = []  # (t, leg): a strike of the foot that struck last
 
     @property
@@ -107,6 +109,8 @@ class GaitMeasures:
         maps point names (heel_l, heel_r, hip_l, hip_r, ankle_*, ball_*, trunk_ref) to world
         positions [m], ``body.trunk_velocity()`` is the trunk velocity [m/s]."""
         self.t = t_s
+        if self._t_first_sample is None:
+            self._t_first_sample = t_s
         # debounced contact per foot, written out for both legs: this runs every tick, and a loop
         # over the legs with its lists cost the in-process runner about 1 us a tick
         last_on = self._last_raw_on
@@ -154,7 +158,9 @@ class GaitMeasures:
     def _take_sample(self, trunk, velocity, fwd) -> None:
         # the 10 ms sample of the moving averages and of the trajectory
         self._sl.append(self._held_sl)
-        self._v.append(_dot3(velocity, fwd))
+        vh = _dot3(velocity, fwd)
+        self._v.append(vh)
+        self._vh.append(vh)
         self._xy.append((float(trunk[0]), float(trunk[1])))
 
     def quiet_samples(self, rows) -> None:
@@ -265,13 +271,34 @@ class GaitMeasures:
                 "recontacts": len(self.recontacts)}
 
     def window_stats(self, t_from: float, t_to: float | None = None) -> dict:
-        """Per-step means over heel strikes in [t_from, t_to]: cadence, step length, speed."""
+        """Means over [t_from, t_to]: per step over the heel strikes in it, cadence, step length
+        (along the heading) and ``speed_m_s``, the trunk's progress along world +x per step time;
+        from the 10 ms samples in it, ``heading_speed_m_s``, the mean of v . heading (the quantity
+        the original's moving-average speed averages, so the one its eq. 15 margin is for), and
+        ``travel_direction_deg``, atan2(dy, dx) of the trunk's displacement over the window
+        (0 = along +x). x speed = displacement speed x cos(direction) for a straight path, so the
+        two speeds differ by the direction of travel (and the heading's sway)."""
         t_to = self.t if t_to is None else t_to
+        vh, direction = self._sampled_window(t_from, t_to)
         sel = [s for s in self.steps if t_from <= s.t_s <= t_to and math.isfinite(s.step_time_s)]
         if len(sel) < 2:
             return {"steps": len(sel), "cadence_steps_per_min": float("nan"), "step_length_m": float("nan"),
-                    "speed_m_s": float("nan")}
+                    "speed_m_s": float("nan"), "heading_speed_m_s": vh, "travel_direction_deg": direction}
         times = np.array([s.step_time_s for s in sel])
         return {"steps": len(sel), "cadence_steps_per_min": float(60.0 / times.mean()),
                 "step_length_m": float(np.mean([s.step_length_m for s in sel])),
-                "speed_m_s": float(np.mean([s.speed_m_s for s in sel]))}
+                "speed_m_s": float(np.mean([s.speed_m_s for s in sel])),
+                "heading_speed_m_s": vh, "travel_direction_deg": direction}
+
+    def _sampled_window(self, t_from: float, t_to: float) -> tuple[float, float]:
+        """(mean v . heading [m/s], direction of travel [deg]) over the 10 ms samples in [t_from, t_to]."""
+        if self._t_first_sample is None or not self._vh:
+            return float("nan"), float("nan")
+        # sample i was taken at t_first + i * SAMPLE_PERIOD_S; 1e-9 keeps the window's ends on the grid
+        i0 = max(0, math.ceil((t_from - self._t_first_sample) / SAMPLE_PERIOD_S - 1e-9))
+        i1 = min(len(self._vh) - 1, math.floor((t_to - self._t_first_sample) / SAMPLE_PERIOD_S + 1e-9))
+        if i1 <= i0:
+            return float("nan"), float("nan")
+        vh = float(np.mean(self._vh[i0:i1 + 1]))
+        (x0, y0), (x1, y1) = self._xy[i0], self._xy[i1]
+        return vh, math.degrees(math.atan2(y1 - y0, x1 - x0))

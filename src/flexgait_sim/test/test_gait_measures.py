@@ -100,6 +100,22 @@ def test_per_step_window_stats_recover_the_walker_gait():
     assert st["steps"] == pytest.approx(10.0 / w.T, abs=1.5)
 
 
+def test_window_speeds_and_direction_of_a_walker_off_the_x_axis():
+    # walking straight at theta = 30 deg: the heading is theta, so v . heading = v exactly at every
+    # sample, progress along +x is v cos(theta) per unit time, and the trunk's displacement points
+    # along theta; step length and cadence do not depend on the direction
+    theta = math.radians(30.0)
+    w = Walker(s=0.7, c=110.0, theta=theta)
+    m = walk(w)
+    st = m.window_stats(10.0, 20.0)
+    assert st["heading_speed_m_s"] == pytest.approx(w.v, abs=1e-12)
+    assert st["travel_direction_deg"] == pytest.approx(30.0, abs=1e-9)
+    assert st["speed_m_s"] == pytest.approx(w.v * math.cos(theta), rel=1e-2)
+    assert st["step_length_m"] == pytest.approx(0.7, abs=w.v * TICK + 1e-9)
+    # a window with fewer than two samples has no sampled measures
+    assert math.isnan(m.window_stats(10.001, 10.005)["heading_speed_m_s"])
+
+
 def test_strikes_alternate_and_are_counted():
     w = Walker(s=0.7, c=110.0)
     m = walk(w, 10.0)
