@@ -28,40 +28,30 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from flexgait_bringup.inprocess import InProcessRunner
+from flexgait_bringup.optimize.rate_check import mean_se as _mean_se, period_walk
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
 from flexgait_sim.delays import Pathways
 
-KEYS = ("cadence_steps_per_min", "step_length_m", "speed_m_s", "heading_speed_m_s", "travel_direction_deg")
-
 
 def walk(job):
     params, duration_s, (period_ms, slower), v_scale = job
-    ps = ParameterSet.load(params)
-    ps.planner = ps.planner.with_constants(planner_period_s=period_ms / 1000.0)
-    ps.control = ps.control.replace(initial_speed_m_s=ps.control.initial_speed_m_s * v_scale)
-    pw = Pathways.load()
+    pw = None
     if slower:
-        pw = Pathways.load(overrides={slower: pw.delay_s(slower) + pw.tick_s})
-    res = InProcessRunner(ps, pathways=pw).run(duration_s)
-    w = res.measures.window_stats(duration_s / 2, duration_s)
-    m = [float(w[k]) for k in KEYS]
-    m[4] = abs(m[4])            # the direction's size: the model has no heading goal, left and right alike
-    return (period_ms, slower), v_scale, bool(res.fell), m, res.wall_s / res.duration_s
+        base = Pathways.load()
+        pw = Pathways.load(overrides={slower: base.delay_s(slower) + base.tick_s})
+    fell, m, wall = period_walk(ParameterSet.load(params), period_ms / 1000.0, v_scale, duration_s, pw)
+    return (period_ms, slower), v_scale, fell, m, wall
+
+
+def mean_se(rows):
+    """Mean and standard error of the mean per measure, over the members that did not fall."""
+    return _mean_se([(r[2], r[3]) for r in rows])
 
 
 def label(case) -> str:
     period_ms, slower = case
     return f"{period_ms:g}" + (f", {slower} delay +1 ms" if slower else "")
-
-
-def mean_se(rows):
-    """Mean and standard error of the mean per measure, over the members that did not fall."""
-    a = np.array([r[3] for r in rows if not r[2]], float)
-    if len(a) < 2:
-        return np.full(len(KEYS), math.nan), np.full(len(KEYS), math.nan)
-    return a.mean(0), a.std(0, ddof=1) / math.sqrt(len(a))
 
 
 def main():

@@ -369,6 +369,10 @@ def test_optimize_cli_writes_a_parameter_set_with_provenance(tmp_path):
      "swing_duration_s"),
     (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--switch-from", "self_selected",
       "--check-ensemble", "2"], "--check-ensemble"),
+    (["--stage", "self-selected", "--check-periods", "5"], "--check-periods"),
+    (["--stage", "self-selected", "--check-periods", "4", "--check-duration", "0"], "--check-periods"),
+    (["--stage", "target", "--cadence", "100", "--step-length", "0.7", "--switch-from", "self_selected",
+      "--check-periods", "2"], "--check-periods"),
 ])
 def test_optimize_cli_rejects_bad_input(tmp_path, args, needle):
     cmd = [sys.executable, "-m", "flexgait_bringup.cli", "optimize", *args, "--out", str(tmp_path / "x.yaml")]
@@ -388,3 +392,69 @@ def test_the_check_ensemble_spreads_the_initial_speed_evenly_around_the_nominal_
     assert ensemble_factors(0) == []
     with pytest.raises(ValueError, match="odd"):
         ensemble_factors(3)
+
+
+def _ensemble(n_walk, n_fall, cadence, heading_speed):
+    # members whose measures are (cadence, step, x speed, heading speed, direction); the fallen
+    # ones carry nan, as a fallen walk's window does, and must not count in the means
+    walk = [(False, [cadence + d, 0.65, heading_speed, heading_speed + d / 100, 5.0]) for d in (-0.1, 0.1)] * (n_walk // 2)
+    return walk + [(True, [math.nan] * 5)] * n_fall
+
+
+def test_the_rate_check_uses_the_paper_margins_on_the_ensemble_means():
+    from flexgait_bringup.optimize.rate_check import judge
+
+    # the +-0.1 steps/min member offsets cancel in the mean: the differences are exactly the
+    # differences of the centres; inside the margins (1.9 steps/min, 0.019 m/s) passes
+    ok = judge({0.001: _ensemble(10, 0, 111.9, 1.219), 0.002: _ensemble(10, 0, 110.0, 1.2),
+                0.004: _ensemble(10, 0, 108.1, 1.181)}, 0.002)
+    assert ok.ok and ok.reason == ""
+    assert ok.d_cadence[0.001] == pytest.approx(1.9) and ok.d_heading_speed_m_s[0.004] == pytest.approx(-0.019)
+    # outside either margin fails and says which period and which measure
+    bad = judge({0.001: _ensemble(10, 0, 110.0, 1.221), 0.002: _ensemble(10, 0, 110.0, 1.2),
+                 0.004: _ensemble(10, 0, 107.9, 1.2)}, 0.002)
+    assert not bad.ok and "1 ms: heading speed +0.0210" in bad.reason and "4 ms: cadence -2.10" in bad.reason
+    # one fall more than the default period has fails; as many does not
+    falls = judge({0.001: _ensemble(10, 1, 110.0, 1.2), 0.002: _ensemble(10, 1, 110.0, 1.2),
+                   0.004: _ensemble(10, 2, 110.0, 1.2)}, 0.002)
+    assert not falls.ok and falls.reason == "4 ms: 2 of 12 walks fall (the default 1)"
+    assert falls.falls[0.001] == [1, 11]
+    # an ensemble in which fewer than two walk has no means: it fails, it does not pass by nan
+    assert not judge({0.002: _ensemble(10, 0, 110.0, 1.2), 0.004: _ensemble(0, 0, 110.0, 1.2) + [(False, [110.0] * 5)]},
+                     0.002).ok
+
+
+def test_a_period_walk_at_the_default_period_is_the_plain_walk_and_leaves_the_set_alone():
+    from flexgait_bringup.inprocess import InProcessRunner
+    from flexgait_bringup.optimize.rate_check import period_walk
+    from flexgait_bringup.parameter_set import ParameterSet
+
+    ps = ParameterSet.load("self_selected")
+    v0, period = ps.control.initial_speed_m_s, ps.planner.constants["planner_period_s"]
+    fell, m, _ = period_walk(ps, period, 1.0, 2.0)
+    res = InProcessRunner(ParameterSet.load("self_selected")).run(2.0)
+    w = res.measures.window_stats(1.0, 2.0)
+    assert fell == res.fell
+    assert m[:4] == [w["cadence_steps_per_min"], w["step_length_m"], w["speed_m_s"], w["heading_speed_m_s"]]
+    assert m[4] == abs(w["travel_direction_deg"])
+    period_walk(ps, 2 * period, 1.01, 1.0)
+    assert ps.control.initial_speed_m_s == v0 and ps.planner.constants["planner_period_s"] == period
+
+
+def test_the_period_check_of_the_optimizer_records_its_verdict():
+    from flexgait_bringup.parameter_set import ParameterSet
+    from flexgait_bringup.verbs.optimize import _check_periods
+
+    class Objective:                      # the one method _check_periods asks of a WalkObjective
+        def parameter_set(self, z):
+            return ParameterSet.load("self_selected")
+
+    z = np.zeros(3)
+    verdicts = {}
+    ok, r = _check_periods(Objective(), z, 2, "nominal", verdicts)
+    v = verdicts[z.tobytes()]
+    # three walks (x 1 and two factors) at half, at and at double the shipped 2 ms period
+    assert r == "nominal" and v["members_per_period"] == 3
+    assert set(v["falls"]) == {"0.001", "0.002", "0.004"} and all(m == 3 for _, m in v["falls"].values())
+    assert ok == v["ok"] and ok == (v["reason"] == "")
+    assert set(v["d_heading_speed_m_s"]) == {"0.001", "0.004"}

@@ -53,6 +53,13 @@ def add_arguments(p) -> None:
                         "spread evenly over +-0.5 %% (it acts in the first second only), and every walk must pass: "
                         "a gait that walks on one rounding of its start and falls on another is refused "
                         "(not with --switch-from, whose walks start from the other set)")
+    p.add_argument("--check-periods", type=int, default=0, metavar="N",
+                   help="the check also walks the candidate 10 s at its planner period and at half and double "
+                        "it, each with the initial speed x 1 and x N (even) factors over +-0.5 %%, and refuses it "
+                        "if the halved or doubled period has more falls or moves the ensemble mean of cadence by "
+                        "more than 2 steps/min or of the heading speed by more than 0.02 m/s (the gait must not "
+                        "hang on the planner's discretization; docs/PLANNER.md). The walks start from rest: with "
+                        "--switch-from only together with --switch-with-rest")
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
     p.add_argument("--target-cost", type=float, default=None, help="stop once the best cost is at or below this")
     p.add_argument("--model", default="human_3d")
@@ -88,6 +95,19 @@ def _check_ensemble(check_objective, z, n: int, max_turn_deg: float, nominal):
             print(f"  check ensemble: v_init x {f:.4f} fails", flush=True)
             return False, r
     return True, nominal
+
+
+def _check_periods(check_objective, z, n: int, nominal, verdicts: dict):
+    """(the gait passes the planner-period check, ``nominal``); the verdict goes into ``verdicts``."""
+    from ..optimize.rate_check import rate_check
+
+    v = rate_check(check_objective.parameter_set(z), ensemble_factors(n))
+    verdicts[z.tobytes()] = {"members_per_period": n + 1, **v.to_dict()}
+    d = ", ".join(f"{p * 1e3:g} ms {v.d_cadence[p]:+.2f} steps/min {v.d_heading_speed_m_s[p]:+.4f} m/s"
+                  for p in v.d_cadence)
+    print(f"  check periods ({n + 1} walks each): {'passes' if v.ok else 'fails: ' + v.reason} ({d}; falls "
+          + ", ".join(f"{p * 1e3:g} ms {f}/{m}" for p, (f, m) in v.falls.items()) + ")", flush=True)
+    return v.ok, nominal
 
 
 def main(args) -> int:
@@ -166,6 +186,12 @@ def main(args) -> int:
         print(f"flexgait optimize: --check-ensemble: {args.check_ensemble} is not allowed here (an even count "
               f">= 0, with the check on and without --switch-from)", file=sys.stderr)
         return 2
+    if args.check_periods and ((args.switch_from and not args.switch_with_rest) or args.check_periods < 0
+                               or args.check_periods % 2 or not args.check_duration):
+        print(f"flexgait optimize: --check-periods: {args.check_periods} is not allowed here (an even count "
+              f">= 0, with the check on, and with --switch-from only with --switch-with-rest: it walks the "
+              f"candidate from rest)", file=sys.stderr)
+        return 2
     cfg = EvalConfig(stage=args.stage, duration_s=args.duration, model=args.model, sagittal=args.sagittal,
                      cadence_target=args.cadence if args.cadence else float("nan"),
                      step_length_target=args.step_length if args.step_length else float("nan"),
@@ -178,6 +204,7 @@ def main(args) -> int:
               file=sys.stderr)
         return 2
     checks: dict = {}
+    period_verdicts: dict = {}
     accept = None
     if args.check_duration > 0:
         # a switch-in optimization checks the first switch (or, with --check-all-switches, every
@@ -197,9 +224,14 @@ def main(args) -> int:
                 ok, r = _check_ensemble(check_objective, z, args.check_ensemble, args.max_turn_deg, r)
                 checks[z.tobytes()] = r
                 turned = _turned(r, args.max_turn_deg)
+            period_fail = False
+            if ok and args.check_periods:
+                ok, r = _check_periods(check_objective, z, args.check_periods, r, period_verdicts)
+                period_fail = not ok
             verdict = (f"falls at {r.fall_time_s:.1f} s" if r.fell else
                        f"turns {r.max_turn_deg:.0f} deg off +x" if turned else
-                       f"walks (at most {r.max_turn_deg:.0f} deg off +x)")
+                       f"walks (at most {r.max_turn_deg:.0f} deg off +x)"
+                       + (", but its gait hangs on the planner's period" if period_fail else ""))
             print(f"  check {args.check_duration:g} s: {verdict} (cost {result.cost:.4f})", flush=True)
             return ok
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -223,6 +255,7 @@ def main(args) -> int:
                 cores=backend.workers, backend=backend.name, code_version=version,
                 check=(checks[st.best_z.tobytes()].to_dict() if st.best_z.tobytes() in checks else None),
                 rejected_by_check=st.rejected, check_ensemble=args.check_ensemble,
+                check_periods=period_verdicts.get(st.best_z.tobytes()) if args.check_periods else None,
                 started_from=started_from, sigma0=args.sigma,
                 target={"cadence_steps_per_min": args.cadence, "step_length_m": args.step_length}
                 if args.stage == "target" else None, sagittal=args.sagittal,

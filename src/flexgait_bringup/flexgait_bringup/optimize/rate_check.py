@@ -1,0 +1,109 @@
+"""Does a gait depend on the planner's period? Ensembles of short walks at the default period and
+at half and double it, compared by their means (docs/PLANNER.md, "The planner's rate").
+
+One 10 s walk is a poor witness: 0.5 % changes of the initial speed (it acts in the first second
+only) move its measures by about as much as the period does. So each period walks an ensemble
+(the same initial-speed factors for every period), and the means are compared with the tolerance
+the paper uses for "walking at a gait" (eq. 15): 2 steps/min in cadence and 0.02 m/s in speed,
+here the heading speed (the mean of v . heading, what the original's speed measure averages),
+and no more falls than the default period has.
+
+``bench/planner_rate.py`` prints the study; ``flexgait optimize --check-periods N`` refuses a
+candidate that fails it.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .costs import DELTA_CAD_STEPS_PER_MIN, DELTA_V_M_S
+
+# the per-walk measures over the last half of the walk, in this order
+KEYS = ("cadence_steps_per_min", "step_length_m", "speed_m_s", "heading_speed_m_s", "travel_direction_deg")
+# the paper's margins of eq. 15 (costs.py), the speed one applied to the heading speed
+CADENCE_TOLERANCE = DELTA_CAD_STEPS_PER_MIN
+SPEED_TOLERANCE_M_S = DELTA_V_M_S
+
+
+def period_walk(ps, period_s: float, v_scale: float, duration_s: float, pathways=None):
+    """(fell, measures in KEYS order over [duration/2, duration], wall s per simulated s) of one
+    in-process walk of the parameter set ``ps`` with the planner's heavy part every ``period_s``
+    and the initial speed scaled by ``v_scale``; the direction of travel is given as its size
+    (the model has no heading goal: left and right alike)."""
+    from ..inprocess import InProcessRunner
+
+    # a new set: the sections are replaced, never changed in place, so the caller's stays as it was
+    ps = dataclasses.replace(ps, planner=ps.planner.with_constants(planner_period_s=float(period_s)),
+                             control=ps.control.replace(initial_speed_m_s=ps.control.initial_speed_m_s * v_scale))
+    kw = {"pathways": pathways} if pathways is not None else {}
+    res = InProcessRunner(ps, **kw).run(duration_s)
+    w = res.measures.window_stats(duration_s / 2, duration_s)
+    m = [float(w[k]) for k in KEYS]
+    m[4] = abs(m[4])
+    return bool(res.fell), m, res.wall_s / res.duration_s
+
+
+def mean_se(rows):
+    """Mean and standard error of the mean per measure over the (fell, measures) rows that walk."""
+    a = np.array([m for fell, m in rows if not fell], float)
+    if len(a) < 2:
+        return np.full(len(KEYS), math.nan), np.full(len(KEYS), math.nan)
+    return a.mean(0), a.std(0, ddof=1) / math.sqrt(len(a))
+
+
+@dataclass
+class RateVerdict:
+    ok: bool
+    default_period_s: float
+    # per period [s]: falls, members, and the differences of the cadence and heading-speed means
+    # from the default period's
+    falls: dict = field(default_factory=dict)
+    d_cadence: dict = field(default_factory=dict)
+    d_heading_speed_m_s: dict = field(default_factory=dict)
+    reason: str = ""
+
+    def to_dict(self) -> dict:
+        return {"ok": self.ok, "default_period_s": self.default_period_s, "reason": self.reason,
+                "falls": {f"{k:g}": v for k, v in self.falls.items()},
+                "d_cadence_steps_per_min": {f"{k:g}": v for k, v in self.d_cadence.items()},
+                "d_heading_speed_m_s": {f"{k:g}": v for k, v in self.d_heading_speed_m_s.items()}}
+
+
+def judge(ensembles: dict, default_period_s: float) -> RateVerdict:
+    """The verdict on ensembles {period_s: [(fell, measures), ...]}: every other period has no more
+    falls than the default and its cadence and heading-speed means within the tolerances of the
+    default's (a difference that is not a number, too few walkers, fails)."""
+    ref, _ = mean_se(ensembles[default_period_s])
+    v = RateVerdict(ok=True, default_period_s=default_period_s)
+    ref_falls = sum(f for f, _ in ensembles[default_period_s])
+    reasons = []
+    for p, rows in ensembles.items():
+        falls = sum(f for f, _ in rows)
+        v.falls[p] = [falls, len(rows)]
+        if p == default_period_s:
+            continue
+        m, _ = mean_se(rows)
+        dc, dv = float(m[0] - ref[0]), float(m[3] - ref[3])
+        v.d_cadence[p], v.d_heading_speed_m_s[p] = dc, dv
+        if falls > ref_falls:
+            reasons.append(f"{p * 1e3:g} ms: {falls} of {len(rows)} walks fall (the default {ref_falls})")
+        if not abs(dc) <= CADENCE_TOLERANCE:
+            reasons.append(f"{p * 1e3:g} ms: cadence {dc:+.2f} steps/min")
+        if not abs(dv) <= SPEED_TOLERANCE_M_S:
+            reasons.append(f"{p * 1e3:g} ms: heading speed {dv:+.4f} m/s")
+    v.ok = not reasons
+    v.reason = "; ".join(reasons)
+    return v
+
+
+def rate_check(ps, factors, duration_s: float = 10.0, periods_s=None) -> RateVerdict:
+    """Walk ``ps`` at its planner period and at half and double it (or ``periods_s``, the default
+    included), each with the initial speed scaled by 1 and by every factor, serially, and judge."""
+    default = float(ps.planner.constants["planner_period_s"])
+    periods = periods_s or (default / 2, default, default * 2)
+    scales = [1.0] + [float(f) for f in factors]
+    ensembles = {float(p): [period_walk(ps, p, s, duration_s)[:2] for s in scales] for p in periods}
+    return judge(ensembles, default)
