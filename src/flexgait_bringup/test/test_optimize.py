@@ -458,3 +458,11 @@ def test_the_period_check_of_the_optimizer_records_its_verdict():
     assert set(v["falls"]) == {"0.001", "0.002", "0.004"} and all(m == 3 for _, m in v["falls"].values())
     assert ok == v["ok"] and ok == (v["reason"] == "")
     assert set(v["d_heading_speed_m_s"]) == {"0.001", "0.004"}
+    # the optimizer runs the check's walks on its pool: every walk is deterministic, so the same verdict
+    pool = LocalPoolBackend(ShiftedEllipsoid(CENTER), 2)     # any picklable objective: run() does not use it
+    try:
+        on_pool = {}
+        _check_periods(Objective(), z, 2, "nominal", on_pool, pool.run)
+    finally:
+        pool.close()
+    assert on_pool == verdicts

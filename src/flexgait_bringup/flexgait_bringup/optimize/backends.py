@@ -20,6 +20,10 @@ class SerialBackend:
     def map(self, vectors) -> list:
         return [self.objective(v) for v in vectors]
 
+    def run(self, fn, jobs) -> list:
+        """``[fn(job) for job in jobs]`` (a picklable top-level ``fn``), in input order."""
+        return [fn(j) for j in jobs]
+
     def close(self) -> None:
         pass
 
@@ -50,6 +54,10 @@ class LocalPoolBackend:
 
     def map(self, vectors) -> list:
         return self.pool.map(_call, list(vectors), chunksize=1)
+
+    def run(self, fn, jobs) -> list:
+        """``[fn(job) for job in jobs]`` on the pool's processes (idle between generations), in input order."""
+        return self.pool.map(fn, list(jobs), chunksize=1)
 
     def close(self) -> None:
         self.pool.close()
@@ -95,6 +103,11 @@ class RayBackend:
         vectors = list(vectors)
         refs = [self.actors[i % len(self.actors)].evaluate.remote(v) for i, v in enumerate(vectors)]
         return self.ray.get(refs)
+
+    def run(self, fn, jobs) -> list:
+        """``[fn(job) for job in jobs]`` as Ray tasks, in input order."""
+        task = self.ray.remote(num_cpus=1)(fn)
+        return self.ray.get([task.remote(j) for j in jobs])
 
     def close(self) -> None:
         for a in self.actors:

@@ -99,11 +99,20 @@ def judge(ensembles: dict, default_period_s: float) -> RateVerdict:
     return v
 
 
-def rate_check(ps, factors, duration_s: float = 10.0, periods_s=None) -> RateVerdict:
+def _walk_job(job):
+    ps, period_s, v_scale, duration_s = job
+    return period_walk(ps, period_s, v_scale, duration_s)[:2]
+
+
+def rate_check(ps, factors, duration_s: float = 10.0, periods_s=None, run=None) -> RateVerdict:
     """Walk ``ps`` at its planner period and at half and double it (or ``periods_s``, the default
-    included), each with the initial speed scaled by 1 and by every factor, serially, and judge."""
+    included), each with the initial speed scaled by 1 and by every factor, and judge.
+    ``run(fn, jobs)`` maps the walks (an optimizer backend's ``run``; default: serially here)."""
     default = float(ps.planner.constants["planner_period_s"])
-    periods = periods_s or (default / 2, default, default * 2)
+    periods = [float(p) for p in (periods_s or (default / 2, default, default * 2))]
     scales = [1.0] + [float(f) for f in factors]
-    ensembles = {float(p): [period_walk(ps, p, s, duration_s)[:2] for s in scales] for p in periods}
+    jobs = [(ps, p, s, duration_s) for p in periods for s in scales]
+    rows = (run or (lambda fn, js: [fn(j) for j in js]))(_walk_job, jobs)
+    n = len(scales)
+    ensembles = {p: [tuple(r) for r in rows[i * n:(i + 1) * n]] for i, p in enumerate(periods)}
     return judge(ensembles, default)

@@ -97,11 +97,12 @@ def _check_ensemble(check_objective, z, n: int, max_turn_deg: float, nominal):
     return True, nominal
 
 
-def _check_periods(check_objective, z, n: int, nominal, verdicts: dict):
-    """(the gait passes the planner-period check, ``nominal``); the verdict goes into ``verdicts``."""
+def _check_periods(check_objective, z, n: int, nominal, verdicts: dict, run=None):
+    """(the gait passes the planner-period check, ``nominal``); the verdict goes into ``verdicts``;
+    ``run(fn, jobs)`` maps the check's walks (the backend's, whose workers wait between generations)."""
     from ..optimize.rate_check import rate_check
 
-    v = rate_check(check_objective.parameter_set(z), ensemble_factors(n))
+    v = rate_check(check_objective.parameter_set(z), ensemble_factors(n), run=run)
     verdicts[z.tobytes()] = {"members_per_period": n + 1, **v.to_dict()}
     d = ", ".join(f"{p * 1e3:g} ms {v.d_cadence[p]:+.2f} steps/min {v.d_heading_speed_m_s[p]:+.4f} m/s"
                   for p in v.d_cadence)
@@ -226,7 +227,7 @@ def main(args) -> int:
                 turned = _turned(r, args.max_turn_deg)
             period_fail = False
             if ok and args.check_periods:
-                ok, r = _check_periods(check_objective, z, args.check_periods, r, period_verdicts)
+                ok, r = _check_periods(check_objective, z, args.check_periods, r, period_verdicts, backend.run)
                 period_fail = not ok
             verdict = (f"falls at {r.fall_time_s:.1f} s" if r.fell else
                        f"turns {r.max_turn_deg:.0f} deg off +x" if turned else
