@@ -424,6 +424,20 @@ def test_the_rate_check_uses_the_paper_margins_on_the_ensemble_means():
                      0.002).ok
 
 
+def test_the_selection_form_of_the_rate_check_adds_the_standard_error():
+    from flexgait_bringup.optimize.rate_check import judge
+
+    # members at heading speed c +- 0.001 (ten of them): each mean's standard error is
+    # 0.001 sqrt(10/9) / sqrt(10) = 0.001/3, the difference's sqrt(2) times that, 0.000471;
+    # a 0.0198 m/s difference passes on its mean and fails once one standard error is added
+    ens = {0.002: _ensemble(10, 0, 110.0, 1.2), 0.004: _ensemble(10, 0, 110.0, 1.2198)}
+    se = math.sqrt(2) * 0.001 / 3
+    assert judge(ens, 0.002).ok
+    bad = judge(ens, 0.002, se_factor=1.0)
+    assert not bad.ok and f"(+- {se:.4f})" in bad.reason
+    assert judge({0.002: ens[0.002], 0.004: _ensemble(10, 0, 110.0, 1.2 + 0.0199 - se)}, 0.002, se_factor=1.0).ok
+
+
 def test_a_period_walk_at_the_default_period_is_the_plain_walk_and_leaves_the_set_alone():
     from flexgait_bringup.inprocess import InProcessRunner
     from flexgait_bringup.optimize.rate_check import period_walk
@@ -454,7 +468,7 @@ def test_the_period_check_of_the_optimizer_records_its_verdict():
     ok, r = _check_periods(Objective(), z, 2, "nominal", verdicts)
     v = verdicts[z.tobytes()]
     # three walks (x 1 and two factors) at half, at and at double the shipped 2 ms period
-    assert r == "nominal" and v["members_per_period"] == 3
+    assert r == "nominal" and v["members_per_period"] == 3 and v["se_factor"] == 1.0
     assert set(v["falls"]) == {"0.001", "0.002", "0.004"} and all(m == 3 for _, m in v["falls"].values())
     assert ok == v["ok"] and ok == (v["reason"] == "")
     assert set(v["d_heading_speed_m_s"]) == {"0.001", "0.004"}

@@ -9,7 +9,8 @@ here the heading speed (the mean of v . heading, what the original's speed measu
 and no more falls than the default period has.
 
 ``bench/planner_rate.py`` prints the study; ``flexgait optimize --check-periods N`` refuses a
-candidate that fails it.
+candidate that fails it, with one standard error added to each difference (SELECTION_SE_FACTOR):
+a candidate picked because one ensemble passed by the means alone failed on another (docs/PLANNER.md).
 """
 from __future__ import annotations
 
@@ -26,6 +27,8 @@ KEYS = ("cadence_steps_per_min", "step_length_m", "speed_m_s", "heading_speed_m_
 # the paper's margins of eq. 15 (costs.py), the speed one applied to the heading speed
 CADENCE_TOLERANCE = DELTA_CAD_STEPS_PER_MIN
 SPEED_TOLERANCE_M_S = DELTA_V_M_S
+# the optimizer's check: |difference| + this many combined standard errors within the tolerance
+SELECTION_SE_FACTOR = 1.0
 
 
 def period_walk(ps, period_s: float, v_scale: float, duration_s: float, pathways=None):
@@ -72,11 +75,14 @@ class RateVerdict:
                 "d_heading_speed_m_s": {f"{k:g}": v for k, v in self.d_heading_speed_m_s.items()}}
 
 
-def judge(ensembles: dict, default_period_s: float) -> RateVerdict:
+def judge(ensembles: dict, default_period_s: float, se_factor: float = 0.0) -> RateVerdict:
     """The verdict on ensembles {period_s: [(fell, measures), ...]}: every other period has no more
     falls than the default and its cadence and heading-speed means within the tolerances of the
-    default's (a difference that is not a number, too few walkers, fails)."""
-    ref, _ = mean_se(ensembles[default_period_s])
+    default's (a difference that is not a number, too few walkers, fails). With ``se_factor`` k > 0
+    a difference d must satisfy |d| + k se <= tolerance, se the two means' combined standard error:
+    a selection (the optimizer's check) then does not pick candidates because their ensemble's
+    noise happened to favour them."""
+    ref, ref_se = mean_se(ensembles[default_period_s])
     v = RateVerdict(ok=True, default_period_s=default_period_s)
     ref_falls = sum(f for f, _ in ensembles[default_period_s])
     reasons = []
@@ -85,15 +91,17 @@ def judge(ensembles: dict, default_period_s: float) -> RateVerdict:
         v.falls[p] = [falls, len(rows)]
         if p == default_period_s:
             continue
-        m, _ = mean_se(rows)
+        m, se = mean_se(rows)
         dc, dv = float(m[0] - ref[0]), float(m[3] - ref[3])
+        sc = se_factor * math.hypot(se[0], ref_se[0]) if se_factor else 0.0
+        sv = se_factor * math.hypot(se[3], ref_se[3]) if se_factor else 0.0
         v.d_cadence[p], v.d_heading_speed_m_s[p] = dc, dv
         if falls > ref_falls:
             reasons.append(f"{p * 1e3:g} ms: {falls} of {len(rows)} walks fall (the default {ref_falls})")
-        if not abs(dc) <= CADENCE_TOLERANCE:
-            reasons.append(f"{p * 1e3:g} ms: cadence {dc:+.2f} steps/min")
-        if not abs(dv) <= SPEED_TOLERANCE_M_S:
-            reasons.append(f"{p * 1e3:g} ms: heading speed {dv:+.4f} m/s")
+        if not abs(dc) + sc <= CADENCE_TOLERANCE:
+            reasons.append(f"{p * 1e3:g} ms: cadence {dc:+.2f}" + (f" (+- {sc:.2f})" if se_factor else "") + " steps/min")
+        if not abs(dv) + sv <= SPEED_TOLERANCE_M_S:
+            reasons.append(f"{p * 1e3:g} ms: heading speed {dv:+.4f}" + (f" (+- {sv:.4f})" if se_factor else "") + " m/s")
     v.ok = not reasons
     v.reason = "; ".join(reasons)
     return v
@@ -104,7 +112,7 @@ def _walk_job(job):
     return period_walk(ps, period_s, v_scale, duration_s)[:2]
 
 
-def rate_check(ps, factors, duration_s: float = 10.0, periods_s=None, run=None) -> RateVerdict:
+def rate_check(ps, factors, duration_s: float = 10.0, periods_s=None, run=None, se_factor: float = 0.0) -> RateVerdict:
     """Walk ``ps`` at its planner period and at half and double it (or ``periods_s``, the default
     included), each with the initial speed scaled by 1 and by every factor, and judge.
     ``run(fn, jobs)`` maps the walks (an optimizer backend's ``run``; default: serially here)."""
@@ -115,4 +123,4 @@ def rate_check(ps, factors, duration_s: float = 10.0, periods_s=None, run=None) 
     rows = (run or (lambda fn, js: [fn(j) for j in js]))(_walk_job, jobs)
     n = len(scales)
     ensembles = {p: [tuple(r) for r in rows[i * n:(i + 1) * n]] for i, p in enumerate(periods)}
-    return judge(ensembles, default)
+    return judge(ensembles, default, se_factor)

@@ -57,7 +57,8 @@ def add_arguments(p) -> None:
                    help="the check also walks the candidate 10 s at its planner period and at half and double "
                         "it, each with the initial speed x 1 and x N (even) factors over +-0.5 %%, and refuses it "
                         "if the halved or doubled period has more falls or moves the ensemble mean of cadence by "
-                        "more than 2 steps/min or of the heading speed by more than 0.02 m/s (the gait must not "
+                        "more than 2 steps/min or of the heading speed by more than 0.02 m/s, one standard error "
+                        "of the difference added (the gait must not "
                         "hang on the planner's discretization; docs/PLANNER.md). The walks start from rest: with "
                         "--switch-from only together with --switch-with-rest")
     p.add_argument("--resume", action="store_true", help="continue from OUT.ckpt")
@@ -100,10 +101,10 @@ def _check_ensemble(check_objective, z, n: int, max_turn_deg: float, nominal):
 def _check_periods(check_objective, z, n: int, nominal, verdicts: dict, run=None):
     """(the gait passes the planner-period check, ``nominal``); the verdict goes into ``verdicts``;
     ``run(fn, jobs)`` maps the check's walks (the backend's, whose workers wait between generations)."""
-    from ..optimize.rate_check import rate_check
+    from ..optimize.rate_check import SELECTION_SE_FACTOR, rate_check
 
-    v = rate_check(check_objective.parameter_set(z), ensemble_factors(n), run=run)
-    verdicts[z.tobytes()] = {"members_per_period": n + 1, **v.to_dict()}
+    v = rate_check(check_objective.parameter_set(z), ensemble_factors(n), run=run, se_factor=SELECTION_SE_FACTOR)
+    verdicts[z.tobytes()] = {"members_per_period": n + 1, "se_factor": SELECTION_SE_FACTOR, **v.to_dict()}
     d = ", ".join(f"{p * 1e3:g} ms {v.d_cadence[p]:+.2f} steps/min {v.d_heading_speed_m_s[p]:+.4f} m/s"
                   for p in v.d_cadence)
     print(f"  check periods ({n + 1} walks each): {'passes' if v.ok else 'fails: ' + v.reason} ({d}; falls "
