@@ -107,6 +107,22 @@ def judge(ensembles: dict, default_period_s: float, se_factor: float = 0.0) -> R
     return v
 
 
+def check_periods_of(ps, periods_s=None) -> list[float]:
+    """The periods [s] the check walks: ``periods_s``, or half, one and two times the set's planner
+    period. ValueError naming the period if one is not a whole number of control ticks: the planner
+    would round it silently, and a "halved" 1 ms period would be the default again."""
+    from flexgait_sim.delays import Pathways
+
+    default = float(ps.planner.constants["planner_period_s"])
+    periods = [float(p) for p in (periods_s or (default / 2, default, default * 2))]
+    tick_s = Pathways.load().tick_s
+    for p in periods:
+        if not (p >= tick_s - 1e-12 and abs(p / tick_s - round(p / tick_s)) < 1e-9):
+            raise ValueError(f"a planner period of {p * 1e3:g} ms is not allowed in the period check (a whole "
+                             f"number of {tick_s * 1e3:g} ms control ticks, at least one)")
+    return periods
+
+
 def _walk_job(job):
     ps, period_s, v_scale, duration_s = job
     return period_walk(ps, period_s, v_scale, duration_s)[:2]
@@ -117,7 +133,7 @@ def rate_check(ps, factors, duration_s: float = 10.0, periods_s=None, run=None, 
     included), each with the initial speed scaled by 1 and by every factor, and judge.
     ``run(fn, jobs)`` maps the walks (an optimizer backend's ``run``; default: serially here)."""
     default = float(ps.planner.constants["planner_period_s"])
-    periods = [float(p) for p in (periods_s or (default / 2, default, default * 2))]
+    periods = check_periods_of(ps, periods_s)
     scales = [1.0] + [float(f) for f in factors]
     jobs = [(ps, p, s, duration_s) for p in periods for s in scales]
     rows = (run or (lambda fn, js: [fn(j) for j in js]))(_walk_job, jobs)

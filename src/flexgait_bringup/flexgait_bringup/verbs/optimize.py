@@ -194,6 +194,13 @@ def main(args) -> int:
               f">= 0, with the check on, and with --switch-from only with --switch-with-rest: it walks the "
               f"candidate from rest)", file=sys.stderr)
         return 2
+    if args.check_periods:
+        from ..optimize.rate_check import check_periods_of
+        try:
+            check_periods_of(start)
+        except ValueError as exc:
+            print(f"flexgait optimize: --check-periods: {exc}", file=sys.stderr)
+            return 2
     cfg = EvalConfig(stage=args.stage, duration_s=args.duration, model=args.model, sagittal=args.sagittal,
                      cadence_target=args.cadence if args.cadence else float("nan"),
                      step_length_target=args.step_length if args.step_length else float("nan"),
