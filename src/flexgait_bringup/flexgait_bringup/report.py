@@ -98,7 +98,8 @@ def summary_text(s: dict) -> str:
 
     return (f"{head}; simulated {f('duration_s', ' s', '{:.2f}')}, distance {f('distance_m', ' m', '{:.2f}')}\n"
             f"last 10 s: cadence {f('cadence_steps_per_min', ' steps/min', '{:.1f}')}, step length "
-            f"{f('step_length_m', ' m')}, speed {f('speed_m_s', ' m/s')} (along +x)\n"
+            f"{f('step_length_m', ' m')}, speed {f('speed_m_s', ' m/s')} along +x, "
+            f"{f('heading_speed_m_s', ' m/s')} along the heading\n"
             f"heading: direction of travel at most {f('max_turn_deg', ' deg', '{:.0f}')} off +x over any 10 s"
             f"{'; ' + str(s['recontacts']) + ' same-foot re-contacts (not counted as steps)' if s.get('recontacts') else ''}\n"
             f"bag: {s.get('bag') or 'not recorded'}")

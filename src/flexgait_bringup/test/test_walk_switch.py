@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 
@@ -175,3 +176,16 @@ def test_library_targets_lists_a_target_outside_the_region_as_refused(capsys):
     row = json.loads(capsys.readouterr().out)["rows"][0]
     assert (row["cadence_target"], row["step_length_target"]) == (104.0, 0.72)
     assert "outside the region" in row["refused"] and "rest_fell" not in row
+
+
+def test_the_walk_summary_names_both_speeds():
+    from flexgait_bringup.report import summary_text
+
+    # x speed is progress along +x, the heading speed the gait's own speed (GaitMeasures.window_stats);
+    # a walk 30 deg off +x at 1.2 m/s along its heading makes 1.2 cos 30 deg = 1.039 m/s along +x
+    text = summary_text({"fell": False, "duration_s": 30.0, "distance_m": 31.2, "cadence_steps_per_min": 110.0,
+                         "step_length_m": 0.65, "speed_m_s": 1.2 * math.cos(math.radians(30.0)),
+                         "heading_speed_m_s": 1.2, "max_turn_deg": 30.0})
+    assert "speed 1.039 m/s along +x, 1.200 m/s along the heading" in text
+    # a summary without it (a bag recorded before it existed) says n/a rather than failing
+    assert "n/a along the heading" in summary_text({"fell": False, "speed_m_s": 1.0})

@@ -257,12 +257,13 @@ class GaitMeasures:
         return float(np.max(np.abs(d))) if d.size else float("nan")
 
     def summary(self, t_end_s: float, window_s: float = 10.0) -> dict:
-        """The run summary both runners report: distance, the per-step means over the last
-        ``window_s`` (cadence, step length, x speed), the original measures, the heading drift."""
+        """The run summary both runners report: distance, the means over the last ``window_s``
+        (cadence, step length, x speed, heading speed), the original measures, the heading drift."""
         w = self.window_stats(max(0.0, t_end_s - window_s), t_end_s)
         turn = self.max_travel_deviation_rad()
         return {"distance_m": self.distance_m, "cadence_steps_per_min": w["cadence_steps_per_min"],
                 "step_length_m": w["step_length_m"], "speed_m_s": w["speed_m_s"],
+                "heading_speed_m_s": w["heading_speed_m_s"],
                 "original_measures": {"mean_speed_m_s": self.mean_speed_m_s,
                                       "mean_step_length_m": self.mean_step_length_m,
                                       "cadence_steps_per_min": self.cadence_steps_per_min,
