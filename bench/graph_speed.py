@@ -14,7 +14,6 @@ The wall time of a graph run counts from the plant's first tick to its last (sta
 shutdown of the processes are reported separately).
 """
 import argparse
-import json
 import pathlib
 import tempfile
 import time

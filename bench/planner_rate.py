@@ -22,7 +22,6 @@ Usage: python bench/planner_rate.py [--params FILE] [--duration 10] [--members 3
                                     [--delay-plus descending ascending]
 """
 import argparse
-import math
 import os
 from concurrent.futures import ProcessPoolExecutor
 
