@@ -53,7 +53,7 @@ from flexgait_sim.delays import gather_delayed
 from flexgait_sim.gait_measures import DEBOUNCE_S
 from flexgait_sim.packed_args import Pack, f64_1d, f64_2d, i64_1d
 from flexgait_sim.plant import SA_TRUNK_VEL
-from flexgait_sim.plant import _muscles_part, _tick_head, _tick_tail
+from flexgait_sim.plant import _muscles_part, _muscles_part_own, _tick_head, _tick_tail
 from flexgait_sim.plant import _tick as _plant_tick
 from flexgait_spinal.cord import R_TOTAL, _spinal_step_packed
 from flexgait_supraspinal.fsm import S0, S1, S2, S3, next_state
@@ -336,7 +336,7 @@ def _copy_rows(src, src_rows, dst, dst_rows, j0, j1):
 
 
 @kernel(nogil=True)
-def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, split, phi_buf):
+def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, split, own):
     """The planner's and the spinal cord's part of ticks k0 ... < k_end, on their own thread,
     with ``_body_ticks`` on another: tick k may run once the body has done tick k - 1, so that
     the planner has the sample of k - 1 (a one-tick ascending delay) and the cord that of k - 2
@@ -372,7 +372,7 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plan
             while True:
                 if load_acquire(S, S_GO) >= k:
                     if compare_exchange(S, S_CLAIM, k - 1, k):
-                        _muscles_part(plant_P, C[C_PLANT_DT], split, sp_out.shape[1], phi_buf)
+                        _muscles_part_own(plant_P, C[C_PLANT_DT], split, sp_out.shape[1], own)
                         store_release(S, S_DONE, k)
                     break
                 if load_acquire(S, S_BODY_DONE) >= k or load_acquire(S, S_BODY_END) < k:
@@ -439,7 +439,10 @@ class FusedLoop:
         nj = pt._kargs[5].shape[0]                                   # the joints _advance works on
         self.split = pt.layout.n_muscles // 2 if threads == 2 else 0
         self._phi_buf_body = pt._kargs[21][11, :nj]
-        self._phi_buf_nervous = np.zeros(nj)
+        # the nervous side integrates its muscles in memory of its own (plant._muscles_part_own),
+        # not in the plant's arrays, where the two ranges meet inside cache lines that both threads
+        # would write at every sub-step (docs/TIMING.md, "Two threads": 2-7 % a tick)
+        self._own_nervous = np.zeros((8, max(pt.layout.n_muscles, nj)))
         n_al = pl.period_ticks + 1
         self.alphas = np.zeros((n_al, 4))
         for d in range(1, n_al):
@@ -543,7 +546,7 @@ class FusedLoop:
         def nervous_side():
             try:
                 _nervous_ticks(k0, k_end, self._fn, spinal_P, heavy_l, heavy_r, self._pack.P, IA, self.FA, S,
-                               plant_P, split, self._phi_buf_nervous)
+                               plant_P, split, self._own_nervous)
             except BaseException as exc:   # an exception, not a stop code: release the body, re-raise below
                 failed.append(exc)
                 S[S_NERVOUS_END] = k0 - 2

@@ -214,6 +214,29 @@ def _muscles_part(P, dt, i0, i1, phi_buf):
 
 
 @kernel
+def _muscles_part_own(P, dt, i0, i1, own):
+    """:func:`_muscles_part` in the calling thread's own memory ``own`` (8 rows of at least
+    max(muscles, joints): A, l_ce, the l_MTU buffer, the joints and four work rows), with the
+    range's A and l_ce copied in and back: the same operations on the same values, so the same
+    bits, without the two threads writing the cache lines where their muscle ranges meet."""
+    W = f64_2d(P, 19)
+    A, l_ce = f64_1d(P, 11), f64_1d(P, 12)
+    nm = A.shape[0]
+    nj = i64_1d(P, 5).shape[0]
+    e = _TICK_EXTRA
+    a_own, l_own = own[0, :nm], own[1, :nm]
+    for i in range(i0, i1):
+        a_own[i] = A[i]
+        l_own[i] = l_ce[i]
+    integrate_muscles_range(a_own, l_own, f64_1d(P, 13), W[5, :nj], W[7, :nj], dt, P[e + 3],
+                            f64_2d(P, 14), i64_2d(P, 15), i64_2d(P, 16), f64_3d(P, 17), f64_1d(P, 18),
+                            own[2, :nm], f64_2d(P, 20), own[3, :nj], own[4:8], i0, i1)
+    for i in range(i0, i1):
+        A[i] = a_own[i]
+        l_ce[i] = l_own[i]
+
+
+@kernel
 def _tick_tail(P, dt):
     """The rest of _tick after _tick_head and _muscles_part: prepare the coming step (mode 3)."""
     _advance_packed(P, 3, dt)

@@ -259,31 +259,46 @@ def test_the_stage_timers_are_off_and_the_physics_does_not_depend_on_them(params
     assert np.array_equal(a.data.qpos, b.data.qpos) and np.array_equal(a.l_ce, b.l_ce)
 
 
-def test_a_tick_in_parts_equals_the_whole_tick():
+@pytest.mark.parametrize("own_memory", [False, True])
+def test_a_tick_in_parts_equals_the_whole_tick(own_memory):
     # the two-thread loop runs a plant tick as _tick_head, the muscles in two ranges (in any order,
-    # possibly on two threads) and _tick_tail; the muscles are independent, so every array of the
-    # plant must end each tick with the bits of _tick itself
-    from flexgait_sim.plant import _muscles_part, _tick, _tick_head, _tick_tail
+    # possibly on two threads; the second thread's range in memory of its own with own_memory)
+    # and _tick_tail; the muscles are independent, so every array of the plant must end each tick
+    # with the bits of _tick itself (but for the muscle integration's scratch rows, which the own
+    # memory replaces for its range)
+    from flexgait_sim.plant import _muscles_part, _muscles_part_own, _tick, _tick_head, _tick_tail
 
     a, b = Plant(), Plant()
     for p in (a, b):
         p.reset(initial_speed=1.2)
     rng = np.random.default_rng(3)
     n = a.layout.n_muscles
-    phi_other = np.zeros(b._kargs[5].shape[0])
+    nj = b._kargs[5].shape[0]
+    phi_other = np.zeros(nj)
+    own = np.full((8, max(n, nj)), np.nan)     # nan: a value read before it is written would show
+
+    def second_range():
+        if own_memory:
+            _muscles_part_own(b._pack.P, b.dt, 11, n, own)
+        else:
+            _muscles_part(b._pack.P, b.dt, 11, n, phi_other)
+
     for k in range(1, 301):
         stim = rng.uniform(0.01, 0.6, n)
         t = k * a.dt
         _tick(a._pack.P, stim, t, a.dt)
         _tick_head(b._pack.P, stim, t, b.dt)
         if k % 2:      # either half first
-            _muscles_part(b._pack.P, b.dt, 0, 11, b._kargs[21][11, :phi_other.size])
-            _muscles_part(b._pack.P, b.dt, 11, n, phi_other)
+            _muscles_part(b._pack.P, b.dt, 0, 11, b._kargs[21][11, :nj])
+            second_range()
         else:
-            _muscles_part(b._pack.P, b.dt, 11, n, phi_other)
-            _muscles_part(b._pack.P, b.dt, 0, 11, b._kargs[21][11, :phi_other.size])
+            second_range()
+            _muscles_part(b._pack.P, b.dt, 0, 11, b._kargs[21][11, :nj])
         _tick_tail(b._pack.P, b.dt)
-    for x, y in zip(a._kargs, b._kargs):
+    scratch = [12, 14, 15, 16, 17] if own_memory else []     # W's l_MTU buffer and work rows
+    for i, (x, y) in enumerate(zip(a._kargs, b._kargs)):
         if isinstance(x, np.ndarray):
+            if i == 21:
+                x, y = np.delete(x, scratch, axis=0), np.delete(y, scratch, axis=0)
             assert np.array_equal(x, y, equal_nan=True)
     assert np.array_equal(a.data.qpos, b.data.qpos) and np.array_equal(a.data.qvel, b.data.qvel)
