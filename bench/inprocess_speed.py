@@ -36,9 +36,11 @@ import mujoco
 import numpy as np
 
 from flexgait_bringup import state_snapshot
+from flexgait_bringup.fused_loop import FusedLoop
 from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
+from flexgait_sim.atomics import cycle_count
 from flexgait_sim.mujoco_native import MJ_STEP, address, function_table, replay_inputs
 from flexgait_sim.plant import _tick as plant_tick
 from numba import njit
@@ -257,6 +259,69 @@ def main():
           f"two cores busy (mujoco alone uses one)")
     print("full loop over the repeats: " + ", ".join(f"{dur / t:.1f}x" for t in fulls) + " real time; Python loop: "
           + ", ".join(f"{dur / t:.1f}x" for t in pys))
+    two_thread_timeline(ps, dur)
+
+
+@njit
+def _tsc():
+    return cycle_count()
+
+
+def two_thread_timeline(ps, dur):
+    """Where a two-thread tick's time goes: one walk with the fused loop's time-stamp trace on
+    (FusedLoop.trace: per tick, the nervous side's start, end of planner and cord, start and end
+    of its muscles; the body side's start and end), medians over the heavy-planner and the light
+    ticks, in us from the start of the body's tick."""
+    _tsc()
+    a, t0 = _tsc(), time.perf_counter()
+    time.sleep(0.2)
+    hz = (_tsc() - a) / (time.perf_counter() - t0)
+    n = int(round(dur * 1000)) + 1
+    traces, calls = [], []
+    init, run2 = FusedLoop.__init__, FusedLoop._run_two_threads
+
+    def traced_init(self, *args, **kw):
+        init(self, *args, **kw)
+        self.trace = np.zeros((n, 8), dtype=np.int64)
+        traces.append(self.trace)
+
+    def counted(self, k0, k_end):
+        calls.append(k0)
+        return run2(self, k0, k_end)
+
+    FusedLoop.__init__, FusedLoop._run_two_threads = traced_init, counted
+    try:
+        r = InProcessRunner(ps, threads=2)
+        r.run(0.2)
+        traces.clear()
+        calls.clear()
+        r = InProcessRunner(ps, threads=2)
+        res = r.run(dur, stop_on_fall=False)
+    finally:
+        FusedLoop.__init__, FusedLoop._run_two_threads = init, run2
+    T = traces[0][:res.ticks]
+    first = set(calls)                   # a call's first tick waits for the thread: left out
+    ok = np.array([k not in first and T[k, 5] > 0 and T[k, 7] > 0 for k in range(len(T))])
+    us = 1e6 / hz
+    rel = (T - T[:, 5:6]) * us
+    inside = 0.0
+    for k0, k1 in zip(calls, calls[1:] + [res.ticks]):
+        ends = T[k0:k1, 7]
+        if (ends > 0).any():       # a call's last tick (the one it stops at) has no end stamp
+            inside += (ends[ends > 0][-1] - T[k0, 5]) * us
+    outside = res.wall_s * 1e6 - inside
+    period = int(round(ps.planner.constants["planner_period_s"] / 0.001))
+    parts = []
+    for name, m in (("heavy-planner ticks", ok & (np.arange(len(T)) % period == 0)),
+                    ("light ticks", ok & (np.arange(len(T)) % period != 0))):
+        took = m & (T[:, 4] > 0)
+        parts.append(f"{name} ({m.sum()}): body tick {np.median(rel[m, 7] - rel[m, 6]):.1f}, nervous planner and cord "
+                     f"{np.median(rel[m, 2] - rel[m, 1]):.1f} (from {np.median(rel[m, 1]):.1f}), its half of the muscles "
+                     f"{np.median(rel[took, 3]):.1f}-{np.median(rel[took, 4]):.1f} on {took.sum() / max(m.sum(), 1) * 100:.0f} % "
+                     f"of them")
+    print(f"two threads, timeline of one {dur:g} s walk (median us from the start of the body's tick; the fused "
+          f"loop's trace): " + "; ".join(parts) + f"; outside the compiled ticks (Python between the "
+          f"{len(calls)} fused calls, thread start) {outside / res.ticks:.2f} us a tick")
 
 
 if __name__ == "__main__":

@@ -47,7 +47,8 @@ import threading
 
 import numpy as np
 
-from flexgait_sim.atomics import compare_exchange, cpu_pause, cpu_yield, load_acquire, store_release
+from flexgait_sim.atomics import (compare_exchange, cpu_nap, cpu_pause, cpu_yield, cycle_count, load_acquire,
+                                   store_release)
 from flexgait_sim.compiled import kernel
 from flexgait_sim.delays import gather_delayed
 from flexgait_sim.gait_measures import DEBOUNCE_S
@@ -336,7 +337,7 @@ def _copy_rows(src, src_rows, dst, dst_rows, j0, j1):
 
 
 @kernel(nogil=True)
-def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, split, own):
+def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, split, own, trace):
     """The planner's and the spinal cord's part of ticks k0 ... < k_end, on their own thread,
     with ``_body_ticks`` on another: tick k may run once the body has done tick k - 1, so that
     the planner has the sample of k - 1 (a one-tick ascending delay) and the cord that of k - 2
@@ -347,9 +348,14 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plan
     IA[I_STOP] = STOP_END
     IA[I_ERR] = 0
     IA[I_LAST_TICK] = k0 - 1
+    tracing = trace.shape[0] > 0
     for k in range(k0, k_end):
+        if tracing and k < trace.shape[0]:
+            trace[k, 0] = cycle_count()
         if not _may_start(S, S_BODY_DONE, S_BODY_END, k):
             return
+        if tracing and k < trace.shape[0]:
+            trace[k, 1] = cycle_count()
         # the body's sample of tick k - 1 into the cord's afferent delay line (the cord reads
         # samples of k - 2 and older): copied here, where there is time to spare, so that the
         # body thread, the slower one, writes one ring a tick instead of two
@@ -365,6 +371,8 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plan
             return
         IA[I_LAST_TICK] = k
         store_release(S, S_NERVOUS_DONE, k)
+        if tracing and k < trace.shape[0]:
+            trace[k, 2] = cycle_count()
         if split > 0:
             # then the second half of the body's muscles of tick k, unless the body takes it
             # first (it does when this side is late, as on heavy ticks) or stops before
@@ -372,8 +380,12 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plan
             while True:
                 if load_acquire(S, S_GO) >= k:
                     if compare_exchange(S, S_CLAIM, k - 1, k):
+                        if tracing and k < trace.shape[0]:
+                            trace[k, 3] = cycle_count()
                         _muscles_part_own(plant_P, C[C_PLANT_DT], split, sp_out.shape[1], own)
                         store_release(S, S_DONE, k)
+                        if tracing and k < trace.shape[0]:
+                            trace[k, 4] = cycle_count()
                     break
                 if load_acquire(S, S_BODY_DONE) >= k or load_acquire(S, S_BODY_END) < k:
                     break
@@ -381,7 +393,7 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plan
 
 
 @kernel(nogil=True)
-def _body_ticks(k0, k_end, plant_P, L, S, split, phi_buf):
+def _body_ticks(k0, k_end, plant_P, L, S, split, phi_buf, trace):
     """The plant's part of ticks k0 ... < k_end (and the measures' debounce), with
     ``_nervous_ticks`` on another thread: tick k may run once that side has done tick k - 1 (the
     stimulation of k - 1, all that a one-tick efferent delay needs). Stop reason and last tick as
@@ -392,9 +404,14 @@ def _body_ticks(k0, k_end, plant_P, L, S, split, phi_buf):
     I[I_ERR] = 0
     I[I_LAST_TICK] = k0 - 1
     I[I_N_SAMPLES] = 0
+    tracing = trace.shape[0] > 0
     for k in range(k0, k_end):
+        if tracing and k < trace.shape[0]:
+            trace[k, 5] = cycle_count()
         if not _may_start(S, S_NERVOUS_DONE, S_NERVOUS_END, k):
             return
+        if tracing and k < trace.shape[0]:
+            trace[k, 6] = cycle_count()
         stop = _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows, asc_ring,
                           asc_rows, sample, fall, C, I, F, sd, pts, samples, False, S, split, phi_buf)
         if stop != 0:
@@ -403,6 +420,69 @@ def _body_ticks(k0, k_end, plant_P, L, S, split, phi_buf):
             store_release(S, S_BODY_DONE, I[I_LAST_TICK])
             return
         store_release(S, S_BODY_DONE, k)
+        if tracing and k < trace.shape[0]:
+            trace[k, 7] = cycle_count()
+
+
+# the nervous thread's job board (FusedLoop.job): a job is posted by storing its ticks and then
+# J_POSTED (release); the thread stores J_DONE = that number (release) when it is done. J_POSTED
+# and J_DONE sit a cache line apart, like the counters in S.
+J_POSTED, J_K0, J_K_END, J_QUIT, J_DONE = 0, 1, 2, 3, 8
+J_SIZE = 16
+# a thread waiting for its next job: spins, then yields, then naps (the loop between two jobs is
+# Python's, a few hundred microseconds; between two runs it may be anything)
+SPINS_BEFORE_NAP = 200000
+NAP_US = 50
+
+
+@kernel(inline="always")
+def _wait_for_a_job(spins):
+    if spins < SPINS_BEFORE_YIELD:
+        cpu_pause()
+    elif spins < SPINS_BEFORE_NAP:
+        cpu_yield()
+    else:
+        cpu_nap(NAP_US)
+    return spins + 1
+
+
+@kernel
+def _post_job(job, k0, k_end, quit):
+    """Post the next job (ticks k0 ... < k_end, or the end of the thread with ``quit``); its number."""
+    job[J_K0] = k0
+    job[J_K_END] = k_end
+    job[J_QUIT] = quit
+    n = load_acquire(job, J_POSTED) + 1
+    store_release(job, J_POSTED, n)
+    return n
+
+
+@kernel(nogil=True)
+def _await_job(job, n):
+    """Wait until job ``n`` is done."""
+    spins = 0
+    while load_acquire(job, J_DONE) < n:
+        spins = _wait_a_little(spins)
+
+
+@kernel(nogil=True)
+def _nervous_worker(job, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, split, own, trace):
+    """The nervous thread of one run: _nervous_ticks for each job posted, until one says quit.
+    One thread for all of a run's fused calls: starting and joining a thread for each cost about
+    200 us a call, and a walk makes about four calls a second (it returns at every gait event)."""
+    done = load_acquire(job, J_DONE)
+    while True:
+        spins = 0
+        while load_acquire(job, J_POSTED) == done:
+            spins = _wait_for_a_job(spins)
+        n = load_acquire(job, J_POSTED)
+        if job[J_QUIT] != 0:
+            store_release(job, J_DONE, n)
+            return
+        _nervous_ticks(job[J_K0], job[J_K_END], fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, split, own,
+                       trace)
+        store_release(job, J_DONE, n)
+        done = n
 
 
 class FusedLoop:
@@ -443,6 +523,10 @@ class FusedLoop:
         # not in the plant's arrays, where the two ranges meet inside cache lines that both threads
         # would write at every sub-step (docs/TIMING.md, "Two threads": 2-7 % a tick)
         self._own_nervous = np.zeros((8, max(pt.layout.n_muscles, nj)))
+        self.trace = np.zeros((0, 8), dtype=np.int64)
+        self.job = np.zeros(J_SIZE, dtype=np.int64)
+        self._worker = None
+        self._failed = []
         n_al = pl.period_ticks + 1
         self.alphas = np.zeros((n_al, 4))
         for d in range(1, n_al):
@@ -531,44 +615,58 @@ class FusedLoop:
         return stop
 
     def _run_two_threads(self, k0: int, k_end: int):
-        """_nervous_ticks on a second thread, _body_ticks on this one; then I holds the stop
-        reason and last tick as _run_ticks would leave them. An error of the planner's or the
-        cord's at tick k wins (as in one thread, where it comes first in the tick); the plant may
-        then have done tick k as well (it needed only the stimulation of k - 1): the run ends with
-        the error either way."""
+        """_nervous_ticks on the run's nervous thread (started at the first call, ended by
+        close()), _body_ticks on this one; then I holds the stop reason and last tick as _run_ticks
+        would leave them. An error of the planner's or the cord's at tick k wins (as in one
+        thread, where it comes first in the tick); the plant may then have done tick k as well (it
+        needed only the stimulation of k - 1): the run ends with the error either way."""
         S, I, IA = self.S, self.I, self.IA
         S[S_NERVOUS_DONE] = S[S_BODY_DONE] = S[S_GO] = S[S_CLAIM] = S[S_DONE] = k0 - 1
         S[S_NERVOUS_END] = S[S_BODY_END] = k_end - 1
-        plant_P, spinal_P, heavy_l, heavy_r = self._packs
-        failed = []
-        split = self.split
-
-        def nervous_side():
-            try:
-                _nervous_ticks(k0, k_end, self._fn, spinal_P, heavy_l, heavy_r, self._pack.P, IA, self.FA, S,
-                               plant_P, split, self._own_nervous)
-            except BaseException as exc:   # an exception, not a stop code: release the body, re-raise below
-                failed.append(exc)
-                S[S_NERVOUS_END] = k0 - 2
-        nervous = threading.Thread(target=nervous_side, name="flexgait-nervous-system", daemon=True)
-        nervous.start()
+        if self._worker is None or not self._worker.is_alive():
+            self._start_worker()
+        n = _post_job(self.job, k0, k_end, 0)
         try:
-            _body_ticks(k0, k_end, plant_P, self._pack.P, S, split, self._phi_buf_body)
+            _body_ticks(k0, k_end, self._packs[0], self._pack.P, S, self.split, self._phi_buf_body, self.trace)
         except BaseException:
             S[S_BODY_END] = k0 - 2     # (KeyboardInterrupt at the call's boundary) release the other side
             raise
         finally:
             # the other side ends at the body's last tick (or at once if the body failed before its first)
-            nervous.join()
+            _await_job(self.job, n)
         # the samples the nervous side had no tick left to copy into the cord's delay line
         # (it copies tick k - 1 at its tick k, and ends at most one tick behind the body)
         body_last = int(I[I_LAST_TICK])
         asc, aff = self.asc, self.runner.spinal._aff
         _copy_rows(asc.ring, asc.tick_of_row, aff.ring, aff.tick_of_row, max(k0, body_last - 2), body_last)
-        if failed:
-            raise failed[0]
+        if self._failed:
+            raise self._failed.pop()
         if IA[I_STOP] != STOP_END:
             I[I_STOP], I[I_ERR], I[I_LAST_TICK] = IA[I_STOP], IA[I_ERR], IA[I_LAST_TICK]
+
+    def _start_worker(self):
+        plant_P, spinal_P, heavy_l, heavy_r = self._packs
+        job, S = self.job, self.S
+
+        def nervous_thread():
+            while True:
+                try:
+                    _nervous_worker(job, self._fn, spinal_P, heavy_l, heavy_r, self._pack.P, self.IA, self.FA, S,
+                                    plant_P, self.split, self._own_nervous, self.trace)
+                    return
+                except BaseException as exc:   # an exception, not a stop code: release the body,
+                    self._failed.append(exc)   # end the job, re-raise in _run_two_threads, wait on
+                    S[S_NERVOUS_END] = job[J_K0] - 2
+                    job[J_DONE] = job[J_POSTED]
+        self._worker = threading.Thread(target=nervous_thread, name="flexgait-nervous-system", daemon=True)
+        self._worker.start()
+
+    def close(self):
+        """End the nervous thread, if one runs (InProcessRunner.run calls it when the run ends)."""
+        if self._worker is not None and self._worker.is_alive():
+            _await_job(self.job, _post_job(self.job, 0, 0, 1))
+            self._worker.join()
+        self._worker = None
 
     def raise_error(self, stop: int, tick: int):
         """Raise what the Python loop raises at ``tick`` for the stop reason ``stop`` (an error)."""

@@ -208,50 +208,54 @@ class InProcessRunner:
         tick_s = self.tick_s
         t0 = time.perf_counter()
         k = k0
-        while k < n:
-            while pending and pending[0].t_s <= k * tick_s + 1e-9:
-                c = pending.pop(0)
-                planner.set_control(c.control)
-                applied.append((k, c.label))
-                if on_switch is not None:
-                    on_switch(k, c)
-            if fused is not None and fused.usable():
-                # compiled ticks up to the next scheduled command (fused_loop.py); the tick it
-                # stops at is finished here as the Python loop below would finish it
-                k_end = n if not pending else min(n, _first_tick_at(pending[0].t_s, k, tick_s))
-                stop = fused.run(k, k_end, stop_on_fall=stop_on_fall)
-                last = fused.stopped_at
-                if stop >= STOP_SPINAL:
-                    self.tick = last + 1
-                    fused.raise_error(stop, last + 1)
-                if stop == STOP_MEASURES or stop == STOP_FALL:
-                    s = plant.sample
-                    meas.update(last * tick_s, s[ci] > 0.5, s[ci + 1] > 0.5, plant)
-                if fused.fell_at >= 0:
-                    fall_t = fused.fall_time_s
-                k = last + 1
-                if stop == STOP_FALL:
-                    break
-                continue
-            desc = planner.step(k)
-            spinal.push_descending(k, desc)
-            stim = spinal.step(k, self._stim_buf)
-            eff.push(k, stim)
-            if recorder is not None:
-                recorder.before_tick(k)
-            sample = plant.tick(eff.read(k, self._eff_buf))
-            if recorder is not None:
-                recorder.on_tick(k, sample, stim, desc)
-            spinal.push_afferent(k, sample)
-            planner.push_afferent(k, sample)
-            meas.update(k * tick_s, sample[ci] > 0.5, sample[ci + 1] > 0.5, plant)
-            if on_tick is not None:
-                on_tick(self, sample)
-            k += 1
-            if plant.fallen:
-                fall_t = plant.time
-                if stop_on_fall:
-                    break
+        try:
+            while k < n:
+                while pending and pending[0].t_s <= k * tick_s + 1e-9:
+                    c = pending.pop(0)
+                    planner.set_control(c.control)
+                    applied.append((k, c.label))
+                    if on_switch is not None:
+                        on_switch(k, c)
+                if fused is not None and fused.usable():
+                    # compiled ticks up to the next scheduled command (fused_loop.py); the tick it
+                    # stops at is finished here as the Python loop below would finish it
+                    k_end = n if not pending else min(n, _first_tick_at(pending[0].t_s, k, tick_s))
+                    stop = fused.run(k, k_end, stop_on_fall=stop_on_fall)
+                    last = fused.stopped_at
+                    if stop >= STOP_SPINAL:
+                        self.tick = last + 1
+                        fused.raise_error(stop, last + 1)
+                    if stop == STOP_MEASURES or stop == STOP_FALL:
+                        s = plant.sample
+                        meas.update(last * tick_s, s[ci] > 0.5, s[ci + 1] > 0.5, plant)
+                    if fused.fell_at >= 0:
+                        fall_t = fused.fall_time_s
+                    k = last + 1
+                    if stop == STOP_FALL:
+                        break
+                    continue
+                desc = planner.step(k)
+                spinal.push_descending(k, desc)
+                stim = spinal.step(k, self._stim_buf)
+                eff.push(k, stim)
+                if recorder is not None:
+                    recorder.before_tick(k)
+                sample = plant.tick(eff.read(k, self._eff_buf))
+                if recorder is not None:
+                    recorder.on_tick(k, sample, stim, desc)
+                spinal.push_afferent(k, sample)
+                planner.push_afferent(k, sample)
+                meas.update(k * tick_s, sample[ci] > 0.5, sample[ci + 1] > 0.5, plant)
+                if on_tick is not None:
+                    on_tick(self, sample)
+                k += 1
+                if plant.fallen:
+                    fall_t = plant.time
+                    if stop_on_fall:
+                        break
+        finally:
+            if fused is not None:
+                fused.close()     # its nervous thread, if two threads ran
         wall = time.perf_counter() - t0
         self.tick = k
         if recorder is not None:

@@ -106,6 +106,41 @@ def test_two_threads_end_an_error_of_the_planners_like_one_thread():
 
 
 @two_cpus
+def test_a_runs_nervous_thread_serves_all_its_fused_calls_and_ends_with_the_run():
+    # one thread for the run's fused calls (a walk returns to Python at every gait event), not
+    # one per call; none may outlive the run, whether it ends normally or with an error
+    import threading
+
+    import flexgait_bringup.fused_loop as fl
+
+    started, calls = [], []
+    start, run2 = fl.FusedLoop._start_worker, fl.FusedLoop._run_two_threads
+
+    def counting_start(self):
+        started.append(1)
+        start(self)
+
+    def counting_run(self, k0, k_end):
+        calls.append(k0)
+        run2(self, k0, k_end)
+
+    def nervous_threads():
+        return [t for t in threading.enumerate() if t.name == "flexgait-nervous-system"]
+
+    fl.FusedLoop._start_worker, fl.FusedLoop._run_two_threads = counting_start, counting_run
+    try:
+        InProcessRunner(ParameterSet.load("self_selected"), threads=2).run(3.0)
+        assert len(calls) > 5 and len(started) == 1      # about four calls a second of walking
+        assert not nervous_threads()
+        r, snap = _poisoned_start(2)
+        with pytest.raises(Exception, match="finite"):
+            r.run(2.0, resume=snap, stop_on_fall=False)
+        assert not nervous_threads()
+    finally:
+        fl.FusedLoop._start_worker, fl.FusedLoop._run_two_threads = start, run2
+
+
+@two_cpus
 def test_two_threads_are_refused_without_the_delays_that_allow_them():
     r = InProcessRunner(ParameterSet.load("self_selected"), threads=2)
     r.reset()

@@ -99,3 +99,31 @@ def cpu_yield(typingctx):
         builder.call(cgutils.get_or_insert_function(builder.module, fnty, "sched_yield"), [])
         return context.get_dummy_value()
     return sig, codegen
+
+
+@intrinsic
+def cycle_count(typingctx):
+    """The processor's time-stamp counter (x86 ``rdtsc`` through ``llvm.readcyclecounter``; 0
+    where there is none): for timelines of the two threads' ticks in bench/, never for results."""
+    sig = types.int64()
+
+    def codegen(context, builder, signature, args):
+        fnty = ir.FunctionType(ir.IntType(64), [])
+        return builder.call(cgutils.get_or_insert_function(builder.module, fnty, "llvm.readcyclecounter"), [])
+    return sig, codegen
+
+
+@intrinsic
+def cpu_nap(typingctx, microseconds):
+    """``usleep(microseconds)`` from the C library (by name, as ``cpu_yield``): a thread that has
+    waited long for work that may not come soon stops spinning."""
+    if not isinstance(microseconds, types.Integer):
+        return None
+    sig = types.void(microseconds)
+
+    def codegen(context, builder, signature, args):
+        fnty = ir.FunctionType(ir.IntType(32), [ir.IntType(32)])
+        us = builder.trunc(args[0], ir.IntType(32)) if args[0].type.width > 32 else args[0]
+        builder.call(cgutils.get_or_insert_function(builder.module, fnty, "usleep"), [us])
+        return context.get_dummy_value()
+    return sig, codegen

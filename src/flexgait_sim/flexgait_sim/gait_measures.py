@@ -167,11 +167,23 @@ class GaitMeasures:
         """The 10 ms samples of ticks on which nothing else happened (no contact change, strike or
         onset; the fused loop's, fused_loop.py), in order: each row holds hip_l, hip_r, trunk_ref
         [m] and the trunk velocity [m/s], as ``update`` would have read them from the body."""
-        for row in rows:
-            fwd, _ = heading_axes(row[0:3], row[3:6])
-            trunk = row[6:9]
-            self.x = float(trunk[0])
-            self._take_sample(trunk, row[9:12].copy(), fwd)
+        # heading_axes and _take_sample written out on Python floats (5 us a row through them, 0.5 us
+        # a tick of the in-process loop): the same operations in the same order, so the same bits
+        held = self._held_sl
+        hypot = math.hypot
+        sl, v, vhs, xy = self._sl, self._v, self._vh, self._xy
+        x = self.x
+        for hlx, hly, _, hrx, hry, _, x, y, _, v0, v1, v2 in np.asarray(rows, dtype=float).tolist():
+            dx = hrx - hlx
+            dy = hry - hly
+            n = hypot(dx, dy) or 1.0
+            r0, r1 = dx / n, dy / n
+            vh = v0 * -r1 + v1 * r0 + v2 * 0.0        # _dot3(velocity, forward = (-r1, r0, 0))
+            sl.append(held)
+            v.append(vh)
+            vhs.append(vh)
+            xy.append((x, y))
+        self.x = x
 
     def _heel_strike(self, t_s, leg, points, fwd) -> None:
         # the original's asymmetric alternating step counter (MODEL_REFERENCE 6.1)

@@ -179,3 +179,27 @@ def test_travel_direction_and_heading_invariance(theta_deg):
 
 def test_travel_direction_is_undefined_before_one_window():
     assert math.isnan(walk(Walker(), 5.0).max_travel_deviation_rad())
+
+
+def test_quiet_samples_equal_the_one_by_one_samples_bit_for_bit():
+    # the fused loop hands the 10 ms samples of quiet ticks over in a batch; the batch must give
+    # the values that update() gives for the same body one sample at a time (heading_axes and
+    # _take_sample), to the bit: the in-process runner's results may not depend on the batching
+    from flexgait_sim.gait_measures import heading_axes
+
+    rng = np.random.default_rng(7)
+    rows = rng.normal(0.0, 1.0, (300, 12)) * [0.3, 0.3, 1, 0.3, 0.3, 1, 50, 5, 1, 1.5, 0.5, 0.2]
+    rows[5, 3:5] = rows[5, 0:2]                 # coincident hips: the heading's norm falls back to 1
+    batch, single = GaitMeasures(tick_s=TICK), GaitMeasures(tick_s=TICK)
+    for m in (batch, single):
+        m._held_sl = 0.61
+    batch.quiet_samples(rows)
+    for row in rows:
+        fwd, _ = heading_axes(row[0:3], row[3:6])
+        single.x = float(row[6])
+        single._take_sample(row[6:9], row[9:12].copy(), fwd)
+    def bits(x):
+        return np.asarray(list(x), dtype=float).tobytes()
+    assert bits(batch._v) == bits(single._v) and bits(batch._vh) == bits(single._vh)
+    assert bits(batch._xy) == bits(single._xy) and bits(batch._sl) == bits(single._sl) and batch.x == single.x
+    assert all(type(v) is float for v in batch._vh[-5:])
