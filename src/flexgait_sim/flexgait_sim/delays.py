@@ -28,13 +28,21 @@ def gather_delayed(ring, tick_of_row, delays, tick, initial, out):
     """out[c] = the sample pushed for tick - delays[c] (``initial`` before tick 0); False where one
     is not in the ring (DelayLine.read; also called from other kernels on a DelayLine's arrays)."""
     cap = ring.shape[0]
+    base = tick % cap
     ok = True
     for c in range(ring.shape[1]):
-        k = tick - delays[c]
+        d = delays[c]
+        k = tick - d
         if k < 0:
             out[c] = initial[c]
             continue
-        row = k % cap
+        # k % cap from the tick's row, without an integer division per channel (a third of the
+        # gather's time); a delay outside [0, cap), which DelayLine never builds, takes the division
+        row = base - d
+        if row < 0:
+            row += cap
+        if row < 0 or row >= cap:
+            row = k % cap
         if tick_of_row[row] != k:
             ok = False
             out[c] = np.nan

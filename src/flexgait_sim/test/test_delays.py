@@ -1,0 +1,71 @@
+"""The delay lines (flexgait_sim.delays) against a plain record of everything pushed.
+
+A sample stamped t takes effect at the receiver at exactly t + delay: reading tick t gives channel
+c as pushed for t - d_c, the initial value before tick 0, and an error where that sample has not
+arrived yet or has been overwritten (the ring holds ``capacity`` ticks).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from flexgait_sim.delays import DelayError, DelayLine, gather_delayed
+
+
+def expected_read(pushed: dict, newest: int, capacity: int, delays, initial, tick: int):
+    """What a reader must see at ``tick``: (values, all available), from the record ``pushed``."""
+    out = np.empty(len(delays))
+    ok = True
+    for c, d in enumerate(delays):
+        k = tick - d
+        if k < 0:
+            out[c] = initial[c]
+        elif k <= newest and k > newest - capacity:      # arrived and not yet overwritten
+            out[c] = pushed[k][c]
+        else:
+            out[c] = np.nan
+            ok = False
+    return out, ok
+
+
+@pytest.mark.parametrize("capacity", [None, 19, 32])
+def test_reads_give_each_channel_its_delayed_sample(capacity):
+    rng = np.random.default_rng(11)
+    delays = np.array([0, 1, 2, 4, 9, 17, 17, 3])
+    initial = rng.normal(size=delays.size)
+    line = DelayLine(delays.size, delays, capacity=capacity, initial=initial)
+    pushed = {}
+    checked = {True: 0, False: 0}
+    for tick in range(300):
+        pushed[tick] = rng.normal(size=delays.size)
+        line.push(tick, pushed[tick])
+        # read back at ticks around now: before the run, just delivered, not yet arrived, overwritten
+        for t in (tick, tick + 1, tick - 3, tick + 20, tick - line.capacity + 5, -4):
+            want, ok = expected_read(pushed, tick, line.capacity, delays, initial, t)
+            out = np.empty(delays.size)
+            got_ok = gather_delayed(line.ring, line.tick_of_row, line.delays, t, line.initial, out)
+            assert got_ok == ok
+            np.testing.assert_array_equal(out, want)      # nan where a sample is missing
+            checked[ok] += 1
+            if not ok:
+                with pytest.raises(DelayError, match=f"tick {t} not available"):
+                    line.read(t)
+    assert checked[True] > 500 and checked[False] > 500
+
+
+def test_a_delay_outside_the_ring_reads_like_the_division_would():
+    # DelayLine refuses such delays, but the kernel is also called on other arrays: a delay of
+    # the capacity or more (or below 0) must still read row (tick - d) mod capacity
+    cap, width = 8, 3
+    ring = np.arange(cap * width, dtype=float).reshape(cap, width)
+    rows = np.empty(cap, dtype=np.int64)
+    for t in range(104, 112):                         # the ring holds ticks 104 ... 111
+        rows[t % cap] = t
+    for tick, delays in ((113, [cap + 1, 2, 5]), (110, [-1, 0, 6]), (115, [2 * cap, cap + 7, 1])):
+        out = np.empty(width)
+        ok = gather_delayed(ring, rows, np.array(delays), tick, np.zeros(width), out)
+        ks = [tick - d for d in delays]
+        present = [104 <= k <= 111 for k in ks]
+        assert ok == all(present)
+        want = [ring[k % cap, c] if p else np.nan for c, (k, p) in enumerate(zip(ks, present))]
+        np.testing.assert_array_equal(out, want)
