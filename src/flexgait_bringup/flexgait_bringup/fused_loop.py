@@ -292,17 +292,24 @@ S_SIZE = 40
 
 
 # spins (x86 pause, about 20 ns each here) before a waiting side yields its processor: waits
-# on two processors last a few microseconds; on one they would last the rest of a time slice
+# on two processors last a few microseconds; on one they would last the rest of a time slice.
+# After many more it naps: the nervous thread waits between two fused calls of a run (Python's
+# few hundred microseconds) and, at the end of a run, until it is told to end
 SPINS_BEFORE_YIELD = 2000
+SPINS_BEFORE_NAP = 200000
+NAP_US = 50
 
 
 @kernel(inline="always")
 def _wait_a_little(spins):
-    """One round of a spin-wait that has run ``spins`` rounds: pause, or yield once it is long."""
+    """One round of a spin-wait that has run ``spins`` rounds: pause, yield once it is long, nap
+    once it is very long."""
     if spins < SPINS_BEFORE_YIELD:
         cpu_pause()
-    else:
+    elif spins < SPINS_BEFORE_NAP:
         cpu_yield()
+    else:
+        cpu_nap(NAP_US)
     return spins + 1
 
 
@@ -429,21 +436,6 @@ def _body_ticks(k0, k_end, plant_P, L, S, split, phi_buf, trace):
 # and J_DONE sit a cache line apart, like the counters in S.
 J_POSTED, J_K0, J_K_END, J_QUIT, J_DONE = 0, 1, 2, 3, 8
 J_SIZE = 16
-# a thread waiting for its next job: spins, then yields, then naps (the loop between two jobs is
-# Python's, a few hundred microseconds; between two runs it may be anything)
-SPINS_BEFORE_NAP = 200000
-NAP_US = 50
-
-
-@kernel(inline="always")
-def _wait_for_a_job(spins):
-    if spins < SPINS_BEFORE_YIELD:
-        cpu_pause()
-    elif spins < SPINS_BEFORE_NAP:
-        cpu_yield()
-    else:
-        cpu_nap(NAP_US)
-    return spins + 1
 
 
 @kernel
@@ -474,7 +466,7 @@ def _nervous_worker(job, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, 
     while True:
         spins = 0
         while load_acquire(job, J_POSTED) == done:
-            spins = _wait_for_a_job(spins)
+            spins = _wait_a_little(spins)
         n = load_acquire(job, J_POSTED)
         if job[J_QUIT] != 0:
             store_release(job, J_DONE, n)
