@@ -27,6 +27,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
+from flexgait_bringup.optimize.rate_check import CADENCE_TOLERANCE, SPEED_TOLERANCE_M_S, judge
 from flexgait_bringup.optimize.rate_check import mean_se as _mean_se, period_walk
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
@@ -106,6 +107,13 @@ def main():
         print(f"\nspread of one walk at {default_ms:g} ms (standard deviation over the ensemble): cadence "
               f"{sd[0]:.2f} steps/min, step length {sd[1]:.4f} m, x speed {sd[2]:.4f} m/s, heading speed "
               f"{sd[3]:.4f} m/s, direction {sd[4]:.1f} deg")
+    periods = {c[0] / 1e3: [(r[2], r[3]) for r in rows] for c, rows in ens.items() if not c[1]}
+    if default_ms / 1e3 in periods and len(periods) > 1:
+        v = judge(periods, default_ms / 1e3)
+        print(f"\nverdict against the stated tolerance (the ensemble means of the other periods within "
+              f"{CADENCE_TOLERANCE:g} steps/min of cadence and {SPEED_TOLERANCE_M_S:g} m/s of heading speed "
+              f"of the {default_ms:g} ms ones, no more falls; rate_check.judge): "
+              + ("within it" if v.ok else f"not within it: {v.reason}"))
 
 if __name__ == "__main__":
     main()
