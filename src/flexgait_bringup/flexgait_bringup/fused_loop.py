@@ -65,8 +65,9 @@ STOP_END, STOP_MEASURES, STOP_FALL, STOP_SPINAL, STOP_HEAVY, STOP_DELAY = range(
 
 # the int state I and the float state F (in and out)
 (I_FSM_STATE, I_FSM_TRANSITIONS, I_LAST_HEAVY, I_LAMBDA_FIRST, I_PLANT_TICK, I_MEAS_TICK, I_MEAS_PREV_L,
- I_MEAS_PREV_R, I_MEAS_PREV_DOUBLE, I_MEAS_X0_UNSET, I_STOP, I_ERR, I_LAST_TICK, I_FELL_AT, I_N_SAMPLES) = range(15)
-I_SIZE = 15
+ I_MEAS_PREV_R, I_MEAS_PREV_DOUBLE, I_MEAS_X0_UNSET, I_STOP, I_ERR, I_LAST_TICK, I_FELL_AT, I_N_SAMPLES,
+ I_BALANCE_SUM, I_BALANCE_N, I_OWN_SUM) = range(18)
+I_SIZE = 18
 SAMPLE_ROWS = 256     # quiet 10 ms samples held per call (2.56 s)
 (F_FSM_ENTERED, F_FSM_SWING_STARTED, F_LAST_ON_L, F_LAST_ON_R, F_FALL_TIME) = range(5)
 F_SIZE = 5
@@ -187,13 +188,20 @@ def _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp
         _tick_head(plant_P, eff_out, I[I_PLANT_TICK] * dt, dt)
         store_release(S, S_GO, k)
         nm = eff_out.shape[0]
+        mine_start = cycle_count()
         _muscles_part(plant_P, dt, 0, split, phi_buf)
         if compare_exchange(S, S_CLAIM, k - 1, k):
             _muscles_part(plant_P, dt, split, nm, phi_buf)
         else:
+            mine_done = cycle_count()
             spins = 0
             while load_acquire(S, S_DONE) < k:
                 spins = _wait_a_little(spins)
+            # how much later than this side's half the other one was done (the processors'
+            # time-stamp counters), for FusedLoop's choice of the split
+            I[I_BALANCE_SUM] += S[S_DONE_AT] - mine_done
+            I[I_OWN_SUM] += mine_done - mine_start
+            I[I_BALANCE_N] += 1
         _tick_tail(plant_P, dt)
     # ---- the afferent sample of tick k to both nervous layers
     if push_spinal:
@@ -288,6 +296,8 @@ S_NERVOUS_DONE, S_NERVOUS_END, S_BODY_DONE, S_BODY_END = 0, 1, 8, 9
 # the muscle split of the body's tick k: GO = k once its sample is out (the muscles may start),
 # CLAIM = k once one side has taken the second half, DONE = k once the nervous side finished it
 S_GO, S_CLAIM, S_DONE = 16, 24, 32
+S_DONE_AT = 33        # the nervous side's time-stamp counter when it was done (written before DONE)
+REBALANCE_TICKS = 50  # ticks of a fused call with both halves worked on, before the split may move
 S_SIZE = 40
 
 
@@ -390,6 +400,7 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plan
                         if tracing and k < trace.shape[0]:
                             trace[k, 3] = cycle_count()
                         _muscles_part_own(plant_P, C[C_PLANT_DT], split, sp_out.shape[1], own)
+                        S[S_DONE_AT] = cycle_count()
                         store_release(S, S_DONE, k)
                         if tracing and k < trace.shape[0]:
                             trace[k, 4] = cycle_count()
@@ -434,16 +445,18 @@ def _body_ticks(k0, k_end, plant_P, L, S, split, phi_buf, trace):
 # the nervous thread's job board (FusedLoop.job): a job is posted by storing its ticks and then
 # J_POSTED (release); the thread stores J_DONE = that number (release) when it is done. J_POSTED
 # and J_DONE sit a cache line apart, like the counters in S.
-J_POSTED, J_K0, J_K_END, J_QUIT, J_DONE = 0, 1, 2, 3, 8
+J_POSTED, J_K0, J_K_END, J_QUIT, J_SPLIT, J_DONE = 0, 1, 2, 3, 4, 8
 J_SIZE = 16
 
 
 @kernel
-def _post_job(job, k0, k_end, quit):
-    """Post the next job (ticks k0 ... < k_end, or the end of the thread with ``quit``); its number."""
+def _post_job(job, k0, k_end, quit, split):
+    """Post the next job (ticks k0 ... < k_end with the body's muscles from ``split`` on, or the
+    end of the thread with ``quit``); its number."""
     job[J_K0] = k0
     job[J_K_END] = k_end
     job[J_QUIT] = quit
+    job[J_SPLIT] = split
     n = load_acquire(job, J_POSTED) + 1
     store_release(job, J_POSTED, n)
     return n
@@ -458,7 +471,7 @@ def _await_job(job, n):
 
 
 @kernel(nogil=True)
-def _nervous_worker(job, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, split, own, trace):
+def _nervous_worker(job, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, own, trace):
     """The nervous thread of one run: _nervous_ticks for each job posted, until one says quit.
     One thread for all of a run's fused calls: starting and joining a thread for each cost about
     200 us a call, and a walk makes about four calls a second (it returns at every gait event)."""
@@ -471,8 +484,8 @@ def _nervous_worker(job, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, 
         if job[J_QUIT] != 0:
             store_release(job, J_DONE, n)
             return
-        _nervous_ticks(job[J_K0], job[J_K_END], fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, split, own,
-                       trace)
+        _nervous_ticks(job[J_K0], job[J_K_END], fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plant_P, job[J_SPLIT],
+                       own, trace)
         store_release(job, J_DONE, n)
         done = n
 
@@ -509,7 +522,8 @@ class FusedLoop:
         # the rest on whichever thread takes them first (0: the body does all); the body's joint
         # buffer is the plant's own, so that the plant's arrays end a tick as with one thread
         nj = pt._kargs[5].shape[0]                                   # the joints _advance works on
-        self.split = pt.layout.n_muscles // 2 if threads == 2 else 0
+        # (11 of 22 to begin with, then where _rebalance moved it, also in the runner's last run)
+        self.split = getattr(runner, "_muscle_split", pt.layout.n_muscles // 2) if threads == 2 else 0
         self._phi_buf_body = pt._kargs[21][11, :nj]
         # the nervous side integrates its muscles in memory of its own (plant._muscles_part_own),
         # not in the plant's arrays, where the two ranges meet inside cache lines that both threads
@@ -617,7 +631,7 @@ class FusedLoop:
         S[S_NERVOUS_END] = S[S_BODY_END] = k_end - 1
         if self._worker is None or not self._worker.is_alive():
             self._start_worker()
-        n = _post_job(self.job, k0, k_end, 0)
+        n = _post_job(self.job, k0, k_end, 0, self.split)
         try:
             _body_ticks(k0, k_end, self._packs[0], self._pack.P, S, self.split, self._phi_buf_body, self.trace)
         except BaseException:
@@ -631,10 +645,29 @@ class FusedLoop:
         body_last = int(I[I_LAST_TICK])
         asc, aff = self.asc, self.runner.spinal._aff
         _copy_rows(asc.ring, asc.tick_of_row, aff.ring, aff.tick_of_row, max(k0, body_last - 2), body_last)
+        self._rebalance()
         if self._failed:
             raise self._failed.pop()
         if IA[I_STOP] != STOP_END:
             I[I_STOP], I[I_ERR], I[I_LAST_TICK] = IA[I_STOP], IA[I_ERR], IA[I_LAST_TICK]
+
+    def _rebalance(self):
+        """Move the split of the muscles one muscle toward the side that finished its part first.
+        The two vCPUs of this VM do not always run at one speed (docs/TIMING.md, "Two threads"):
+        in some phases the nervous side needs 5 us for the 11 muscles the body does in 2.5. Who
+        integrates which muscle changes no bit."""
+        I = self.I
+        n = int(I[I_BALANCE_N])
+        if n >= REBALANCE_TICKS:
+            late = I[I_BALANCE_SUM] / n                         # the nervous half's lag [TSC counts]
+            per_muscle = I[I_OWN_SUM] / n / max(self.split, 1)   # the body's time per muscle
+            nm = self.runner.plant.layout.n_muscles
+            if late > 0.5 * per_muscle and self.split < nm - 2:
+                self.split += 1
+            elif late < -0.5 * per_muscle and self.split > 2:
+                self.split -= 1
+            I[I_BALANCE_SUM] = I[I_BALANCE_N] = I[I_OWN_SUM] = 0
+            self.runner._muscle_split = self.split
 
     def _start_worker(self):
         plant_P, spinal_P, heavy_l, heavy_r = self._packs
@@ -644,7 +677,7 @@ class FusedLoop:
             while True:
                 try:
                     _nervous_worker(job, self._fn, spinal_P, heavy_l, heavy_r, self._pack.P, self.IA, self.FA, S,
-                                    plant_P, self.split, self._own_nervous, self.trace)
+                                    plant_P, self._own_nervous, self.trace)
                     return
                 except BaseException as exc:   # an exception, not a stop code: release the body,
                     self._failed.append(exc)   # end the job, re-raise in _run_two_threads, wait on
@@ -656,7 +689,7 @@ class FusedLoop:
     def close(self):
         """End the nervous thread, if one runs (InProcessRunner.run calls it when the run ends)."""
         if self._worker is not None and self._worker.is_alive():
-            _await_job(self.job, _post_job(self.job, 0, 0, 1))
+            _await_job(self.job, _post_job(self.job, 0, 0, 1, 0))
             self._worker.join()
         self._worker = None
 

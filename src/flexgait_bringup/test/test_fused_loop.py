@@ -14,8 +14,8 @@ from flexgait_bringup.inprocess import InProcessRunner, RunnerSnapshot, Schedule
 from flexgait_bringup.parameter_set import ParameterSet
 
 
-def _walk(fused: bool, ps, duration_s, schedule=(), stop_on_fall=True, threads=1):
-    r = InProcessRunner(ps, fused_loop=fused, threads=threads)
+def _walk(fused: bool, ps, duration_s, schedule=(), stop_on_fall=True, threads=1, runner=None):
+    r = runner or InProcessRunner(ps, fused_loop=fused, threads=threads)
     res = r.run(duration_s, list(schedule), stop_on_fall=stop_on_fall)
     h = hashlib.sha256()
     for a in (r.plant.data.qpos, r.plant.data.qvel, r.plant.sample, r.planner.command, r.spinal._out,
@@ -138,6 +138,56 @@ def test_a_runs_nervous_thread_serves_all_its_fused_calls_and_ends_with_the_run(
         assert not nervous_threads()
     finally:
         fl.FusedLoop._start_worker, fl.FusedLoop._run_two_threads = start, run2
+
+
+@two_cpus
+@pytest.mark.parametrize("split", [2, 20])
+def test_two_threads_give_the_bits_of_one_whatever_the_muscle_split(split):
+    # the split moves at run time (FusedLoop._rebalance); who integrates which muscle must not
+    # change a bit, with the body doing almost none of them or almost all
+    ps = ParameterSet.load("self_selected")
+    a = _walk(True, ps, 4.0)
+    r = InProcessRunner(ps, threads=2)
+    r._muscle_split = split
+    import flexgait_bringup.fused_loop as fl
+    keep = fl.REBALANCE_TICKS
+    fl.REBALANCE_TICKS = 10 ** 9          # hold the split where it was put
+    try:
+        b = _walk(True, ps, 4.0, threads=2, runner=r)
+    finally:
+        fl.REBALANCE_TICKS = keep
+    assert r._muscle_split == split
+    assert repr(a) == repr(b)
+
+
+def test_the_muscle_split_moves_one_muscle_toward_the_side_that_was_done_first():
+    import flexgait_bringup.fused_loop as fl
+
+    r = InProcessRunner(ParameterSet.load("self_selected"), threads=2)
+    r.reset()
+    f = fl.FusedLoop(r, threads=2)
+    n = r.plant.layout.n_muscles
+    assert f.split == n // 2
+
+    def after(lag_per_muscle, ticks=fl.REBALANCE_TICKS):
+        # the body's half: 1000 counts a muscle; the nervous half done lag_per_muscle muscles later
+        f.I[fl.I_BALANCE_N] = ticks
+        f.I[fl.I_OWN_SUM] = ticks * 1000 * f.split
+        f.I[fl.I_BALANCE_SUM] = int(ticks * 1000 * lag_per_muscle)
+        f._rebalance()
+        return f.split
+
+    assert after(2.0) == n // 2 + 1                 # the nervous half late: the body takes one more
+    assert after(-2.0) == n // 2                    # the nervous half early: it gets one back
+    assert after(0.3) == n // 2                     # within half a muscle: stays
+    assert after(5.0, ticks=fl.REBALANCE_TICKS - 1) == n // 2     # too few ticks to judge
+    for _ in range(3 * n):
+        after(-3.0)
+    assert f.split == 2                             # never below 2 muscles for the body ...
+    for _ in range(3 * n):
+        after(3.0)
+    assert f.split == n - 2                         # ... nor above all but 2
+    assert r._muscle_split == n - 2                 # and the runner's next run starts there
 
 
 @two_cpus
