@@ -252,7 +252,7 @@ def main():
           f"delay lines and measures {t_l - t_p:.1f} us ({(t_l - t_p) / t_l * 100:.0f} %)")
     two = [a / b for a, b in zip(best_two, best_mj)]
     q1, q2, q3 = np.percentile(two, [25, 50, 75])
-    print(f"the loop on two threads (threads=2: the planner, the cord and half the muscles beside the plant), the same chunks: {sum(best_two) / sum(best_mj):.2f} x mujoco alone "
+    print(f"the loop on two threads (threads=2: the planner, the cord and part of the muscles beside the plant), the same chunks: {sum(best_two) / sum(best_mj):.2f} x mujoco alone "
           f"in wall time over all chunks (per chunk median {q2:.2f}, quartiles {q1:.2f}-{q3:.2f}, range "
           f"{min(two):.2f}-{max(two):.2f}), {sum(best_loop) / sum(best_two):.2f} x faster than one thread, "
           f"{sum(best_two) * us:.1f} us a tick, {dur * len(starts) * chunk_ticks / n / (sum(best_two)):.1f} x real time; "
@@ -316,7 +316,7 @@ def two_thread_timeline(ps, dur):
                     ("light ticks", ok & (np.arange(len(T)) % period != 0))):
         took = m & (T[:, 4] > 0)
         parts.append(f"{name} ({m.sum()}): body tick {np.median(rel[m, 7] - rel[m, 6]):.1f}, nervous planner and cord "
-                     f"{np.median(rel[m, 2] - rel[m, 1]):.1f} (from {np.median(rel[m, 1]):.1f}), its half of the muscles "
+                     f"{np.median(rel[m, 2] - rel[m, 1]):.1f} (from {np.median(rel[m, 1]):.1f}), its part of the muscles "
                      f"{np.median(rel[took, 3]):.1f}-{np.median(rel[took, 4]):.1f} on {took.sum() / max(m.sum(), 1) * 100:.0f} % "
                      f"of them")
     print(f"two threads, timeline of one {dur:g} s walk (median us from the start of the body's tick; the fused "
