@@ -104,7 +104,8 @@ def cpu_yield(typingctx):
 @intrinsic
 def cycle_count(typingctx):
     """The processor's time-stamp counter (x86 ``rdtsc`` through ``llvm.readcyclecounter``; 0
-    where there is none): for timelines of the two threads' ticks in bench/, never for results."""
+    where there is none): for timing only (the bench's timelines of a two-thread tick, the two
+    threads' muscle split), never for anything a result depends on."""
     sig = types.int64()
 
     def codegen(context, builder, signature, args):
