@@ -324,6 +324,14 @@ def _wait_a_little(spins):
 
 
 @kernel(inline="always")
+def _stamp(trace, k, column):
+    """trace[k, column] = the time-stamp counter, where the trace (FusedLoop.trace, empty unless a
+    bench asks for it) has a row for tick k."""
+    if k < trace.shape[0]:
+        trace[k, column] = cycle_count()
+
+
+@kernel(inline="always")
 def _may_start(S, done, end, k):
     """Wait until the other side has done tick k - 1; False if it ends before tick k. A side
     publishes its end before its last done tick, so seeing that tick means seeing the end too."""
@@ -365,14 +373,11 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plan
     IA[I_STOP] = STOP_END
     IA[I_ERR] = 0
     IA[I_LAST_TICK] = k0 - 1
-    tracing = trace.shape[0] > 0
     for k in range(k0, k_end):
-        if tracing and k < trace.shape[0]:
-            trace[k, 0] = cycle_count()
+        _stamp(trace, k, 0)
         if not _may_start(S, S_BODY_DONE, S_BODY_END, k):
             return
-        if tracing and k < trace.shape[0]:
-            trace[k, 1] = cycle_count()
+        _stamp(trace, k, 1)
         # the body's sample of tick k - 1 into the cord's afferent delay line (the cord reads
         # samples of k - 2 and older): copied here, where there is time to spare, so that the
         # body thread, the slower one, writes one ring a tick instead of two
@@ -388,8 +393,7 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plan
             return
         IA[I_LAST_TICK] = k
         store_release(S, S_NERVOUS_DONE, k)
-        if tracing and k < trace.shape[0]:
-            trace[k, 2] = cycle_count()
+        _stamp(trace, k, 2)
         if split > 0:
             # then the second half of the body's muscles of tick k, unless the body takes it
             # first (it does when this side is late, as on heavy ticks) or stops before
@@ -397,13 +401,11 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, L, IA, FA, S, plan
             while True:
                 if load_acquire(S, S_GO) >= k:
                     if compare_exchange(S, S_CLAIM, k - 1, k):
-                        if tracing and k < trace.shape[0]:
-                            trace[k, 3] = cycle_count()
+                        _stamp(trace, k, 3)
                         _muscles_part_own(plant_P, C[C_PLANT_DT], split, sp_out.shape[1], own)
                         S[S_DONE_AT] = cycle_count()
                         store_release(S, S_DONE, k)
-                        if tracing and k < trace.shape[0]:
-                            trace[k, 4] = cycle_count()
+                        _stamp(trace, k, 4)
                     break
                 if load_acquire(S, S_BODY_DONE) >= k or load_acquire(S, S_BODY_END) < k:
                     break
@@ -422,14 +424,11 @@ def _body_ticks(k0, k_end, plant_P, L, S, split, phi_buf, trace):
     I[I_ERR] = 0
     I[I_LAST_TICK] = k0 - 1
     I[I_N_SAMPLES] = 0
-    tracing = trace.shape[0] > 0
     for k in range(k0, k_end):
-        if tracing and k < trace.shape[0]:
-            trace[k, 5] = cycle_count()
+        _stamp(trace, k, 5)
         if not _may_start(S, S_NERVOUS_DONE, S_NERVOUS_END, k):
             return
-        if tracing and k < trace.shape[0]:
-            trace[k, 6] = cycle_count()
+        _stamp(trace, k, 6)
         stop = _body_tick(k, plant_P, eff_ring, eff_rows, eff_delays, eff_init, eff_out, sp_aff, sp_aff_rows, asc_ring,
                           asc_rows, sample, fall, C, I, F, sd, pts, samples, False, S, split, phi_buf)
         if stop != 0:
@@ -438,8 +437,7 @@ def _body_ticks(k0, k_end, plant_P, L, S, split, phi_buf, trace):
             store_release(S, S_BODY_DONE, I[I_LAST_TICK])
             return
         store_release(S, S_BODY_DONE, k)
-        if tracing and k < trace.shape[0]:
-            trace[k, 7] = cycle_count()
+        _stamp(trace, k, 7)
 
 
 # the nervous thread's job board (FusedLoop.job): a job is posted by storing its ticks and then
@@ -523,7 +521,7 @@ class FusedLoop:
         # buffer is the plant's own, so that the plant's arrays end a tick as with one thread
         nj = pt._kargs[5].shape[0]                                   # the joints _advance works on
         # (11 of 22 to begin with, then where _rebalance moved it, also in the runner's last run)
-        self.split = getattr(runner, "_muscle_split", pt.layout.n_muscles // 2) if threads == 2 else 0
+        self.split = (runner._muscle_split or pt.layout.n_muscles // 2) if threads == 2 else 0
         self._phi_buf_body = pt._kargs[21][11, :nj]
         # the nervous side integrates its muscles in memory of its own (plant._muscles_part_own),
         # not in the plant's arrays, where the two ranges meet inside cache lines that both threads

@@ -123,6 +123,7 @@ class InProcessRunner:
             # until the other is scheduled (measured: 11 x real time against 39 x on one thread)
             raise ValueError(f"threads=2 needs two processors; this process may use {usable_cpus()}")
         self.threads = int(threads)
+        self._muscle_split = None     # threads=2: where FusedLoop._rebalance left the split, for the next run
         if abs(self.plant.dt - self.tick_s) > 1e-12:
             raise ValueError(f"the plant's time step {self.plant.dt} s must equal the control tick {self.tick_s} s")
         n = self.plant.layout.n_muscles

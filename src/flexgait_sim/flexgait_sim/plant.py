@@ -200,17 +200,25 @@ def _tick_head(P, stimulation, t, dt):
     _advance_packed(P, 2, dt)
 
 
-@kernel
-def _muscles_part(P, dt, i0, i1, phi_buf):
-    """Muscles i0 ... i1 - 1 over the step that _tick_head began (on another thread: its own
-    ``phi_buf``, one value per joint; the muscle rows it writes are not _tick_head's)."""
+@kernel(inline="always")
+def _integrate_range(P, dt, A, l_ce, l_mtu_buf, phi_buf, work, i0, i1):
+    """Muscles i0 ... i1 - 1 over the step that _tick_head began, with the given state rows and
+    scratch (the plant's own, or a thread's copy); the rest from the pack ``P``."""
     W = f64_2d(P, 19)
-    nm = f64_1d(P, 11).shape[0]
     nj = i64_1d(P, 5).shape[0]
     e = _TICK_EXTRA
-    integrate_muscles_range(f64_1d(P, 11), f64_1d(P, 12), f64_1d(P, 13), W[5, :nj], W[7, :nj], dt, P[e + 3],
+    integrate_muscles_range(A, l_ce, f64_1d(P, 13), W[5, :nj], W[7, :nj], dt, P[e + 3],
                             f64_2d(P, 14), i64_2d(P, 15), i64_2d(P, 16), f64_3d(P, 17), f64_1d(P, 18),
-                            W[12, :nm], f64_2d(P, 20), phi_buf, W[14:18], i0, i1)
+                            l_mtu_buf, f64_2d(P, 20), phi_buf, work, i0, i1)
+
+
+@kernel
+def _muscles_part(P, dt, i0, i1, phi_buf):
+    """Muscles i0 ... i1 - 1 over the step that _tick_head began, in the plant's arrays (on another
+    thread: its own ``phi_buf``, one value per joint; the muscle rows it writes are not _tick_head's)."""
+    W = f64_2d(P, 19)
+    nm = f64_1d(P, 11).shape[0]
+    _integrate_range(P, dt, f64_1d(P, 11), f64_1d(P, 12), W[12, :nm], phi_buf, W[14:18], i0, i1)
 
 
 @kernel
@@ -219,18 +227,14 @@ def _muscles_part_own(P, dt, i0, i1, own):
     max(muscles, joints): A, l_ce, the l_MTU buffer, the joints and four work rows), with the
     range's A and l_ce copied in and back: the same operations on the same values, so the same
     bits, without the two threads writing the cache lines where their muscle ranges meet."""
-    W = f64_2d(P, 19)
     A, l_ce = f64_1d(P, 11), f64_1d(P, 12)
     nm = A.shape[0]
     nj = i64_1d(P, 5).shape[0]
-    e = _TICK_EXTRA
     a_own, l_own = own[0, :nm], own[1, :nm]
     for i in range(i0, i1):
         a_own[i] = A[i]
         l_own[i] = l_ce[i]
-    integrate_muscles_range(a_own, l_own, f64_1d(P, 13), W[5, :nj], W[7, :nj], dt, P[e + 3],
-                            f64_2d(P, 14), i64_2d(P, 15), i64_2d(P, 16), f64_3d(P, 17), f64_1d(P, 18),
-                            own[2, :nm], f64_2d(P, 20), own[3, :nj], own[4:8], i0, i1)
+    _integrate_range(P, dt, a_own, l_own, own[2, :nm], own[3, :nj], own[4:8], i0, i1)
     for i in range(i0, i1):
         A[i] = a_own[i]
         l_ce[i] = l_own[i]
