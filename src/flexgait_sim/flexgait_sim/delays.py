@@ -175,20 +175,26 @@ class Pathways:
     def afferent_ticks(self, al: AfferentLayout) -> np.ndarray:
         """Per-channel delays (ticks) of the afferent sample on the plant -> spinal cord pathway.
 
-        Muscle signals take their muscle's group delay, joint signals their joint's, trunk
-        signals the trunk delay; foot and whole-body signals (not used by the spinal cord) the
-        largest group delay.
+        Muscle forces (Golgi tendon organs, the stance force feedback) take their muscle's group
+        delay; fibre length and velocity (spindles) the ``spindle_delay_s`` and joint signals the
+        ``joint_delay_s`` where the table gives them (the original's stretch reflex and FMCH inputs
+        have low-pass filters but no transport delay), else their group's; trunk signals the trunk
+        delay; foot and whole-body signals (not used by the spinal cord) the largest group delay.
         """
         lay: Layout = al.layout
+        pw = self.raw["pathways"]["afferent"]
         by_group = {g: self.ticks(v, f"afferent.{g}") for g, v in self.delay_s("afferent").items()}
-        trunk = self.ticks(self.raw["pathways"]["afferent"]["trunk_delay_s"], "afferent.trunk")
+        trunk = self.ticks(pw["trunk_delay_s"], "afferent.trunk")
         d = np.full(al.size, max(by_group.values()), dtype=np.int64)
         mg = [by_group[self.group_of_muscle(n.rsplit("_", 1)[0])] for n in lay.muscles]
         jg = [by_group[self.group_of_joint(n.rsplit("_", 1)[0])] for n in lay.joints]
-        for field in ("l_ce", "v_ce", "force"):
-            d[al.fields[field]] = mg
+        d[al.fields["force"]] = mg
+        spindle = [self.ticks(pw["spindle_delay_s"], "afferent.spindle")] * len(mg) if "spindle_delay_s" in pw else mg
+        joint = [self.ticks(pw["joint_delay_s"], "afferent.joint")] * len(jg) if "joint_delay_s" in pw else jg
+        for field in ("l_ce", "v_ce"):
+            d[al.fields[field]] = spindle
         for field in ("phi", "phidot", "phiddot"):
-            d[al.fields[field]] = jg
+            d[al.fields[field]] = joint
         for field in ("trunk_pos", "trunk_quat", "trunk_vel", "trunk_angvel"):
             d[al.fields[field]] = trunk
         return d
@@ -202,9 +208,10 @@ class Pathways:
                 for g, v in d.items():
                     out.append(dict(pathway=f"{name}.{g}", frm=pw["from"], to=pw["to"], topic=pw["topic"],
                                     delay_s=float(v), source=pw["source"]))
-                if "trunk_delay_s" in pw:
-                    out.append(dict(pathway=f"{name}.trunk", frm=pw["from"], to=pw["to"], topic=pw["topic"],
-                                    delay_s=float(pw["trunk_delay_s"]), source=pw["source"]))
+                for key in ("trunk", "spindle", "joint"):
+                    if f"{key}_delay_s" in pw:
+                        out.append(dict(pathway=f"{name}.{key}", frm=pw["from"], to=pw["to"], topic=pw["topic"],
+                                        delay_s=float(pw[f"{key}_delay_s"]), source=pw["source"]))
             else:
                 out.append(dict(pathway=name, frm=pw["from"], to=pw["to"], topic=pw["topic"], delay_s=float(d),
                                 source=pw["source"]))

@@ -7,6 +7,14 @@ restricted to x, z and pitch; hip ab/adduction removed) used as an optimization 
 
 All actuation is by generalized forces (``qfrc_applied``) computed from the Hill-type muscles
 and the soft limits; MuJoCo's own muscle actuators are not used (their equations differ).
+
+Ground contact (``contact.model`` in the parameter file):
+  * ``simscape`` (default): the original's per-sphere penalty law (flexgait_sim.contact), applied
+    at each contact point (a site on the sole) by three actuators along the world axes (a site
+    transmission with the world site ``ground`` as reference), integrated implicitly by
+    ``implicitfast``. MuJoCo's own contact solver sees no contact pair.
+  * ``mujoco``: MuJoCo's soft constraint contact between the spheres and the floor (solref,
+    solimp, friction of the parameter file).
 """
 from __future__ import annotations
 
@@ -17,6 +25,15 @@ import mujoco
 from .params import ModelParams
 
 FOOT_SPHERES = ("heel_in", "heel_out", "ball_in", "ball_out")
+CONTACT_MODELS = ("simscape", "mujoco")
+
+
+def contact_model(p: ModelParams) -> str:
+    """The plant's contact model (``contact.model``), checked against :data:`CONTACT_MODELS`."""
+    name = str(p.section("contact").get("model", "simscape"))
+    if name not in CONTACT_MODELS:
+        raise ValueError(f"contact.model: {name!r} is not one of {CONTACT_MODELS}")
+    return name
 
 
 def _v(x) -> str:
@@ -70,7 +87,10 @@ def leg_bodies_xml(p: ModelParams, leg: str, *, with_contacts: bool = True, with
             contacts += (f'<geom name="{pre}{nm}_{leg}" class="contact" type="sphere" size="{r:.6g}" '
                          f'pos="{_v((x, y, z + r))}"/>'
                          # touch-sensor zone: holds the contact point of its sphere, none other
-                         f'<site name="{pre}{nm}_{leg}_touch" type="sphere" size="{2.5 * r:.6g}" pos="{_v((x, y, z + r))}"/>')
+                         f'<site name="{pre}{nm}_{leg}_touch" type="sphere" size="{2.5 * r:.6g}" pos="{_v((x, y, z + r))}"/>'
+                         # the contact point itself (the original's spheres are points): where the
+                         # penalty law acts and is evaluated
+                         f'<site name="{pre}{nm}_{leg}_point" size="{r:.6g}" pos="{_v((x, y, z))}"/>')
     sites = p.section("sites")
     abd = joint("hip_abd", mirror_x=True) if with_abduction else ""
     L_th, L_sh = float(th["length_m"]), float(sh["length_m"])
@@ -100,6 +120,16 @@ def leg_bodies_xml(p: ModelParams, leg: str, *, with_contacts: bool = True, with
       </body>"""
 
 
+def contact_actuators_xml(points) -> str:
+    """Three actuators per contact point ``<name>_point`` (a site), along the world x, y, z axes
+    (site transmission, the world site ``ground`` as reference): the simscape contact's forces,
+    their affine biases set every tick (flexgait_sim.contact.contact_forces)."""
+    return "".join(
+        f'<general name="contact_{nm}_{ax}" site="{nm}_point" refsite="ground" gear="{gear}" '
+        f'gainprm="0" biastype="affine" biasprm="0 0 0"/>'
+        for nm in points for ax, gear in (("x", "1 0 0 0 0 0"), ("y", "0 1 0 0 0 0"), ("z", "0 0 1 0 0 0")))
+
+
 def trunk_inertial_xml(p: ModelParams) -> str:
     t = p.section("segments")["trunk"]
     return f'<inertial pos="{_v(t["com_m"])}" mass="{t["mass_kg"]:.10g}" diaginertia="{_v(t["inertia_kg_m2"])}"/>'
@@ -121,9 +151,16 @@ def build_mjcf(p: ModelParams, *, visual_extras: bool = False, fixed_trunk: bool
                         '<joint name="trunk_pitch" type="hinge" axis="0 1 0"/>')
     else:
         trunk_joints = '<freejoint name="trunk"/>'
-    pairs = "".join(f'<pair geom1="floor" geom2="{nm}_{leg}" friction="{c["friction"]:.6g} {c["friction"]:.6g}" '
-                    f'solref="{_v(c["solref"])}" solimp="{_v(c["solimp"])}" condim="3"/>'
-                    for leg in p.legs for nm in FOOT_SPHERES)
+    penalty = contact_model(p) == "simscape"
+    pairs = "" if penalty else "".join(
+        f'<pair geom1="floor" geom2="{nm}_{leg}" friction="{c["friction"]:.6g} {c["friction"]:.6g}" '
+        f'solref="{_v(c["solref"])}" solimp="{_v(c["solimp"])}" condim="3"/>'
+        for leg in p.legs for nm in FOOT_SPHERES)
+    actuators = contact_actuators_xml([f"{nm}_{leg}" for leg in p.legs for nm in FOOT_SPHERES]) if penalty else ""
+    integrator = mj.get("integrator", "Euler")
+    if penalty and integrator != "implicitfast":
+        raise ValueError(f"world.mujoco.integrator: the simscape contact needs 'implicitfast' (its damping and "
+                         f"friction are integrated implicitly), got {integrator!r}")
     legs = "".join(leg_bodies_xml(p, leg, with_abduction=not p.sagittal) for leg in p.legs)
     assets = ""
     floor_mat = 'rgba="0.85 0.87 0.9 1"'
@@ -137,7 +174,7 @@ def build_mjcf(p: ModelParams, *, visual_extras: bool = False, fixed_trunk: bool
     return f"""<mujoco model={quoteattr(p.name + ('_sagittal' if p.sagittal else ''))}>
   <compiler angle="radian" autolimits="true"/>
   <option timestep="{w['timestep_s']:.10g}" gravity="0 0 {-w['gravity_m_s2']:.10g}"
-          integrator="{mj.get('integrator', 'Euler')}" solver="{mj.get('solver', 'Newton')}"
+          integrator="{integrator}" solver="{mj.get('solver', 'Newton')}"
           iterations="{int(mj.get('iterations', 20))}" ls_iterations="{int(mj.get('ls_iterations', 10))}"
           cone="{mj.get('cone', 'pyramidal')}" jacobian="{mj.get('jacobian', 'dense')}" tolerance="{mj.get('tolerance', 1e-8):.3g}"/>
   <visual><global offwidth="1920" offheight="1080"/><quality shadowsize="2048"/></visual>
@@ -151,6 +188,7 @@ def build_mjcf(p: ModelParams, *, visual_extras: bool = False, fixed_trunk: bool
   <worldbody>
     <light name="sun" pos="0 0 6" dir="0 0.2 -1" directional="true" diffuse="0.7 0.7 0.7" castshadow="true"/>
     <geom name="floor" type="plane" size="0 0 0.05" {floor_mat}/>
+    <site name="ground" pos="0 0 0" size="0.001"/>
     <body name="trunk" pos="0 0 {2.0 if fixed_trunk else p.section('initial_state')['trunk_position_m'][2]:.6g}">
       {trunk_joints}
       {trunk_inertial_xml(p)}
@@ -162,6 +200,7 @@ def build_mjcf(p: ModelParams, *, visual_extras: bool = False, fixed_trunk: bool
     </body>
   </worldbody>
   <contact>{pairs}</contact>
+  <actuator>{actuators}</actuator>
   <sensor>{sensors_xml(p)}</sensor>
 </mujoco>
 """
@@ -185,6 +224,12 @@ def sensors_xml(p: ModelParams) -> str:
     for leg in p.legs:
         for nm in FOOT_SPHERES:
             out.append(f'<framepos name="{nm}_{leg}_pos" objtype="geom" objname="{nm}_{leg}"/>')
+    for leg in p.legs:
+        for nm in FOOT_SPHERES:
+            out.append(f'<framepos name="{nm}_{leg}_point_pos" objtype="site" objname="{nm}_{leg}_point"/>')
+    for leg in p.legs:
+        for nm in FOOT_SPHERES:
+            out.append(f'<framelinvel name="{nm}_{leg}_point_vel" objtype="site" objname="{nm}_{leg}_point"/>')
     for leg in p.legs:
         for nm in FOOT_SPHERES:
             out.append(f'<touch name="{nm}_{leg}_touch" site="{nm}_{leg}_touch"/>')

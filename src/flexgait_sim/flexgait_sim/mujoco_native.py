@@ -30,8 +30,9 @@ from numba.extending import intrinsic
 from .compiled import kernel
 
 # slots of the function-address table FN (function_table())
-MJ_STEP, MJ_KINEMATICS, MJ_INVERSE, MJ_COM_POS, MJ_MAKE_M, MJ_JAC_SITE, MJ_FULL_M = range(7)
-_NAMES = ("mj_step", "mj_kinematics", "mj_inverse", "mj_comPos", "mj_makeM", "mj_jacSite", "mj_fullM")
+MJ_STEP, MJ_KINEMATICS, MJ_INVERSE, MJ_COM_POS, MJ_MAKE_M, MJ_JAC_SITE, MJ_FULL_M, MJ_STEP1, MJ_STEP2 = range(9)
+_NAMES = ("mj_step", "mj_kinematics", "mj_inverse", "mj_comPos", "mj_makeM", "mj_jacSite", "mj_fullM",
+          "mj_step1", "mj_step2")
 
 _table: np.ndarray | None = None
 
@@ -64,7 +65,7 @@ _VP = ir.IntType(8).as_pointer()
 
 @intrinsic
 def call_model_data(typingctx, fn, m, d):
-    """void fn(const mjModel* m, mjData* d): mj_step, mj_kinematics, mj_inverse, mj_comPos, mj_makeM."""
+    """void fn(const mjModel* m, mjData* d): mj_step (1, 2), mj_kinematics, mj_inverse, mj_comPos, mj_makeM."""
     sig = types.void(types.int64, types.int64, types.int64)
 
     def codegen(context, builder, signature, args):

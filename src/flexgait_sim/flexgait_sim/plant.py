@@ -7,7 +7,8 @@
 
 Timing of one tick (t_k -> t_k+1, dt = world.timestep_s):
   * the muscle forces F(t_k) and the soft limits at t_k act as joint torques over the step;
-  * MuJoCo integrates the body (mj_step, called from inside the compiled tick);
+  * MuJoCo integrates the body (mj_step1, the ground contact's forces from the state it made
+    current (flexgait_sim.contact), mj_step2; called from inside the compiled tick);
   * the activation and CE-length ODEs integrate over the same step with the tick's
     stimulation held, the joints moving linearly from phi(t_k) to phi(t_k+1);
   * the afferent sample of t_k is complete (ground reactions are known only after the
@@ -23,8 +24,9 @@ import numpy as np
 from . import mjcf
 from .angles import AngleMap
 from .compiled import kernel
+from .contact import contact_forces, contact_parameters
 from .layout import LEFT, RIGHT, Layout
-from .mujoco_native import MJ_STEP, address, call_model_data, function_table, no_stage_timers
+from .mujoco_native import MJ_STEP1, MJ_STEP2, address, call_model_data, function_table, no_stage_timers
 from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, integrate_muscles_range, joint_torques,
                       mtu_geometry, muscle_state_outputs, soft_limit_torques)
 from .packed_args import SLOT, Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
@@ -35,7 +37,9 @@ from .signals import AfferentLayout
 SA_TRUNK_POS, SA_TRUNK_QUAT, SA_TRUNK_VEL, SA_TRUNK_ANGVEL, SA_COM, SA_COM_VEL = range(6)
 SA_POINTS = 6                                    # 2 legs x 5 body points (framepos)
 SA_SPHERES = SA_POINTS + 2 * len(mjcf.BODY_POINTS)   # 8 sphere positions
-SA_TOUCH = SA_SPHERES + 8                          # 8 touch sensors
+SA_CPOINT_POS = SA_SPHERES + 8                     # 8 contact-point positions (simscape contact)
+SA_CPOINT_VEL = SA_CPOINT_POS + 8                  # 8 contact-point velocities
+SA_TOUCH = SA_CPOINT_VEL + 8                       # 8 touch sensors (mujoco contact)
 SA_SIZE = SA_TOUCH + 8
 
 FALL_NONE, FALL_TRUNK_LOW, FALL_ANKLE_HIGH, FALL_JOINT, FALL_NONFINITE = 0, 1, 2, 3, 4
@@ -47,7 +51,8 @@ FALL_REASONS = {FALL_TRUNK_LOW: "trunk reference below the minimum height",
 
 @kernel
 def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi, A, l_ce, S, MP, PJ, PM, PP, C,
-             dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall):
+             dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall, CF, CA, CP, biasprm,
+             cwork):
     """Everything the plant does between two mj_step calls, in one compiled call.
 
     mode 1 (a tick, right after mj_step t_k -> t_k+1; mjData kinematics, contacts and sensors
@@ -63,8 +68,10 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     phi_next, tau_muscle, tau_limit, damping, phi_buf (per joint), l_mtu_buf, grf (2 x 3), and four
     rows of muscle work space (integrate_muscles).
     ``par`` = [k_limit, w_max, push_on, push_gain, v_init, sphere_r, min_trunk_z, max_ankle_z,
-    abort_margin, muscles_on, limits_on, push_enabled, push_end_s] (the last two for _tick);
-    ``bodies`` = [trunk, foot_l, foot_r].
+    abort_margin, muscles_on, limits_on, push_enabled, push_end_s, simscape_contact, and the trunk
+    reference point relative to the trunk COM (3, trunk frame: where the push acts)] (push_enabled
+    and push_end_s for _tick); ``bodies`` = [trunk, foot_l, foot_r]; CF: the simscape contact's
+    forces of the sample's time (contact_forces; CA, CP, biasprm, cwork are its other arguments).
     """
     nm = A.shape[0]
     nj = JQ.shape[0]
@@ -77,7 +84,7 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     muscle_work = W[14:18]       # whole rows: numba keeps the C layout (a column slice would not)
     if mode == 1 or mode == 2:
         # --- the sample of t_k: muscle and joint state stored at t_k, the rest from mjData
-        _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf)
+        _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf, CF)
         # --- muscles over [t_k, t_k+1]
         for j in range(nj):
             phi_next[j] = offset[j] + sign[j] * qpos[JQ[j]] if JQ[j] >= 0 else offset[j]
@@ -107,7 +114,9 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
         if JD[j] >= 0:
             qfrc[JD[j]] = sign[j] * (tau_m[j] + tau_lim[j])
             dof_damping[JD[j]] = damp[j]
-    # initial push along the trunk's own x axis, at its COM, from the last sensed trunk state
+    # initial push along the trunk's own x axis, applied at the trunk reference frame as the
+    # original's external force acts (MuJoCo's xfrc_applied acts at the body's COM: a force F at
+    # the point r from the COM is F there plus the torque r x F), from the last sensed trunk state
     tb = bodies[0]
     for k in range(6):
         xfrc[tb, k] = 0.0
@@ -121,6 +130,14 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
         xfrc[tb, 0] = f * ax0
         xfrc[tb, 1] = f * ax1
         xfrc[tb, 2] = f * ax2
+        # r = R (reference point - COM), the trunk-frame vector par[14:17]
+        bx, by, bz = par[14], par[15], par[16]
+        r0 = (1.0 - 2.0 * (y * y + z * z)) * bx + 2.0 * (x * y - w * z) * by + 2.0 * (x * z + w * y) * bz
+        r1 = 2.0 * (x * y + w * z) * bx + (1.0 - 2.0 * (x * x + z * z)) * by + 2.0 * (y * z - w * x) * bz
+        r2 = 2.0 * (x * z - w * y) * bx + 2.0 * (y * z + w * x) * by + (1.0 - 2.0 * (x * x + y * y)) * bz
+        xfrc[tb, 3] = r1 * xfrc[tb, 2] - r2 * xfrc[tb, 1]
+        xfrc[tb, 4] = r2 * xfrc[tb, 0] - r0 * xfrc[tb, 2]
+        xfrc[tb, 5] = r0 * xfrc[tb, 1] - r1 * xfrc[tb, 0]
     # abort conditions (MODEL_REFERENCE 2.6); heights from the last sensed kinematics
     fall[0] = 0
     if sd[SA[SA_TRUNK_POS] + 2] <= par[6]:
@@ -136,7 +153,7 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
             fall[0] = 4
     if mode == 0:
         # after a reset: the sample of the current state (mj_forward made every sensor current)
-        _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf)
+        _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf, CF)
 
 
 # dtype and dimensions of the arrays among Plant._kargs (all but dt and nsub), in order: the pack of _tick
@@ -145,10 +162,13 @@ _TICK_SPEC = ((_F, 1), (_F, 1), (_F, 1), (_F, 1), (_F, 2),                      
               (_I, 1), (_I, 1), (_F, 1), (_F, 1), (_F, 1), (_F, 1),                 # JQ JD sign offset lo hi
               (_F, 1), (_F, 1), (_F, 1), (_F, 2), (_I, 2), (_I, 2), (_F, 3), (_F, 1),  # A l_ce S MP PJ PM PP C
               (_F, 2), (_F, 2), (_F, 1), (_F, 1), (_F, 2),                          # W r_tau qfrc dof_damping xfrc
-              (_I, 1), (_F, 1), (_I, 1), (_I, 1), (_F, 1), (_I, 1))                 # bodies sample OFF SA par fall
+              (_I, 1), (_F, 1), (_I, 1), (_I, 1), (_F, 1), (_I, 1),                 # bodies sample OFF SA par fall
+              (_F, 2), (_I, 1), (_F, 1), (_F, 2), (_F, 1))                          # CF CA CP biasprm cwork
 
 
-_TICK_EXTRA = SLOT * len(_TICK_SPEC)   # P[_TICK_EXTRA:]: mj_step's address, mjModel*, mjData*, nsub
+# P[_TICK_EXTRA:]: mj_step1's address, mjModel*, mjData*, nsub, mj_step2's address, simscape contact
+# (0/1), the first contact actuator
+_TICK_EXTRA = SLOT * len(_TICK_SPEC)
 
 
 @kernel
@@ -169,7 +189,8 @@ def _tick(P, stimulation, t, dt):
 
 @kernel(inline="always")
 def _begin_tick(P, stimulation, t):
-    """Hold ``stimulation``, set the push flag for the step after this one, mj_step."""
+    """Hold ``stimulation``, set the push flag for the step after this one, step: mj_step1, the
+    simscape contact's forces from the state it made current, mj_step2."""
     S = f64_1d(P, 13)
     if stimulation.shape[0] != S.shape[0]:
         raise ValueError("stimulation: one value per muscle expected (22 for the two legs)")
@@ -178,6 +199,10 @@ def _begin_tick(P, stimulation, t):
     _set_push(f64_1d(P, 28), t)
     e = _TICK_EXTRA
     call_model_data(P[e], P[e + 1], P[e + 2])
+    if P[e + 5] != 0:
+        contact_forces(f64_1d(P, 3), i64_1d(P, 31), f64_1d(P, 32), f64_2d(P, 33), P[e + 6], f64_2d(P, 30),
+                       f64_1d(P, 34))
+    call_model_data(P[e + 4], P[e + 1], P[e + 2])
 
 
 @kernel(inline="always")
@@ -189,7 +214,8 @@ def _advance_packed(P, mode, dt):
              f64_1d(P, 11), f64_1d(P, 12), f64_1d(P, 13), f64_2d(P, 14), i64_2d(P, 15), i64_2d(P, 16),
              f64_3d(P, 17), f64_1d(P, 18), dt, P[e + 3],
              f64_2d(P, 19), f64_2d(P, 20), f64_1d(P, 21), f64_1d(P, 22), f64_2d(P, 23),
-             i64_1d(P, 24), f64_1d(P, 25), i64_1d(P, 26), i64_1d(P, 27), f64_1d(P, 28), i64_1d(P, 29))
+             i64_1d(P, 24), f64_1d(P, 25), i64_1d(P, 26), i64_1d(P, 27), f64_1d(P, 28), i64_1d(P, 29),
+             f64_2d(P, 30), i64_1d(P, 31), f64_1d(P, 32), f64_2d(P, 33), f64_1d(P, 34))
 
 
 @kernel
@@ -247,8 +273,9 @@ def _tick_tail(P, dt):
 
 
 @kernel
-def _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf):
-    """Write one afferent sample from the stored muscle and joint state and mjData's sensors."""
+def _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf, CF):
+    """Write one afferent sample from the stored muscle and joint state and mjData's sensors (and,
+    with the simscape contact, the contact forces CF of the same time)."""
     o = OFF
     nm = l_ce.shape[0]
     nj = JD.shape[0]
@@ -261,25 +288,37 @@ def _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodie
         sample[o[4] + j] = phidot[j]
         sample[o[5] + j] = sign[j] * qacc[JD[j]] if JD[j] >= 0 else 0.0
     r = par[5]
+    penalty = par[13] != 0.0
     total = 0.0
     cx = 0.0
     cy = 0.0
     for leg in range(2):
         c = 0.0
         load = 0.0
+        for k in range(3):
+            grf[3 * leg + k] = 0.0
         for s in range(4):
-            adr = SA[SA_SPHERES + 4 * leg + s]
-            if sd[adr + 2] < r:       # a sphere penetrates the flat ground
-                c = 1.0
-            fs = sd[SA[SA_TOUCH + 4 * leg + s]]
+            if penalty:
+                adr = SA[SA_CPOINT_POS + 4 * leg + s]
+                if sd[adr + 2] < 0.0:     # the contact point penetrates the flat ground
+                    c = 1.0
+                fs = CF[4 * leg + s, 2]
+                for k in range(3):
+                    grf[3 * leg + k] += CF[4 * leg + s, k]
+            else:
+                adr = SA[SA_SPHERES + 4 * leg + s]
+                if sd[adr + 2] < r:       # a sphere penetrates the flat ground
+                    c = 1.0
+                fs = sd[SA[SA_TOUCH + 4 * leg + s]]
             load += fs
             cx += fs * sd[adr]
             cy += fs * sd[adr + 1]
         sample[o[6] + leg] = c
         sample[o[7] + leg] = load
         total += load
-        for k in range(3):
-            grf[3 * leg + k] = cfrc_ext[bodies[1 + leg], 3 + k]
+        if not penalty:
+            for k in range(3):
+                grf[3 * leg + k] = cfrc_ext[bodies[1 + leg], 3 + k]
     if total > 0.0:
         sample[o[13]] = cx / total
         sample[o[13] + 1] = cy / total
@@ -339,6 +378,8 @@ class Plant:
         names = ["trunk_pos", "trunk_quat", "trunk_vel", "trunk_angvel", "com", "com_vel"]
         names += [f"{pt}_{leg}_pos" for leg in params.legs for pt in mjcf.BODY_POINTS]
         names += [f"{nm}_{leg}_pos" for leg in params.legs for nm in mjcf.FOOT_SPHERES]
+        names += [f"{nm}_{leg}_point_pos" for leg in params.legs for nm in mjcf.FOOT_SPHERES]
+        names += [f"{nm}_{leg}_point_vel" for leg in params.legs for nm in mjcf.FOOT_SPHERES]
         names += [f"{nm}_{leg}_touch" for leg in params.legs for nm in mjcf.FOOT_SPHERES]
         self.SA = np.array([m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)] for n in names],
                            dtype=np.int64)
@@ -355,7 +396,22 @@ class Plant:
                              math.radians(sl["velocity_scale_deg_s"]),              # rad / s
                              0.0, float(self._push["gain_n_per_m_s"]), 0.0, float(c["sphere_radius_m"]),
                              float(ab["min_trunk_height_m"]), float(ab["max_ankle_height_m"]),
-                             math.radians(sl["abort_beyond_deg"]), 1.0, 1.0, 0.0, 0.0])
+                             math.radians(sl["abort_beyond_deg"]), 1.0, 1.0, 0.0, 0.0, 0.0,
+                             *(-np.asarray(params.section("segments")["trunk"]["com_m"], dtype=float))])
+        self.contact_model = mjcf.contact_model(params)
+        self.par[13] = 1.0 if self.contact_model == "simscape" else 0.0
+        # the simscape contact: its parameters, the force on each contact point [N] (world) at the
+        # last completed sample, and the sensordata addresses of the points' positions and velocities
+        self.contact_par = contact_parameters(c) if self.contact_model == "simscape" else np.zeros(6)
+        self.contact_force = np.zeros((8, 3))
+        self._contact_adr = np.concatenate([self.SA[SA_CPOINT_POS:SA_CPOINT_POS + 8],
+                                            self.SA[SA_CPOINT_VEL:SA_CPOINT_VEL + 8]]).astype(np.int64)
+        self._contact_work = np.zeros(6)
+        self._biasprm = m.actuator_biasprm if m.nu else np.zeros((0, 10))
+        a0 = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f"contact_{mjcf.FOOT_SPHERES[0]}_{params.legs[0]}_x")
+        self._contact_act0 = int(a0)
+        if self.contact_model == "simscape" and (a0 < 0 or m.nu != a0 + 24):
+            raise RuntimeError("the simscape contact's 24 actuators are missing from the generated model")
         self.par[9] = 1.0 if muscles else 0.0
         self.par[10] = 1.0 if soft_limits else 0.0
         n = self.muscles.n
@@ -388,11 +444,13 @@ class Plant:
         self._kargs = (self._qpos, self._qvel, self._qacc, self._sd, self._cfrc, self.JQ, self.JD, self.sign,
                        self.offset, self.lo, self.hi, self.A, self.l_ce, self.stimulation, ms.MP, ms.PJ, ms.PM, ms.PP,
                        ms.C, self.dt, self.nsub, self._W, self.r_tau, self._qfrc, self._dof_damping, self._xfrc,
-                       self._bodies, self.sample, self.afferent_layout.offsets, self.SA, self.par, self._fall)
+                       self._bodies, self.sample, self.afferent_layout.offsets, self.SA, self.par, self._fall,
+                       self.contact_force, self._contact_adr, self.contact_par, self._biasprm, self._contact_work)
         self._fn = function_table()
         self._m_adr, self._d_adr = address(self.model), address(self.data)
         self._pack = Pack([a for a in self._kargs if isinstance(a, np.ndarray)], _TICK_SPEC,
-                          extra=(int(self._fn[MJ_STEP]), self._m_adr, self._d_adr, self.nsub))
+                          extra=(int(self._fn[MJ_STEP1]), self._m_adr, self._d_adr, self.nsub, int(self._fn[MJ_STEP2]),
+                                 int(self.par[13]), self._contact_act0))
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -468,6 +526,8 @@ class Plant:
                     if p.sagittal else 2)
             d.qpos[zadr] -= lowest
             mujoco.mj_forward(m, d)
+        if self.par[13]:
+            self._contact_now()
         self._run_kernel(0)
         return self.sample
 
@@ -489,6 +549,11 @@ class Plant:
     @push_enabled.setter
     def push_enabled(self, value: bool) -> None:
         self.par[11] = 1.0 if value else 0.0
+
+    def _contact_now(self) -> None:
+        """The simscape contact's forces (and actuator biases) of the current sensed state."""
+        contact_forces(self._sd, self._contact_adr, self.contact_par, self._biasprm, self._contact_act0,
+                       self.contact_force, self._contact_work)
 
     def _run_kernel(self, mode: int) -> None:
         # the push acts for t <= duration_s: during the steps that start before duration_s

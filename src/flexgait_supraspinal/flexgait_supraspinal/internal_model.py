@@ -127,6 +127,8 @@ class StanceChain:
         self.li = p.legs.index(leg)
         seg = p.section("segments")
         th, sh, ft, tr = seg["thigh"], seg["shank"], seg["foot"], seg["trunk"]
+        # the original's stance chain (model_left_ball) has a trunk of its own; the plant's if absent
+        st = p.section("internal_models").get("stance_trunk", tr) if "internal_models" in p.raw else tr
         joints = {j.name: j for j in p.joints}
         s = mjcf.side_sign(leg)
         ball = np.array([ft["ball_x_m"], 0.0, -ft["ankle_height_m"]])   # ball line centre, foot frame
@@ -156,9 +158,9 @@ class StanceChain:
           <body name="trunk" pos="{_v(np.array([0.0, 0.0, L_th]) - hip)}">
             <joint name="hip_abd" type="hinge" pos="{_v(hip)}" axis="{rev('hip_abd')}"/>
             <joint name="hip_flex" type="hinge" pos="{_v(hip)}" axis="{rev('hip_flex')}"/>
-            {mjcf.trunk_inertial_xml(p)}
+            <inertial pos="{_v(st['com_m'])}" mass="{st['mass_kg']:.10g}" diaginertia="{_v(st['inertia_kg_m2'])}"/>
             <site name="trunk_ref" pos="0 0 0"/>
-            <site name="trunk_com" pos="{_v(tr['com_m'])}"/>
+            <site name="trunk_com" pos="{_v(st['com_m'])}"/>
           </body>
         </body>
       </body>

@@ -13,7 +13,7 @@
 #   hip loop 2.5 ms -> 3 ms (2 + 1), knee 5 ms (4 + 1), ankle 10 ms (9 + 1),
 #   trunk roll to the lateral-balance reflex 15 + 2.5 ms -> 18 ms (17 + 1).
 
-tick_s: 0.001
+tick_s: 0.0005
 
 muscle_group:            # which joint a muscle's reflex belongs to (Geyer & Herr 2010; section 4.2)
   HAB: hip
@@ -39,7 +39,7 @@ pathways:
     to: plant
     topic: /efferent
     message: flexgait_msgs/MuscleStimulation
-    delay_s: 0.001
+    delay_s: 0.0005
     source: "alpha motor neuron to muscle; the original has none, one tick is the least a link between nodes can take"
   afferent:
     from: plant
@@ -47,7 +47,9 @@ pathways:
     topic: /afferent
     message: flexgait_msgs/AfferentSignals
     # muscle spindle / Golgi tendon organ and joint signals, by the group of the muscle or joint
-    delay_s: {hip: 0.002, knee: 0.004, ankle: 0.009}
+    delay_s: {hip: 0.002, knee: 0.0045, ankle: 0.0095}
+    spindle_delay_s: 0.0005
+    joint_delay_s: 0.0005
     trunk_delay_s: 0.017
     source: "delays.short/mid/long (2.5/5/10 ms) sensor-to-motor-neuron loops minus the efferent tick, rounded up; trunk roll: delays.longloop/2 + delays.short"
   ascending:
@@ -55,19 +57,19 @@ pathways:
     to: supraspinal
     topic: /afferent
     message: flexgait_msgs/AfferentSignals
-    delay_s: 0.001
+    delay_s: 0.0005
     source: "the original model has no transport delay here (MODEL_REFERENCE 5.2, 13.6: balance, minimal-jerk replanning and inverse models read current signals; its 10 ms filters, kept in the planner, stand in); one tick is the least a link can take. With delays.long (10 ms) here and 5 ms descending the published parameters walk 3.0 s instead of 6.6 s (docs/DELAYS.md)"
   descending:
     from: supraspinal
     to: spinal_cord
     topic: /descending
     message: flexgait_msgs/DescendingCommand
-    delay_s: 0.001
+    delay_s: 0.0005
     source: "the original model has no descending delay; one tick is the least a link can take"
   gait_command:
     from: operator
     to: supraspinal
     topic: /gait_command
     message: flexgait_msgs/GaitCommand
-    delay_s: 0.0
+    delay_s: 0.0005
     source: "not a neural pathway: applied at the planner's next tick and stamped with that tick's simulated time"

@@ -14,10 +14,10 @@ version: 1
 
 world:
   gravity_m_s2: 9.81
-  timestep_s: 0.001          # rigid-body step = control tick (docs/CONVERGENCE.md justifies it)
+  timestep_s: 0.0005         # rigid-body step = control tick (docs/CONVERGENCE.md justifies it)
   muscle_substeps: 4         # muscle ODE sub-steps per rigid-body step
   mujoco:                    # solver options (bench/plant_speed.py measures their effect)
-    integrator: Euler
+    integrator: implicitfast # the simscape contact's damping and friction are integrated implicitly (mjcf.py)
     solver: Newton
     iterations: 20
     ls_iterations: 10
@@ -59,13 +59,29 @@ segments:                    # section 2.1
     ball_x_m: 0.16
     ball_half_width_m: 0.05
 
+internal_models:             # the planner's models where the original's differ from its body
+  # the stance chain of the propulsion inverse model (model_left_ball.mat of the original): its
+  # trunk has the segment's mass with the centre of mass at the trunk reference frame, 0.35 m
+  # above the hip (the body's is 0.30 m). Principal inertia as the body's (the source's roll 4 is
+  # not physically possible with pitch 2.5 and yaw 1; roll does not enter the sagittal rows).
+  stance_trunk:
+    mass_kg: 53.5
+    com_m: [0.0, 0.0, 0.0]
+    inertia_kg_m2: [3.5, 2.5, 1.0]
+
 contact:                     # section 2.5
-  # Simscape reference: per-sphere spring-damper normal force with stick-slip friction.
-  normal_stiffness_n_m: 58860.0
-  normal_damping_n_s_m: 1765.8
+  # simscape: the original's per-sphere penalty law (flexgait_sim/contact.py), acting at the
+  # contact points on the sole; mujoco: MuJoCo's soft constraint contact (solref/solimp below)
+  model: simscape
+  normal_stiffness_n_m: 58860.0            # 60 * 9.81 / 0.01
+  normal_damping_n_s_m: 1765.8             # k * 0.03 s
+  transition_width_m: 0.005
   static_friction: 0.9
   kinetic_friction: 0.8
-  sphere_radius_m: 0.005                   # source: 1e-5 m (points); a finite radius keeps MuJoCo's sphere-plane contact well conditioned
+  critical_velocity_m_s: 0.01
+  # radius of the spheres MuJoCo's contact uses (model: mujoco) and that are drawn; source: 1e-5 m
+  # (points), which the simscape law keeps exactly (it acts at the sphere's lowest point)
+  sphere_radius_m: 0.005
   # MuJoCo soft-contact mapping. MuJoCo's contact is a mass-normalised constraint, not a
   # force-per-metre spring, so the Simscape pair has no exact counterpart. The time constant is
   # matched instead: an 80 kg body on 4 such springs oscillates at sqrt(4 k / m) = 54 rad/s with

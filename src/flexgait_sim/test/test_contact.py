@@ -1,0 +1,177 @@
+"""The simscape ground contact (flexgait_sim.contact) against independent references.
+
+1. The law at hand-worked points (MODEL_REFERENCE 2.5 constants, the transition and friction
+   functions of the contact module's docstring).
+2. Its integration in the plant's way (three actuators a point, re-aimed after mj_step1, implicit
+   in velocity through ``implicitfast``, at the plant's tick) against an explicit reference: the
+   same body and the same law applied as external forces, integrated at 2 us with MuJoCo's
+   Euler step. Three scenes: a drop, a rocking foot, a sliding stance that comes to stick. The
+   normal and friction force histories must agree within 2 % of their peak.
+"""
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from flexgait_sim import mjcf
+from flexgait_sim.contact import CP_B, CP_K, CP_MU_K, CP_MU_S, CP_V_C, CP_W, contact_forces, contact_parameters, sphere_force
+from flexgait_sim.params import load_model
+
+P = load_model("human_3d")
+TICK_S = float(P.section("world")["timestep_s"])
+CP = contact_parameters(P.section("contact"))
+REF_DT = 2e-6
+
+
+# ---------------------------------------------------------------- 1. the law
+def test_parameters_are_the_originals():
+    # 60 kg * g on 1 cm, 30 ms damping time, Simscape's published friction anchors
+    assert CP[CP_K] == pytest.approx(60 * 9.81 / 0.01)
+    assert CP[CP_B] == pytest.approx(CP[CP_K] * 0.03)
+    assert (CP[CP_W], CP[CP_MU_S], CP[CP_MU_K], CP[CP_V_C]) == (0.005, 0.9, 0.8, 0.01)
+
+
+def test_normal_force_at_hand_worked_points():
+    k, b = 58860.0, 1765.8
+    # beyond the transition width the factor is 1: a plain spring
+    assert sphere_force(-0.010, (0, 0, 0), CP)[2] == pytest.approx(k * 0.010, rel=1e-12)
+    # half the width: s = 0.5^2 (3 - 1) = 0.5
+    assert sphere_force(-0.0025, (0, 0, 0), CP)[2] == pytest.approx(0.5 * k * 0.0025, rel=1e-12)
+    # pressing in at 0.1 m/s, 8 mm deep: s = 1, k d + b d_dot
+    assert sphere_force(-0.008, (0, 0, -0.1), CP)[2] == pytest.approx(k * 0.008 + b * 0.1, rel=1e-12)
+    # lifting off faster than the spring pushes: 1 mm deep at 0.5 m/s up, k d - b v < 0 -> no pull
+    assert np.all(sphere_force(-0.001, (0.3, 0, 0.5), CP) == 0.0)
+    # above the ground: nothing
+    assert np.all(sphere_force(1e-6, (0, 0, -1), CP) == 0.0)
+
+
+@pytest.mark.parametrize("slip, mu", [
+    (0.005, 0.9 * 0.5 * 1.5),                          # x = 0.5: mu_s x (2 - x)
+    (0.010, 0.9),                                      # the critical velocity: mu_s
+    (0.020, 0.8 + 0.1 * math.exp(-1.0)),               # x = 2: mu_k + (mu_s - mu_k) e^-1
+    (1.000, 0.8),                                      # far above: mu_k (e^-9801 underflows)
+])
+def test_friction_at_hand_worked_points(slip, mu):
+    d = 0.010
+    f_n = 58860.0 * d
+    angle = 0.7                                        # slip direction in the ground plane
+    v = (slip * math.cos(angle), slip * math.sin(angle), 0.0)
+    f = sphere_force(-d, v, CP)
+    assert f[2] == pytest.approx(f_n, rel=1e-12)
+    assert math.hypot(f[0], f[1]) == pytest.approx(mu * f_n, rel=1e-12)
+    # it opposes the slip
+    assert f[0] * v[0] + f[1] * v[1] == pytest.approx(-mu * f_n * slip, rel=1e-12)
+
+
+def test_friction_is_continuous_through_zero_slip():
+    f_n = 58860.0 * 0.01
+    tiny = [np.hypot(*sphere_force(-0.01, (v, 0, 0), CP)[:2]) / v for v in (1e-9, 1e-7, 1e-5)]
+    # the secant c = mu(v) f_n / v tends to 2 mu_s f_n / v_c
+    assert tiny == pytest.approx([2 * 0.9 * f_n / 0.01] * 3, rel=1e-3)
+    assert np.all(sphere_force(-0.01, (0, 0, 0), CP)[:2] == 0.0)
+
+
+# ---------------------------------------------------------------- 2. integration
+BALLAST_KG = 40.0      # about half the body on one foot
+
+
+def _foot_xml(dt: float, integrator: str, with_actuators: bool) -> str:
+    pts = mjcf.contact_points(P, "l")
+    ft = P.section("segments")["foot"]
+    sites = "".join(f'<site name="{nm}_point" pos="{mjcf._v(xyz)}"/>' for nm, xyz in pts.items())
+    act = f"<actuator>{mjcf.contact_actuators_xml(list(pts))}</actuator>" if with_actuators else ""
+    return f"""<mujoco><option timestep="{dt}" integrator="{integrator}" gravity="0 0 -9.81"/>
+  <worldbody><site name="ground" pos="0 0 0"/>
+    <body name="foot" pos="0 0 {ft['ankle_height_m']}"><freejoint/>
+      <inertial pos="0.06 0 0.05" mass="{ft['mass_kg'] + BALLAST_KG}" diaginertia="0.6 0.6 0.3"/>
+      {sites}
+    </body></worldbody>{act}</mujoco>"""
+
+
+def _start(m, d, scene):
+    d.qpos[2] += scene.get("dz", 0.0)
+    if "pitch" in scene:
+        mujoco.mju_euler2Quat(d.qpos[3:7], np.array([0.0, scene["pitch"], 0.0]), "xyz")
+    d.qvel[0:3] = scene.get("v", (0, 0, 0))
+    d.qvel[3:6] = scene.get("w", (0, 0, 0))
+    mujoco.mj_forward(m, d)
+
+
+def _implementation(scene, duration_s):
+    """The plant's way: mj_step1, contact_forces on the sensed points, mj_step2, at the tick."""
+    xml = _foot_xml(TICK_S, "implicitfast", True)
+    xml = xml.replace("</mujoco>", "<sensor>" + "".join(
+        f'<framepos objtype="site" objname="{nm}_point"/>' for nm in mjcf.FOOT_SPHERES) + "".join(
+        f'<framelinvel objtype="site" objname="{nm}_point"/>' for nm in mjcf.FOOT_SPHERES) + "</sensor></mujoco>")
+    m = mujoco.MjModel.from_xml_string(xml)
+    d = mujoco.MjData(m)
+    _start(m, d, scene)
+    CA = np.concatenate([m.sensor_adr[:4], m.sensor_adr[4:8]]).astype(np.int64)
+    force = np.zeros((4, 3))
+    work = np.zeros(6)
+    out = []
+    for _ in range(int(round(duration_s / TICK_S))):
+        mujoco.mj_step1(m, d)
+        contact_forces(d.sensordata, CA, CP, m.actuator_biasprm, 0, force, work)
+        out.append(force.copy())
+        mujoco.mj_step2(m, d)
+    return np.array(out)
+
+
+def _reference(scene, duration_s):
+    """The law as explicit external forces, Euler at 2 us; forces sampled at the tick's times."""
+    m = mujoco.MjModel.from_xml_string(_foot_xml(REF_DT, "Euler", False))
+    d = mujoco.MjData(m)
+    _start(m, d, scene)
+    body = 1
+    sites = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{nm}_point") for nm in mjcf.FOOT_SPHERES]
+    vel = np.zeros(6)
+    every = int(round(TICK_S / REF_DT))
+    out = []
+    for k in range(int(round(duration_s / REF_DT))):
+        mujoco.mj_forward(m, d)
+        d.xfrc_applied[body] = 0.0
+        com = d.xipos[body]
+        forces = np.zeros((4, 3))
+        for i, s in enumerate(sites):
+            mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, s, vel, 0)
+            p = d.site_xpos[s]
+            f = sphere_force(p[2], vel[3:], CP)
+            forces[i] = f
+            d.xfrc_applied[body, 0:3] += f
+            d.xfrc_applied[body, 3:6] += np.cross(p - com, f)
+        if k % every == 0:
+            out.append(forces)
+        mujoco.mj_Euler(m, d)
+    return np.array(out)
+
+
+SCENES = {
+    # released 2 cm up, falling at 0.3 m/s, flat: impact, bounce-free settling on the spring-damper
+    "drop": dict(dz=0.02, v=(0.0, 0.0, -0.3)),
+    # heel first, toes up 10 deg, pitching forward: the load rolls from heel to ball
+    "rocking": dict(dz=0.001, pitch=-0.17, w=(0.0, 2.0, 0.0)),
+    # standing on the ground, sliding forward at 0.4 m/s: slip, then stick
+    "sliding": dict(dz=-0.006, v=(0.4, 0.05, 0.0)),
+}
+
+
+@pytest.mark.parametrize("name", sorted(SCENES))
+def test_integration_matches_the_explicit_reference(name):
+    duration = 0.25
+    imp = _implementation(SCENES[name], duration)
+    ref = _reference(SCENES[name], duration)
+    n = min(len(imp), len(ref))
+    imp, ref = imp[:n], ref[:n]
+    fn_imp, fn_ref = imp[:, :, 2].sum(axis=1), ref[:, :, 2].sum(axis=1)
+    ft_imp = np.hypot(imp[:, :, 0].sum(axis=1), imp[:, :, 1].sum(axis=1))
+    ft_ref = np.hypot(ref[:, :, 0].sum(axis=1), ref[:, :, 1].sum(axis=1))
+    assert fn_ref.max() > 100.0                         # the scene does load the foot
+    err_n = np.abs(fn_imp - fn_ref).max() / fn_ref.max()
+    assert err_n < 0.02, f"{name}: normal force history off by {err_n:.3%} of its peak"
+    if ft_ref.max() > 10.0:
+        err_t = np.abs(ft_imp - ft_ref).max() / ft_ref.max()
+        assert err_t < 0.02, f"{name}: friction history off by {err_t:.3%} of its peak"
