@@ -71,5 +71,5 @@ pathways:
     to: supraspinal
     topic: /gait_command
     message: flexgait_msgs/GaitCommand
-    delay_s: 0.0005
+    delay_s: 0.0
     source: "not a neural pathway: applied at the planner's next tick and stamped with that tick's simulated time"
