@@ -82,9 +82,15 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     l_mtu_buf = W[12, :nm]
     grf = W[13, :6]
     muscle_work = W[14:18]       # whole rows: numba keeps the C layout (a column slice would not)
+    phiddot = W[18, :nj]
     if mode == 1 or mode == 2:
-        # --- the sample of t_k: muscle and joint state stored at t_k, the rest from mjData
-        _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf, CF)
+        # --- the sample of t_k: muscle and joint state stored at t_k, the rest from mjData.
+        # The joint acceleration is the one the step realized, (phidot(t_k+1) - phidot(t_k))/dt:
+        # mjData.qacc is the explicit acceleration before the implicit damping (soft limits, the
+        # simscape contact), which at a joint in its soft limit is off by thousands of rad/s^2
+        for j in range(nj):
+            phiddot[j] = (sign[j] * qvel[JD[j]] - phidot[j]) / dt if JD[j] >= 0 else 0.0
+        _fill_sample(phiddot, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf, CF)
         # --- muscles over [t_k, t_k+1]
         for j in range(nj):
             phi_next[j] = offset[j] + sign[j] * qpos[JQ[j]] if JQ[j] >= 0 else offset[j]
@@ -153,7 +159,9 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
             fall[0] = 4
     if mode == 0:
         # after a reset: the sample of the current state (mj_forward made every sensor current)
-        _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf, CF)
+        for j in range(nj):
+            phiddot[j] = sign[j] * qacc[JD[j]] if JD[j] >= 0 else 0.0
+        _fill_sample(phiddot, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf, CF)
 
 
 # dtype and dimensions of the arrays among Plant._kargs (all but dt and nsub), in order: the pack of _tick
@@ -273,7 +281,7 @@ def _tick_tail(P, dt):
 
 
 @kernel
-def _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf, CF):
+def _fill_sample(phiddot, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf, CF):
     """Write one afferent sample from the stored muscle and joint state and mjData's sensors (and,
     with the simscape contact, the contact forces CF of the same time)."""
     o = OFF
@@ -286,7 +294,7 @@ def _fill_sample(qacc, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodie
     for j in range(nj):
         sample[o[3] + j] = phi[j]
         sample[o[4] + j] = phidot[j]
-        sample[o[5] + j] = sign[j] * qacc[JD[j]] if JD[j] >= 0 else 0.0
+        sample[o[5] + j] = phiddot[j]
     r = par[5]
     penalty = par[13] != 0.0
     total = 0.0
@@ -419,7 +427,7 @@ class Plant:
         self.l_ce = np.zeros(n)
         self.r_tau = np.zeros((n, 2))
         # float workspace of the kernel (see _advance); named views below
-        self._W = np.zeros((18, max(n, nj, 6)))
+        self._W = np.zeros((19, max(n, nj, 6)))
         W = self._W
         self.l_mtu, self.v_ce, self.F, self.f_l, self.f_v = W[0, :n], W[1, :n], W[2, :n], W[3, :n], W[4, :n]
         self.phi, self.phidot = W[5, :nj], W[6, :nj]
