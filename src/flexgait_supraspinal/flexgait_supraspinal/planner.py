@@ -297,7 +297,8 @@ def _internal_models(fn, sw, early, first, a, O, jsw, jst, par,
     call_jac_site(fn[MJ_JAC_SITE], ch_m, ch_d, jacp, jacr, com_site)
     call_full_m(fn[MJ_FULL_M], ch_m, ch_d, M)
     _propulsion_torques(jacp, jacr, M, par[18], ch_dof, ch_sign, tau_st)
-    _propulsion_filter(prop, tau_st, st, par[19], par[20], tau)
+    # the filter starts at its input at t = 0, as every filter of the original (MODEL_REFERENCE 13.2)
+    _propulsion_filter(prop, tau_st, st, 1.0 if first else par[19], par[20], tau)
 
 
 @kernel
