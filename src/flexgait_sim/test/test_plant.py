@@ -25,9 +25,14 @@ def test_model_generated_from_the_file(params):
     expected_mass = seg["trunk"]["mass_kg"] + 2 * sum(seg[s]["mass_kg"] for s in ("thigh", "shank", "foot"))
     assert sum(m.body_mass) == pytest.approx(expected_mass)
     assert expected_mass == pytest.approx(80.0)
-    # 6 free-trunk DoF + 2 legs x 4 joints = 14 DoF; 4 contact spheres per foot, each paired with the floor
+    # 6 free-trunk DoF + 2 legs x 4 joints = 14 DoF; 4 contact points per foot: with the simscape
+    # contact (default) three force actuators each and no contact pair, with MuJoCo's contact each
+    # sphere paired with the floor
     assert m.nv == 14
-    assert m.npair == 8
+    assert mjcf.contact_model(params) == "simscape"
+    assert (m.npair, m.nu) == (0, 8 * 3)
+    mj = mjcf.build_model(load_model(overrides={"contact": {"model": "mujoco"}}))
+    assert (mj.npair, mj.nu) == (8, 0)
     sag = mjcf.build_model(load_model(sagittal=True))
     # sagittal: trunk x, z, pitch + 2 legs x (hip flex, knee, ankle) = 9 DoF
     assert sag.nv == 9
@@ -104,13 +109,15 @@ def test_passive_drop_falls_and_soft_limits_hold(params):
 
 def test_energy_conserved_without_muscles_damping_contacts():
     """Muscles, soft limits (the only damping) and contacts off: a free multibody under gravity
-    conserves kinetic + potential energy. With RK4 at 1 ms (local error O(h^5)) the drift over 2 s
-    stays below 1e-4 J while 15 kJ are exchanged between the two forms; with the plant's own
-    semi-implicit Euler (first order) it stays below 0.1 % of the exchange."""
+    conserves kinetic + potential energy. With RK4 (local error O(h^5)) the drift over 2 s
+    stays below 1e-4 J while 15 kJ are exchanged between the two forms; with the first-order
+    semi-implicit Euler and the plant's own implicitfast (the same without damping) it stays below
+    0.1 % of the exchange. MuJoCo's contact (switched off) stands in for the simscape contact,
+    whose actuators need implicitfast."""
     drifts = {}
-    for integrator in ("RK4", "Euler"):
-        p = Plant(load_model(overrides={"world": {"mujoco": {"integrator": integrator}}}), muscles=False,
-                  soft_limits=False)
+    for integrator in ("RK4", "Euler", "implicitfast"):
+        p = Plant(load_model(overrides={"world": {"mujoco": {"integrator": integrator}},
+                                        "contact": {"model": "mujoco"}}), muscles=False, soft_limits=False)
         m, d = p.model, p.data
         m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
         m.opt.enableflags |= int(mujoco.mjtEnableBit.mjENBL_ENERGY)
@@ -122,14 +129,18 @@ def test_energy_conserved_without_muscles_damping_contacts():
         e0 = d.energy.sum()
         ke0 = d.energy[1]
         drift = 0.0
-        for _ in range(2000):
-            p.tick(np.zeros(22))
+        for _ in range(int(round(2.0 / p.dt))):
+            if integrator == "RK4":      # the plant splits its step (mj_step1/2), which RK4 does not support
+                mujoco.mj_step(m, d)
+            else:
+                p.tick(np.zeros(22))
             drift = max(drift, abs(d.energy.sum() - e0))
         exchange = abs(d.energy[1] - ke0)
         drifts[integrator] = (drift, exchange)
     assert drifts["RK4"][1] > 1e4
     assert drifts["RK4"][0] < 1e-4
     assert drifts["Euler"][0] < 1e-3 * drifts["Euler"][1]
+    assert drifts["implicitfast"][0] < 1e-3 * drifts["implicitfast"][1]
 
 
 def test_symmetric_stimulation_keeps_left_and_right_symmetric(params):
@@ -163,7 +174,7 @@ def test_initial_push_reaches_the_target_speed():
     p = Plant()
     p.reset(initial_speed=1.5, trunk_position=[0.0, 0.0, 3.0])
     lay = p.afferent_layout
-    for _ in range(50):
+    for _ in range(int(round(0.05 / p.dt))):
         s = p.tick(np.full(22, 0.01))
     assert s[lay.trunk_vel][0] == pytest.approx(1.5, abs=0.02)
     assert p.par[2] == 0.0  # the push is over
@@ -199,10 +210,10 @@ def test_layout_is_declared_once(params):
 
 
 def test_the_compiled_tick_equals_mj_step_through_the_bindings(params):
-    """Plant.tick calls mj_step from inside its kernel (flexgait_sim.mujoco_native); the same tick
-    done by hand, mj_step through the Python bindings and then the kernel, must give the same
-    state bit for bit: same library, same inputs, same order. 300 ticks of varying stimulation
-    cover the initial push, landing and foot contacts."""
+    """Plant.tick calls mj_step1, the contact kernel and mj_step2 from inside its kernel
+    (flexgait_sim.mujoco_native); the same tick done by hand, the steps through the Python bindings
+    and the kernels from Python, must give the same state bit for bit: same library, same inputs,
+    same order. 300 ticks of varying stimulation cover the initial push, landing and foot contacts."""
     a, b = Plant(params), Plant(params)
     a.reset(initial_speed=1.2)
     b.reset(initial_speed=1.2)
@@ -211,7 +222,9 @@ def test_the_compiled_tick_equals_mj_step_through_the_bindings(params):
         s = rng.uniform(0.01, 0.6, a.muscles.n)
         sa = a.tick(s).copy()
         b.stimulation[:] = s
-        mujoco.mj_step(b.model, b.data)
+        mujoco.mj_step1(b.model, b.data)
+        b._contact_now()
+        mujoco.mj_step2(b.model, b.data)
         b.tick_index += 1
         b.time = b.tick_index * b.dt
         b._run_kernel(1)

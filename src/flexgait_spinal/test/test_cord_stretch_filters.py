@@ -63,8 +63,8 @@ def test_threshold_step_original_filtered_derivative(make_cord, rig):
     a = 1.0 - math.exp(-cord.tick_s / T)
     assert s[k - 1] == pytest.approx(0.2, rel=1e-14)
     assert s[k] == pytest.approx(5.0 * (0.04 + 0.02 * a) + 0.03 * (1 - a) * 0.02 / T, rel=1e-12)
-    # long after the step the derivative has decayed: 5 * 0.06
-    _, s = run(make_cord, rig, "original", lam_step=-0.02, lam_rate=7.0, ticks=T0 + 80)
+    # long after the step (80 ms, 32 filter time constants) the derivative has decayed: 5 * 0.06
+    _, s = run(make_cord, rig, "original", lam_step=-0.02, lam_rate=7.0, ticks=T0 + round(0.08 / cord.tick_s))
     assert s[-1] == pytest.approx(0.3, rel=1e-9)
 
 

@@ -278,11 +278,12 @@ def test_lateral_balance_rate_original_form_is_a_filtered_derivative(make_cord, 
         a = r.afferent()
         a[quat] = quat_wxyz(Rotation.from_euler("x", c * max(t, 0) * dt))
         return a
-    outs, sigs, _ = r.run(420, aff, lambda t: r.command(RIGHT_STANCE))
+    n = round(0.42 / dt)                                 # 28 filter time constants
+    outs, sigs, _ = r.run(n, aff, lambda t: r.command(RIGHT_STANCE))
     rate = sigs[-1, 1, 4]
     assert rate == pytest.approx(c * x / math.expm1(x), rel=1e-9)
     phi = sigs[-1, 1, 3]
-    assert phi == pytest.approx(c * (419 - cord.afferent_delay_ticks[quat][0]) * dt, rel=1e-12)
+    assert phi == pytest.approx(c * (n - 1 - cord.afferent_delay_ticks[quat][0]) * dt, rel=1e-12)
     # right stance, phi > 0 and rising: HAD_r = kp phi + kd phi_dot, HAB_r silent
     assert outs[-1, R_LAT, r.m("HAD_r")] == pytest.approx(P["lat_trunk_kp_HAD"] * phi + P["lat_trunk_kd_HAD"] * rate,
                                                           rel=1e-12)

@@ -107,7 +107,9 @@ def test_stance_chain_jacobian_matches_finite_differences(params):
 
 def test_stance_chain_matches_the_plant_geometry(params):
     """With no hip abduction (the chain keeps the foot level sideways, like the original) the
-    chain rooted at the ball puts the trunk COM exactly where the plant's forward kinematics do."""
+    chain rooted at the ball puts the trunk reference point exactly where the plant's forward
+    kinematics do, and its trunk COM where the model file's stance-chain trunk puts it (the
+    original's model_left_ball: at the reference point, not at the body's COM 5 cm below)."""
     from flexgait_sim.plant import Plant
 
     plant = Plant(params)
@@ -121,8 +123,11 @@ def test_stance_chain_matches_the_plant_geometry(params):
         pitch = math.atan2(-foot[2, 0], foot[0, 0])
         chain = StanceChain(params, leg)
         chain.configure(pitch, np.array([phi[f"{j}_{leg}"] for j in ("hip_flex", "hip_abd", "knee", "ankle")]))
-        expected = d.xipos[plant.trunk_body] - plant.body_point(f"ball_{leg}")
-        assert chain.trunk_com() == pytest.approx(expected, abs=1e-9)
+        ref = plant.body_point("trunk_ref") - plant.body_point(f"ball_{leg}")
+        assert chain.data.site_xpos[chain.ref_site] == pytest.approx(ref, abs=1e-9)
+        com_in_trunk = np.array(params.section("internal_models")["stance_trunk"]["com_m"], dtype=float)
+        R = d.xmat[plant.trunk_body].reshape(3, 3)
+        assert chain.trunk_com() == pytest.approx(ref + R @ com_in_trunk, abs=1e-9)
 
 
 @pytest.mark.parametrize("leg", ["l", "r"])

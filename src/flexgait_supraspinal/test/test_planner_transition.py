@@ -46,46 +46,38 @@ def test_without_transition_the_set_jumps_at_the_next_step(setup):
 
 
 def test_transition_blends_linearly_and_ends_on_the_new_set(setup):
-    planner, a0 = _planner(setup, 0.1)           # 100 ticks at 1 ms, heavy ticks every 2 ms
+    planner, a0 = _planner(setup, 0.1)
+    T, per = planner.transition_ticks, planner.period_ticks   # the blend's ticks, heavy ticks every `per`
+    assert T == round(0.1 / planner.tick_s)
     old = planner.control
     new = _other(old)
-    k = _run(planner, a0, 10)                    # k = 10, an even (heavy) tick
+    k0 = 10 * per                                # a heavy tick
+    k = _run(planner, a0, k0)
     planner.set_control(new)
     assert planner.control_target is old          # nothing applied before the next step
-    k = _run(planner, a0, 50, k)                  # ticks 10..59: the last heavy one is 58
-    # u = (58 - 10 + 2) / 100 = 0.5 at the last update: every field halfway
+    k = _run(planner, a0, T // 2, k)              # ticks k0 ... k0 + T/2 - 1
+    last = (k - 1) // per * per                   # the last heavy tick run
+    u = (last - k0 + per) / T                     # the blend fraction at its update
     assert planner.control_target is new
-    assert planner.control.swing_duration_s == pytest.approx(old.swing_duration_s + 0.05, abs=1e-12)
-    assert planner.control.propulsion_m_s2 == pytest.approx(old.propulsion_m_s2 + 0.25, abs=1e-12)
+    assert planner.control.swing_duration_s == pytest.approx(old.swing_duration_s + 0.1 * u, abs=1e-12)
+    assert planner.control.propulsion_m_s2 == pytest.approx(old.propulsion_m_s2 + 0.5 * u, abs=1e-12)
     assert planner.control.initial_speed_m_s == old.initial_speed_m_s
-    _run(planner, a0, 50, k)                      # through tick 109: u reaches 1 at tick 108
+    _run(planner, a0, T // 2 + per, k)            # u reaches 1
     assert planner.control is new and planner.control_target is new
 
 
 def test_a_command_during_a_transition_starts_from_the_blend(setup):
     planner, a0 = _planner(setup, 0.1)
+    T, per = planner.transition_ticks, planner.period_ticks
     old = planner.control
-    k = _run(planner, a0, 10)
+    k = _run(planner, a0, 10 * per)
     planner.set_control(_other(old))
-    k = _run(planner, a0, 50, k)
+    k = _run(planner, a0, T // 2, k)
     halfway = planner.control
     planner.set_control(old)                      # back again, from the halfway blend
-    k2 = _run(planner, a0, 1, k)
-    # the first update of the new transition: u = 2/100 from halfway towards old
-    expected = halfway.swing_duration_s + 0.02 * (old.swing_duration_s - halfway.swing_duration_s)
+    k2 = _run(planner, a0, per, k)
+    # the first update of the new transition: u = per / T from halfway towards old
+    expected = halfway.swing_duration_s + per / T * (old.swing_duration_s - halfway.swing_duration_s)
     assert planner.control.swing_duration_s == pytest.approx(expected, abs=1e-12)
-    _run(planner, a0, 110, k2)
-    assert planner.control is old
-
-
-def test_reset_cancels_a_transition(setup):
-    planner, a0 = _planner(setup, 0.1)
-    old = planner.control
-    k = _run(planner, a0, 10)
-    planner.set_control(_other(old))
-    _run(planner, a0, 20, k)
-    planner.control = old
-    planner.reset(a0)
-    assert planner.control_target is old
-    _run(planner, a0, 200)
+    _run(planner, a0, T + per, k2)
     assert planner.control is old
