@@ -36,7 +36,7 @@ import numpy as np
 from flexgait_sim.compiled import kernel
 from flexgait_sim.delays import DelayError, DelayLine, Pathways, gather_delayed
 from flexgait_sim.layout import LEGS, Layout, Named
-from flexgait_sim.muscles import F_MAX, L_OPT, MuscleSet, mtu_geometry
+from flexgait_sim.muscles import C_EPS, F_MAX, L_OPT, L_SLACK, MuscleSet, mtu_geometry, tendon_force_norm
 from flexgait_sim.packed_args import Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
 from flexgait_sim.params import ModelParams, load_model
 from flexgait_sim.signals import AfferentLayout, DescendingLayout
@@ -68,7 +68,7 @@ SPINAL_JOINTS = ("hip_flex", "knee", "ankle")
 _JHIP, _JKNEE, _JANKLE = 0, 1, 2
 # constants vector C
 (C_KL, C_KV, C_H, C_A_STR, C_T_STR, C_A_HIP, C_A_LOAD, C_A_ROLL, C_T_ROLL, C_LOAD_SCALE, C_MOD_LO, C_MOD_HI,
- C_OUT_LO, C_OUT_HI, C_FMCH_UPPER, C_MIRROR_L, C_MIRROR_R) = range(17)
+ C_OUT_LO, C_OUT_HI, C_FMCH_UPPER, C_MIRROR_L, C_MIRROR_R, C_EPS_REF) = range(18)
 # offsets vector O: afferent l_ce, v_ce, force, phi, trunk_quat, trunk_angvel; descending threshold,
 # threshold_rate, hip_ref, phase
 O_LCE, O_VCE, O_F, O_PHI, O_QUAT, O_ANGVEL, O_LAM, O_LAMDOT, O_HIPREF, O_PHASE = range(10)
@@ -157,7 +157,12 @@ def _spinal_tick(aff, desc, P, PI, C, O, M, J, G, MP, PJ, PM, PP, l_mtu, r_tau, 
         r_vas, r_sol = r_tau[iv, G[0]], r_tau[isol, G[1]]
         theta = aff[O[O_PHI] + J[leg, _JHIP]]
         if original:
-            load = leg_torque_normalized(aff[F + iv], aff[F + isol], r_vas, r_sol, MP[iv, F_MAX], MP[isol, F_MAX])
+            # the original's leg load reads the muscle model's current forces, its only lag the 5 ms
+            # low-pass (MODEL_REFERENCE 3.4, 4.5): the tendon forces at the spindle-delayed l_ce and
+            # joint angles (one tick), not the force afferents of the compliant-leg loops (5/10 ms)
+            f_vas = MP[iv, F_MAX] * tendon_force_norm(l_mtu[iv] - aff[O[O_LCE] + iv], MP[iv, L_SLACK], C[C_EPS_REF])
+            f_sol = MP[isol, F_MAX] * tendon_force_norm(l_mtu[isol] - aff[O[O_LCE] + isol], MP[isol, L_SLACK], C[C_EPS_REF])
+            load = leg_torque_normalized(f_vas, f_sol, r_vas, r_sol, MP[iv, F_MAX], MP[isol, F_MAX])
             if entering:                    # an enabled subsystem restarts from its input
                 XL[0, leg] = theta
                 XL[1, leg] = load
@@ -302,7 +307,7 @@ class SpinalCord:
         self._out = np.zeros((len(OUTPUT_NAMES), n))
         self._sig = np.zeros((len(LEGS), len(LEG_SIGNAL_NAMES)))
         self._P = np.zeros(len(SpinalParameters.names))
-        self._C = np.zeros(17)
+        self._C = np.zeros(18)
         mc = model_params.section("muscle_constants")
         self._muscle_range = (float(mc["min_stimulation"]), float(mc["max_stimulation"]))
         self.parameters: SpinalParameters | None = None
@@ -355,6 +360,7 @@ class SpinalCord:
             C[C_OUT_LO], C[C_OUT_HI] = self._muscle_range
             C[C_FMCH_UPPER] = np.inf
         C[C_MIRROR_L], C[C_MIRROR_R] = MIRROR
+        C[C_EPS_REF] = self.muscles.C[C_EPS]     # tendon reference strain (the leg load's forces)
         self._P[:] = p.to_vector()
         self.parameters = p
 

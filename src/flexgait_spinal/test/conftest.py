@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from flexgait_sim.muscles import C_EPS, F_MAX, L_SLACK, mtu_geometry
 from flexgait_sim.params import load_model
 from flexgait_spinal.cord import LEG_SIGNAL_NAMES, SpinalCord
 
@@ -44,6 +45,18 @@ class Rig:
             a[self.phi(f"knee_{leg}")] = self.arm("VAS").phi_max
             a[self.phi(f"ankle_{leg}")] = self.arm("SOL").phi_max
         return a
+
+    def set_tendon_force(self, a: np.ndarray, name: str, force_n: float) -> None:
+        """Give muscle ``name`` the tendon force ``force_n`` in the sample ``a`` at its joint angles
+        (set those first): the force afferent and the fibre length l_ce = l_MTU(phi) - l_se whose
+        tendon carries that force (the original's leg load reads the muscle model's force)."""
+        ms = self.cord.muscles
+        l_mtu, r = np.zeros(ms.n), np.zeros((ms.n, 2))
+        mtu_geometry(a[self.al.phi], ms.MP, ms.PJ, ms.PM, ms.PP, l_mtu, r)
+        i = self.lay.muscle(name)
+        l_slack, f_max, eps = ms.MP[i, L_SLACK], ms.MP[i, F_MAX], ms.C[C_EPS]
+        a[self.force(name)] = force_n
+        a[self.lce(name)] = l_mtu[i] - l_slack * (1.0 + eps * math.sqrt(force_n / f_max))
 
     def command(self, phase=(1, 1)) -> np.ndarray:
         """A command that keeps every stretch reflex silent: lambda = l_ce + 0.1 m gives a drive of

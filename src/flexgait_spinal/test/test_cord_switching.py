@@ -26,6 +26,8 @@ def busy_afferent(r):
         a[r.phi(f"hip_flex_{leg}")] = math.pi - 0.05
         a[r.phi(f"knee_{leg}")] = 3.0
         a[r.lce(f"BFSH_{leg}")] = 1.2 * r.lopt("BFSH")
+        for m in ("VAS", "SOL"):        # the leg load reads the tendon forces of l_ce and phi
+            r.set_tendon_force(a, f"{m}_{leg}", 300.0)
     return a
 
 

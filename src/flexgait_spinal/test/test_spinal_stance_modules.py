@@ -161,7 +161,8 @@ def _leg_load_case(rig, cord):
     phi_max of the variable-arm model, where r = r_max - c0 (phi - phi_max)^2 = r_max)."""
     r = rig(cord)
     a = r.afferent()
-    a[r.force("VAS_r")], a[r.force("SOL_r")] = 1000.0, 2000.0
+    r.set_tendon_force(a, "VAS_r", 1000.0)     # force afferent and the l_ce whose tendon carries it
+    r.set_tendon_force(a, "SOL_r", 2000.0)
     rv, rs = r.arm("VAS").r_max, r.arm("SOL").r_max
     torque = 1000.0 * rv + 2000.0 * rs
     if cord.form == "original":
@@ -188,8 +189,9 @@ def test_leg_load_uses_the_moment_arms_at_the_delayed_angles(make_cord, rig, for
     cord = make_cord(form)
     r = rig(cord)
     a = r.afferent()
-    a[r.force("VAS_r")], a[r.force("SOL_r")] = 1000.0, 2000.0
     a[r.phi("knee_r")], a[r.phi("ankle_r")] = 2.0, 1.8
+    r.set_tendon_force(a, "VAS_r", 1000.0)
+    r.set_tendon_force(a, "SOL_r", 2000.0)
 
     def arm(j, phi):
         c0 = (j.r_max - j.r_min) / (j.phi_min - j.phi_max) ** 2
