@@ -166,6 +166,14 @@ class Pathways:
     def descending_ticks(self) -> int:
         return self.ticks(self.delay_s("descending"), "descending")
 
+    def cord_delay_s(self, name: str) -> float:
+        """A transport delay inside the spinal cord (``cord_delays_s``), measured from the signal's
+        generation: the cord subtracts the afferent link it arrives by."""
+        try:
+            return float(self.raw["cord_delays_s"][name])
+        except KeyError:
+            raise ValueError(f"pathway table: cord_delays_s.{name} is missing") from None
+
     def group_of_muscle(self, muscle_type: str) -> str:
         return self.raw["muscle_group"][muscle_type]
 

@@ -78,14 +78,31 @@ PI_BASIS, PI_CL, PI_CLLAT, PI_PKO, PI_FMCH, PI_LAT = range(6)
 ERR_NONE, ERR_PHASE, ERR_NONFINITE = 0, 1, 2
 
 
+# channels of the cord's own transport delays XD: trunk roll, roll rate per leg (original form),
+# BFSH fibre length per leg, roll rate (paper form)
+D_ROLL, D_RATE, D_BFSH, D_RATE_PAPER = 0, 1, 3, 5
+D_CHANNELS = 6
+
+
+@kernel(inline="always")
+def _delayed(XD, DD, k, c):
+    """Channel c of XD as written at tick k - DD[c]; 0 before that tick (a transport delay's output
+    until its delay has elapsed, MODEL_REFERENCE 13 item 3)."""
+    j = k - DD[c]
+    if j < 0:
+        return 0.0
+    return XD[j % XD.shape[0], c]
+
+
 @kernel
-def _spinal_tick(aff, desc, P, PI, C, O, M, J, G, MP, PJ, PM, PP, l_mtu, r_tau, XS, XL, FL, form, out, sig):
+def _spinal_tick(aff, desc, P, PI, C, O, M, J, G, MP, PJ, PM, PP, l_mtu, r_tau, XS, XL, FL, XD, DD, form, out, sig):
     """One tick of the whole cord from the delayed afferent sample ``aff`` and command ``desc``.
 
     XS[3, n]: low-pass states of l_ce, v_ce, lambda (original form); XL[3, 2]: per leg the
     low-pass states of the FMCH hip angle and leg load and of the trunk roll (for its filtered
-    derivative); FL = [started, stance_l, stance_r]. Writes ``out`` (OUTPUT_NAMES x muscles) and
-    ``sig`` (legs x LEG_SIGNAL_NAMES); returns an ERR_* code.
+    derivative); FL = [started, stance_l, stance_r, ticks stepped]; XD[capacity, D_CHANNELS] the
+    cord's own transport delays (DD: their delays in ticks, beyond the afferent link). Writes ``out``
+    (OUTPUT_NAMES x muscles) and ``sig`` (legs x LEG_SIGNAL_NAMES); returns an ERR_* code.
     """
     n = out.shape[1]
     original = form == 0
@@ -114,11 +131,21 @@ def _spinal_tick(aff, desc, P, PI, C, O, M, J, G, MP, PJ, PM, PP, l_mtu, r_tau, 
     # --- shared inputs of the stance modules: moment arms at the delayed joint angles, trunk roll
     mtu_geometry(aff[O[O_PHI]:], MP, PJ, PM, PP, l_mtu, r_tau)   # reads phi[joint channel] only
     q = O[O_QUAT]
-    roll = trunk_roll(aff[q], aff[q + 1], aff[q + 2], aff[q + 3])
+    roll_now = trunk_roll(aff[q], aff[q + 1], aff[q + 2], aff[q + 3])
+    kt = FL[3]                                  # ticks stepped since reset
+    FL[3] = kt + 1
+    row = kt % XD.shape[0]
+    XD[row, D_ROLL] = roll_now
+    roll = _delayed(XD, DD, kt, D_ROLL)          # the roll the lateral balance reads
     roll_rate = 0.0
     if not original:
         w = O[O_ANGVEL]
-        roll_rate = trunk_roll_rate(aff[q], aff[q + 1], aff[q + 2], aff[q + 3], aff[w], aff[w + 1], aff[w + 2])
+        XD[row, D_RATE_PAPER] = trunk_roll_rate(aff[q], aff[q + 1], aff[q + 2], aff[q + 3], aff[w], aff[w + 1],
+                                                aff[w + 2])
+        roll_rate = _delayed(XD, DD, kt, D_RATE_PAPER)
+    for leg in range(2):                        # written below for a stance leg; 0 while it swings
+        XD[row, D_RATE + leg] = 0.0
+        XD[row, D_BFSH + leg] = aff[O[O_LCE] + M[leg, _BFSH]] / MP[M[leg, _BFSH], L_OPT]
     err = ERR_NONE
     for leg in range(2):
         ph = desc[O[O_PHASE] + leg]
@@ -142,7 +169,7 @@ def _spinal_tick(aff, desc, P, PI, C, O, M, J, G, MP, PJ, PM, PP, l_mtu, r_tau, 
         out[R_CL, m[_HAB]] = compliant_leg_lateral(aff[F + m[_HAB]], P[PI[PI_CLLAT]])
         # knee overextension: BFSH fibre length (original) or knee angle (paper)
         if original:
-            x = aff[O[O_LCE] + m[_BFSH]] / MP[m[_BFSH], L_OPT]
+            x = _delayed(XD, DD, kt, D_BFSH + leg)     # l_ce,BFSH / l_opt, delays.mid (section 4.2)
         else:
             x = aff[O[O_PHI] + J[leg, _JKNEE]]
         k0 = PI[PI_PKO]
@@ -181,11 +208,14 @@ def _spinal_tick(aff, desc, P, PI, C, O, M, J, G, MP, PJ, PM, PP, l_mtu, r_tau, 
         mirror = C[C_MIRROR_L + leg]
         phi = mirror * roll
         if original:
+            # the rate: a filtered derivative of the undelayed roll, then delays.short (section 4.2)
+            phi_now = mirror * roll_now
             if entering:
-                XL[2, leg] = phi            # filtered derivative restarts at 0
+                XL[2, leg] = phi_now        # filtered derivative restarts at 0
             else:
-                XL[2, leg] = lpf_update(XL[2, leg], phi, C[C_A_ROLL])
-            phid = filtered_derivative(phi, XL[2, leg], C[C_T_ROLL])
+                XL[2, leg] = lpf_update(XL[2, leg], phi_now, C[C_A_ROLL])
+            XD[row, D_RATE + leg] = filtered_derivative(phi_now, XL[2, leg], C[C_T_ROLL])
+            phid = _delayed(XD, DD, kt, D_RATE + leg)
         else:
             phid = mirror * roll_rate
         k0 = PI[PI_LAT]
@@ -220,7 +250,7 @@ _F, _I = np.float64, np.int64
 _STEP_SPEC = ((_F, 2), (_I, 1), (_I, 1), (_F, 1), (_F, 2), (_I, 1), (_I, 1), (_F, 1),
               (_F, 1), (_F, 1), (_F, 1), (_I, 1), (_F, 1), (_I, 1), (_I, 2), (_I, 2), (_I, 1),  # aff desc P PI C O M J G
               (_F, 2), (_I, 2), (_I, 2), (_F, 3), (_F, 1), (_F, 2),                           # MP PJ PM PP l_mtu r_tau
-              (_F, 2), (_F, 2), (_I, 1), (_F, 2), (_F, 2))                                     # XS XL FL out sig
+              (_F, 2), (_F, 2), (_I, 1), (_F, 2), (_I, 1), (_F, 2), (_F, 2))                   # XS XL FL XD DD out sig
 
 
 @kernel
@@ -234,8 +264,8 @@ def _spinal_step_packed(P, tick, form):
         return -1
     return _spinal_tick(aff, desc, f64_1d(P, 10), i64_1d(P, 11), f64_1d(P, 12), i64_1d(P, 13), i64_2d(P, 14),
                         i64_2d(P, 15), i64_1d(P, 16), f64_2d(P, 17), i64_2d(P, 18), i64_2d(P, 19), f64_3d(P, 20),
-                        f64_1d(P, 21), f64_2d(P, 22), f64_2d(P, 23), f64_2d(P, 24), i64_1d(P, 25), form,
-                        f64_2d(P, 26), f64_2d(P, 27))
+                        f64_1d(P, 21), f64_2d(P, 22), f64_2d(P, 23), f64_2d(P, 24), i64_1d(P, 25),
+                        f64_2d(P, 26), i64_1d(P, 27), form, f64_2d(P, 28), f64_2d(P, 29))
 
 
 class SpinalCord:
@@ -303,7 +333,22 @@ class SpinalCord:
         self._r_tau = np.zeros((n, 2))
         self._XS = np.zeros((3, n))
         self._XL = np.zeros((3, len(LEGS)))
-        self._FL = np.zeros(1 + len(LEGS), dtype=np.int64)
+        self._FL = np.zeros(2 + len(LEGS), dtype=np.int64)
+        # the cord's own transport delays (pathways cord_delays_s), beyond the link each signal takes
+        ticks = self.afferent_delay_ticks
+        link_quat, link_lce = int(ticks[al.trunk_quat.start]), int(ticks[al.l_ce.start + self._M[0, _BFSH]])
+        own = {D_ROLL: pathways.ticks(pathways.cord_delay_s("trunk_roll"), "cord_delays_s.trunk_roll") - link_quat,
+               D_RATE: pathways.ticks(pathways.cord_delay_s("trunk_roll_rate"), "cord_delays_s.trunk_roll_rate")
+               - link_quat,
+               D_BFSH: pathways.ticks(pathways.cord_delay_s("bfsh_length"), "cord_delays_s.bfsh_length") - link_lce}
+        for c, d in own.items():
+            if d < 0:
+                raise ValueError(f"pathway table: a cord delay is shorter than the afferent link its signal takes "
+                                 f"({d} ticks)")
+        self._DD = np.array([own[D_ROLL], own[D_RATE], own[D_RATE], own[D_BFSH], own[D_BFSH], own[D_ROLL]],
+                            dtype=np.int64)
+        self.cord_delay_ticks = self._DD
+        self._XD = np.zeros((int(self._DD.max()) + 1, D_CHANNELS))
         self._out = np.zeros((len(OUTPUT_NAMES), n))
         self._sig = np.zeros((len(LEGS), len(LEG_SIGNAL_NAMES)))
         self._P = np.zeros(len(SpinalParameters.names))
@@ -320,7 +365,7 @@ class SpinalCord:
         self._pack = Pack((a.ring, a.tick_of_row, a.delays, a.initial, d.ring, d.tick_of_row, d.delays, d.initial,
                            self._aff_buf, self._desc_buf, self._P, self._PI, self._C, self._O, self._M, self._J,
                            self._G, ms.MP, ms.PJ, ms.PM, ms.PP, self._l_mtu, self._r_tau, self._XS, self._XL,
-                           self._FL, self._out, self._sig), _STEP_SPEC)
+                           self._FL, self._XD, self._DD, self._out, self._sig), _STEP_SPEC)
 
     def _pair(self, muscle: int, joint: int, mname: str, jname: str) -> int:
         for k in range(2):
@@ -384,6 +429,7 @@ class SpinalCord:
         self._XS[:] = 0.0
         self._XL[:] = 0.0
         self._FL[:] = 0
+        self._XD[:] = 0.0
         self._out[:] = 0.0
         self._sig[:] = 0.0
         self._next_tick = 0

@@ -101,8 +101,11 @@ def test_original_form_filters_restart_at_stance_entry(make_cord, rig):
     entry = 150 + cord.descending_delay_ticks
     assert sigs[entry, 1, 0] == 1
     assert h[entry] == th_c                         # restarted from its input, not filtered from th_b
-    assert sigs[entry, 1, 4] == 0.0                 # the roll rate restarts at 0
-    assert sigs[entry + 1, 1, 4] > 0.0              # and then follows the rolling trunk
+    # the roll rate restarts at 0 and follows the rolling trunk after its transport delay
+    # (delays.short after the filtered derivative, MODEL_REFERENCE 4.2; the cord's own delay line)
+    d_rate = int(cord.cord_delay_ticks[1])
+    assert (sigs[entry:entry + d_rate + 1, 1, 4] == 0.0).all()
+    assert sigs[entry + d_rate + 1, 1, 4] > 0.0
 
 
 def test_paper_form_has_no_module_filters(make_cord, rig):

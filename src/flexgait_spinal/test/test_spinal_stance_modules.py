@@ -27,7 +27,9 @@ def quat_wxyz(rot: Rotation):
     return w, x, y, z
 
 
-def run_constant(rig, cord, afferent, command, ticks=3):
+def run_constant(rig, cord, afferent, command, ticks=40):
+    # 40 ticks: past the longest of the cord's own transport delays (trunk roll, 17.5 ms = 35 ticks),
+    # which output 0 until their delay has elapsed (MODEL_REFERENCE 13 item 3)
     outs, sigs, stims = rig(cord).run(ticks, lambda t: afferent, lambda t: command)
     return outs[-1], sigs[-1], stims[-1]
 

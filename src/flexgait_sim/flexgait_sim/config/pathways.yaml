@@ -50,8 +50,8 @@ pathways:
     delay_s: {hip: 0.002, knee: 0.0045, ankle: 0.0095}
     spindle_delay_s: 0.0005
     joint_delay_s: 0.0005
-    trunk_delay_s: 0.017
-    source: "delays.short/mid/long (2.5/5/10 ms) sensor-to-motor-neuron loops minus the efferent tick, rounded up; trunk roll: delays.longloop/2 + delays.short"
+    trunk_delay_s: 0.0005
+    source: "delays.short/mid/long (2.5/5/10 ms) sensor-to-motor-neuron loops minus the efferent tick, rounded up; trunk orientation one tick, the trunk roll's transport delays are the cord's own (cord_delays_s)"
   ascending:
     from: plant
     to: supraspinal
@@ -73,3 +73,12 @@ pathways:
     message: flexgait_msgs/GaitCommand
     delay_s: 0.0
     source: "not a neural pathway: applied at the planner's next tick and stamped with that tick's simulated time"
+
+# Transport delays the original applies inside the spinal layer to signals that reach the cord by
+# a one-tick afferent link (spindle l_ce, trunk orientation), measured from the signal's generation;
+# the cord delays each by this minus its link. Like the original's transport delays they output 0
+# until the delay has elapsed (MODEL_REFERENCE 13 item 3).
+cord_delays_s:
+  bfsh_length: 0.005        # knee overextension's BFSH fibre length (delays.mid; section 4.2)
+  trunk_roll: 0.0175        # lateral balance: roll delayed longloop/2 = 15 ms, then delays.short (4.2, 4.5)
+  trunk_roll_rate: 0.0025   # its rate: a 15 ms filtered derivative of the undelayed roll, then delays.short
