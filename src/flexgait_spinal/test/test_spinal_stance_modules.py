@@ -27,7 +27,9 @@ def quat_wxyz(rot: Rotation):
     return w, x, y, z
 
 
-def run_constant(rig, cord, afferent, command, ticks=3):
+def run_constant(rig, cord, afferent, command, ticks=40):
+    # 40 ticks: past the longest of the cord's own transport delays (trunk roll, 17.5 ms = 35 ticks),
+    # which output 0 until their delay has elapsed (MODEL_REFERENCE 13 item 3)
     outs, sigs, stims = rig(cord).run(ticks, lambda t: afferent, lambda t: command)
     return outs[-1], sigs[-1], stims[-1]
 
@@ -161,7 +163,8 @@ def _leg_load_case(rig, cord):
     phi_max of the variable-arm model, where r = r_max - c0 (phi - phi_max)^2 = r_max)."""
     r = rig(cord)
     a = r.afferent()
-    a[r.force("VAS_r")], a[r.force("SOL_r")] = 1000.0, 2000.0
+    r.set_tendon_force(a, "VAS_r", 1000.0)     # force afferent and the l_ce whose tendon carries it
+    r.set_tendon_force(a, "SOL_r", 2000.0)
     rv, rs = r.arm("VAS").r_max, r.arm("SOL").r_max
     torque = 1000.0 * rv + 2000.0 * rs
     if cord.form == "original":
@@ -188,8 +191,9 @@ def test_leg_load_uses_the_moment_arms_at_the_delayed_angles(make_cord, rig, for
     cord = make_cord(form)
     r = rig(cord)
     a = r.afferent()
-    a[r.force("VAS_r")], a[r.force("SOL_r")] = 1000.0, 2000.0
     a[r.phi("knee_r")], a[r.phi("ankle_r")] = 2.0, 1.8
+    r.set_tendon_force(a, "VAS_r", 1000.0)
+    r.set_tendon_force(a, "SOL_r", 2000.0)
 
     def arm(j, phi):
         c0 = (j.r_max - j.r_min) / (j.phi_min - j.phi_max) ** 2
