@@ -80,6 +80,21 @@ class FieldSpec:
         return f"[{_fmt(self.low)}, {_fmt(self.high)}] {self.unit}"
 
 
+def format_value(x: float, *bounds: float) -> str:
+    """A value for a message: six significant digits (``%g``), unless that text would land on
+    the other side of (or on) one of ``bounds`` than the value does; then the shortest exact
+    text, so that a value just past a bound never prints as the bound (300.0001 as "300")."""
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return repr(x)
+    short = f"{v:g}"
+    r = float(short)
+    if r == v or all((v < b) == (r < b) and (v > b) == (r > b) for b in bounds):
+        return short
+    return repr(v)
+
+
 def _fmt(x: float) -> str:
     """Print a range bound, naming the multiples of pi/2 that most angle bounds are."""
     for k, text in ((1, "pi/2"), (2, "pi"), (3, "3pi/2"), (4, "2pi"), (5, "5pi/2")):
@@ -168,7 +183,7 @@ def check_value(name: str, value: Any) -> float:
     if not math.isfinite(v):
         raise ControlParameterError(name, f"{name} = {v} is not a finite number: allowed {spec.allowed()}")
     if not spec.low <= v <= spec.high:
-        raise ControlParameterError(name, f"{name} = {v:.6g} {spec.unit} is out of range: allowed {spec.allowed()} "
+        raise ControlParameterError(name, f"{name} = {format_value(v, spec.low, spec.high)} {spec.unit} is out of range: allowed {spec.allowed()} "
                                           f"({spec.range_reason})")
     return v
 

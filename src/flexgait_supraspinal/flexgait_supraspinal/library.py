@@ -33,6 +33,7 @@ from .control_parameters import (
     ControlParameters,
     GaitRequestError,
     LIBRARY_PARAMETER_COLUMNS,
+    format_value,
 )
 from .gait_region import (
     convex_hull,
@@ -154,7 +155,7 @@ def check_target(cadence_steps_per_min, step_length_m) -> tuple[float, float]:
         except (TypeError, ValueError):
             raise GaitTargetError(name, f"target {name} = {value!r} is not a number: expected {allowed}") from None
         if isinstance(value, bool) or not math.isfinite(v) or not low < v <= high:
-            raise GaitTargetError(name, f"target {name} = {v:g} is not allowed: expected {allowed}")
+            raise GaitTargetError(name, f"target {name} = {format_value(v, low, high)} is not allowed: expected {allowed}")
         out.append(v)
     return out[0], out[1]
 
@@ -282,13 +283,17 @@ class GaitLibrary:
 
     # --- interpolation -----------------------------------------------------------------------
     def interpolate(self, target_cadence: float, target_step_length: float, method: str = "original",
-                    allow_extrapolation: bool = False) -> Interpolation:
+                    allow_extrapolation: bool = False, initial_speed_m_s: float | None = None) -> Interpolation:
         """Control parameters for a target gait (cadence [steps/min], step length [m]).
 
         Refuses (:class:`GaitTargetError`) targets that are not finite positive numbers, and
         targets outside :meth:`covered_region` unless ``allow_extrapolation``. Raises
         :class:`ControlParameterError` if the combination leaves a parameter's allowed range
         (possible only when extrapolating far).
+
+        ``initial_speed_m_s``: use this v_init instead of the interpolated one (a switch during a
+        run keeps the running gait's; v_init acts only at t = 0), so that an extrapolated v_init
+        the set would never use cannot refuse it.
         """
         if method not in METHODS:
             raise ValueError(f"interpolate: method must be one of {', '.join(METHODS)}, got {method!r}")
@@ -307,6 +312,9 @@ class GaitLibrary:
         else:
             rows, dist = self.nearest(c, s, k=1)
             coef, vec, pred, rank = np.ones(1), self.parameter_matrix[rows[0]], self.gait[rows[0]], 0
+        if initial_speed_m_s is not None:
+            vec = np.array(vec, float)
+            vec[LIBRARY_PARAMETER_COLUMNS.index("v_init")] = initial_speed_m_s
         try:
             params = ControlParameters.from_library_vector(vec)
         except ControlParameterError as e:

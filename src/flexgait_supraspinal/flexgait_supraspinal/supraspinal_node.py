@@ -15,7 +15,6 @@ the allowed range; the gait in force continues.
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 
@@ -29,7 +28,7 @@ from flexgait_sim.ros_io import TOPICS, AfferentCodec, DescendingCodec, stamp_of
 from flexgait_spinal.parameters import SpinalParameters
 
 from .control_parameters import ControlParameters, GaitRequestError
-from .gait_commands import GaitRequest, resolve
+from .gait_commands import GaitSchedule, request_from_msg, resolve
 from .library import GaitLibrary
 from .planner import Supraspinal
 from .planner_parameters import PlannerParameters
@@ -84,7 +83,7 @@ class SupraspinalNode(ModelNode):
         self.started = False
         self.next_tick = 0
         self._pending_aff = []
-        self._scheduled: list[tuple[int, object, GaitRequest]] = []   # (tick, resolved, request)
+        self.schedule = GaitSchedule()      # accepted switches waiting for their tick
         self._active_source = ("default", float("nan"), float("nan"), [], 0)
 
     def _warm_up(self) -> None:
@@ -119,36 +118,25 @@ class SupraspinalNode(ModelNode):
             self._pending_aff.append((k0, x))
 
     def _on_command(self, msg) -> None:
-        req = GaitRequest(mode=int(msg.mode), cadence_steps_per_min=float(msg.cadence_steps_per_min),
-                          step_length_m=float(msg.step_length_m), allow_extrapolation=bool(msg.allow_extrapolation),
-                          parameters={n: getattr(msg.parameters, n) for n in ControlParameters.__dataclass_fields__}
-                          if msg.mode == GaitCommand.MODE_PARAMETERS else None,
-                          apply_at_s=float(msg.apply_at_s), source=msg.source, command_id=int(msg.command_id))
+        req = request_from_msg(msg)
         status = GaitCommandStatus()
         status.command_id = req.command_id
         status.header.stamp = stamp_of_tick(self.next_tick, self.aff.tns)
         try:
-            if req.mode == GaitCommand.MODE_PARAMETERS and all(
-                    (getattr(msg.parameters, n) == 0.0) for n in ControlParameters.__dataclass_fields__):
-                raise GaitRequestError("parameters", "the explicit control-parameter set is empty (all fields 0); "
-                                                     "every field needs a value in its allowed range")
             resolved = resolve(req, self.library, keep_initial_speed=self.planner.control.initial_speed_m_s)
         except GaitRequestError as exc:
             status.accepted = False
             status.field = exc.field
             status.reason = exc.reason
             status.applied_at_s = float("nan")
-            self.get_logger().warn(f"gait command {req.command_id} from '{req.source}' rejected: {exc.reason}")
+            self.get_logger().warn(f"gait command {req.command_id} from {req.source!r} rejected: {exc.reason}")
             self.pub_status.publish(status)
             return
-        # the first tick at or after apply_at_s that is still to be computed
-        tick = max(self.next_tick, int(math.ceil(req.apply_at_s / self.tick_s - 1e-9)))
-        self._scheduled.append((tick, resolved, req))
-        self._scheduled.sort(key=lambda x: x[0])
+        item = self.schedule.add(resolved, req, self.next_tick, self.tick_s)
         status.accepted = True
-        status.applied_at_s = tick * self.tick_s
-        self.get_logger().info(f"gait command {req.command_id} from '{req.source}' accepted: {resolved.source}, "
-                               f"applies at t = {tick * self.tick_s:.3f} s")
+        status.applied_at_s = item.tick * self.tick_s
+        self.get_logger().info(f"gait command {req.command_id} from {req.source!r} accepted: {resolved.source}, "
+                               f"applies at t = {item.tick * self.tick_s:.3f} s")
         self.pub_status.publish(status)
 
     def _publish_active(self, tick: int) -> None:
@@ -178,11 +166,11 @@ class SupraspinalNode(ModelNode):
         for i in range(out.shape[0]):
             k = first + i
             applied = False
-            while self._scheduled and self._scheduled[0][0] <= k:
-                _, resolved, req = self._scheduled.pop(0)
+            for item in self.schedule.due(k):
+                resolved = item.resolved
                 self.planner.set_control(resolved.control)
                 self._active_source = (resolved.source, resolved.target_cadence, resolved.target_step_length,
-                                       resolved.neighbour_rows, req.command_id)
+                                       resolved.neighbour_rows, item.request.command_id)
                 applied = True
             out[i] = self.planner.step(k)
             if applied:

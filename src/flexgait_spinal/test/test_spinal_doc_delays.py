@@ -1,0 +1,34 @@
+"""docs/SPINAL.md states the cord's delays; they must be the pathway table's (`flexgait delays`)."""
+import pathlib
+import re
+
+from flexgait_sim.delays import Pathways
+
+DOC = pathlib.Path(__file__).resolve().parents[3] / "docs" / "SPINAL.md"
+
+
+def _timing_section() -> str:
+    text = DOC.read_text()
+    return text[text.index("## Timing"):].split("\n## ", 1)[0]
+
+
+def test_the_descending_delay_in_the_text_and_table_is_the_pathway_tables():
+    pw = Pathways.load()
+    ticks = round(pw.delay_s("descending") / pw.tick_s)
+    sec = _timing_section()
+    stated = re.findall(r"descending command as generated at `t - (\d+)`", sec)
+    assert stated == [str(ticks)], (stated, ticks)
+    row = re.search(r"^\| descending command .*\| (\d+) \|$", sec, re.M)
+    assert row is not None and int(row.group(1)) == ticks, (row and row.group(0), ticks)
+
+
+def test_the_afferent_delays_in_the_table_are_the_pathway_tables():
+    pw = Pathways.load()
+    d = pw.raw["pathways"]["afferent"]
+    expected = {g: round(d["delay_s"][g] / pw.tick_s) for g in ("hip", "knee", "ankle")}
+    expected["trunk"] = round(d["trunk_delay_s"] / pw.tick_s)
+    sec = _timing_section()
+    rows = {g: re.search(rf"^\| l_ce, v_ce, F of {g} muscles .*\| (\d+) \|$", sec, re.M) for g in ("hip", "knee", "ankle")}
+    rows["trunk"] = re.search(r"^\| trunk orientation .*\| (\d+) \|$", sec, re.M)
+    got = {g: (int(m.group(1)) if m else None) for g, m in rows.items()}
+    assert got == expected
