@@ -17,6 +17,7 @@ VERBS = {
     "gait": ("gait", "send a gait command to a running graph and report the planner's answer"),
     "bag": ("bag", "inspect, replay or export a recorded run (info, play, export)"),
     "library": ("library", "the gait library: interpolate control parameters for a target gait"),
+    "experiment": ("experiment", "scripted studies on the in-process runner (transfer: walk a gait library)"),
     "optimize": ("optimize", "CMA-ES optimization of a walking parameter set"),
     "render": ("render", "render a recorded run to a video"),
     "plot": ("plot", "the standard figures of a recorded run"),

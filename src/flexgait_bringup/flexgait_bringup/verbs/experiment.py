@@ -1,0 +1,36 @@
+"""``flexgait experiment``: scripted studies on the in-process runner, one sub-command each.
+
+  flexgait experiment transfer [--library original|FILE] [--rows 1,5,7-9] [--duration 20]
+                               [--out DIR] [--workers N]
+
+Each sub-command is a module ``flexgait_bringup.experiments.<module>`` with
+``add_arguments(parser)`` and ``main(args) -> int``; add an experiment by adding it to
+:data:`EXPERIMENTS`. An experiment module imports the simulator only when it runs.
+"""
+from __future__ import annotations
+
+import importlib
+
+# sub-command -> (module under flexgait_bringup.experiments, one-line help)
+EXPERIMENTS = {
+    "transfer": ("transfer", "walk each basis gait of a gait library on this body; CSV, figure and summary"),
+}
+
+
+def _load(module: str):
+    return importlib.import_module(f"flexgait_bringup.experiments.{module}")
+
+
+def add_arguments(p) -> None:
+    sub = p.add_subparsers(dest="experiment", metavar="EXPERIMENT")
+    sub.required = True
+    for name, (module, help_text) in EXPERIMENTS.items():
+        sp = sub.add_parser(name, help=help_text, description=help_text)
+        sp.set_defaults(_experiment_module=module)
+        # the experiment modules import their heavy dependencies inside functions, so adding
+        # every sub-command's arguments stays cheap
+        _load(module).add_arguments(sp)
+
+
+def main(args) -> int:
+    return int(_load(args._experiment_module).main(args) or 0)
