@@ -102,12 +102,13 @@ def check_apply_at(value) -> float:
     GaitRequestError("apply_at_s", ...) otherwise."""
     allowed = f"a simulated time in [0, {MAX_APPLY_AT_S:g}] s (0 or a past time = at the next tick)"
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise GaitRequestError("apply_at_s", f"apply_at_s = {value!r} is not a number: expected {allowed}")
+        raise GaitRequestError("apply_at_s", f"apply_at_s = {value!r} is not a number: allowed {allowed}")
     v = float(value)
     if not math.isfinite(v):
-        raise GaitRequestError("apply_at_s", f"apply_at_s = {v} is not a finite number: expected {allowed}")
+        raise GaitRequestError("apply_at_s", f"apply_at_s = {v} is not a finite number: allowed {allowed}")
     if not 0.0 <= v <= MAX_APPLY_AT_S:
-        raise GaitRequestError("apply_at_s", f"apply_at_s = {format_value(v, 0.0, MAX_APPLY_AT_S)} s is not allowed: expected {allowed}")
+        raise GaitRequestError("apply_at_s", f"apply_at_s = {format_value(v, 0.0, MAX_APPLY_AT_S)} s is out of range: "
+                                             f"allowed {allowed}")
     return v
 
 

@@ -31,7 +31,7 @@ def test_an_apply_time_beyond_the_limit_is_refused_naming_apply_at_s(library, at
         resolve(_target(apply_at_s=at), library, keep_initial_speed=1.25)
     assert e.value.field == "apply_at_s"
     assert f"[0, {MAX_APPLY_AT_S:g}] s" in e.value.reason
-    assert "= 1e+06 s is not allowed" not in e.value.reason     # never printed as the limit itself
+    assert "= 1e+06 s is out of range" not in e.value.reason     # never printed as the limit itself
 
 
 def test_the_latest_allowed_apply_time_schedules_an_exact_tick(library):
@@ -53,7 +53,7 @@ def test_a_past_or_present_apply_time_applies_at_the_next_tick(at, expected):
 def test_an_apply_time_that_is_not_a_time_is_refused(at):
     with pytest.raises(GaitRequestError) as e:
         check_apply_at(at)
-    assert e.value.field == "apply_at_s" and "expected a simulated time in [0," in e.value.reason
+    assert e.value.field == "apply_at_s" and "allowed a simulated time in [0," in e.value.reason
 
 
 def test_a_cadence_just_above_its_limit_is_printed_as_it_is():
