@@ -58,7 +58,7 @@ class GraphRun:
         return self.bag_dir / self.launcher.run_id
 
     def log(self, node: str) -> str:
-        p = self.work / "logs" / f"{node}.log"
+        p = self.launcher.log_path(node)
         return p.read_text(errors="replace") if p.exists() else ""
 
     def check_clean(self):

@@ -5,20 +5,33 @@
         g.send_schedule(schedule)       # GaitCommand messages with apply_at_s
         result = g.wait()               # until the plant's run is over, a node dies, or Ctrl-C
 
-Each node's stdout/stderr go to <work_dir>/logs/<node>.log (the walk command moves them into the
-bag directory afterwards); the recorder writes <bag_dir>/<run_id>/. A node that dies (any exit while the
+Each node's stdout/stderr go to <node>.log in :attr:`GraphLauncher.logs_dir`: <work_dir>/logs for
+a run that is not recorded; for a recorded one, <bag_dir>/<run_id>/logs as soon as the recorder has
+made the bag folder (until then <bag_dir>/.<run_id>-logs, renamed into it: same file system, so
+the open logs go on being written), so that the logs are in the bag also when the launcher is
+killed or crashes. The recorder writes <bag_dir>/<run_id>/. A node that dies (any exit while the
 run is on) is reported by name and the others are stopped; ``wait`` then returns with
 ``ok=False``. Every process inherits the environment, so DDS stays where env.sh put it
 (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, the run's ROS_DOMAIN_ID).
+
+Ending (docs/RECORDING.md, "Stopping a run"): the nodes run in one process group of their own
+(so that a terminal's Ctrl-C or hang-up reaches the launcher only, which stops them in order),
+and each is started with the Linux parent-death signal set to SIGTERM, so that a node never
+outlives its launcher, whatever ends it (SIGKILL, a crash). With ``handle_signals`` the launcher
+turns SIGINT, SIGTERM and SIGHUP into a clean stop of every node (the recorder finalizes its
+bag); it sets those handlers explicitly, so a launcher started with SIGINT ignored (a background
+job of a script) still stops on SIGINT.
 """
 from __future__ import annotations
 
+import ctypes
 import json
 import os
 import pathlib
 import signal
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -64,6 +77,31 @@ def _params_yaml(node: str, params: dict) -> str:
     return yaml.safe_dump({node: {"ros__parameters": clean}}, sort_keys=False)
 
 
+# the signals that stop a launcher cleanly (with handle_signals)
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+# what a node gets when its launcher dies: the nodes turn SIGTERM into a clean shutdown
+PARENT_DEATH_SIGNAL = signal.SIGTERM
+_PR_SET_PDEATHSIG = 1
+try:
+    _libc = ctypes.CDLL(None, use_errno=True) if sys.platform.startswith("linux") else None
+    _prctl = _libc.prctl if _libc is not None else None
+except (OSError, AttributeError):      # pragma: no cover - not glibc/musl
+    _prctl = None
+
+
+def _child_setup(launcher_pid: int):
+    """What runs in the child between fork and exec: the parent-death signal, then a check that
+    the launcher is still there (it may have died before the signal was armed)."""
+
+    def setup():
+        if _prctl is not None:
+            _prctl(_PR_SET_PDEATHSIG, int(PARENT_DEATH_SIGNAL), 0, 0, 0)
+        if os.getppid() != launcher_pid:
+            os._exit(70)
+
+    return setup
+
+
 def _death(name: str, code: int) -> str:
     if code < 0:
         try:
@@ -88,10 +126,10 @@ class GraphLauncher:
     def __init__(self, run_dir: pathlib.Path, parameters: ParameterSet, *, duration_s: float = 30.0,
                  pace: str = "fast", seed: int = 0, record: bool = True, bag_dir: pathlib.Path | None = None,
                  run_id: str = "", manifest: dict | None = None, model: str = "human_3d", sagittal: bool = False,
-                 spinal_form: str = "original", node_overrides: dict | None = None):
+                 spinal_form: str = "original", node_overrides: dict | None = None,
+                 handle_signals: bool = False):
         self.run_dir = pathlib.Path(run_dir)
         self.run_dir.mkdir(parents=True, exist_ok=True)
-        (self.run_dir / "logs").mkdir(exist_ok=True)
         self.parameters = parameters
         self.duration_s = duration_s
         self.pace = pace
@@ -108,6 +146,16 @@ class GraphLauncher:
         self.logs: dict[str, object] = {}
         self.summary_path = self.run_dir / "plant_summary.json"
         self._node = None
+        self.handle_signals = handle_signals
+        self.stop_signal: int | None = None      # the signal that ended the run, if one did
+        self._old_handlers: dict = {}
+        self.pgid: int | None = None             # the nodes' process group
+        if self.record:
+            self.bag_path = self.bag_dir / self.run_id
+            self.logs_dir = self.bag_dir / f".{self.run_id}-logs"    # renamed into the bag when it exists
+        else:
+            self.bag_path = None
+            self.logs_dir = self.run_dir / "logs"
 
     # ------------------------------------------------------------------ processes
     def _node_params(self) -> dict[str, dict]:
@@ -147,21 +195,95 @@ class GraphLauncher:
             out[name] = pfile
         return out
 
+    # ------------------------------------------------------------------ signals
+    def install_signal_handlers(self) -> None:
+        """SIGINT, SIGTERM and SIGHUP stop the run cleanly (``wait`` returns, every node is
+        stopped). Set explicitly, whatever the launcher inherited: an ignored SIGINT (a job started
+        in the background by a script) would otherwise never stop it. A caught signal is reset to
+        the default in the nodes on exec, so they do not inherit the ignored SIGINT either."""
+        if threading.current_thread() is not threading.main_thread():
+            return
+        for sig in STOP_SIGNALS:
+            if sig not in self._old_handlers:
+                self._old_handlers[sig] = signal.signal(sig, self._on_stop_signal)
+
+    def _on_stop_signal(self, signum, frame) -> None:
+        if self.stop_signal is None:
+            self.stop_signal = signum
+            try:
+                print(f"flexgait graph: {signal.Signals(signum).name}: stopping the nodes", file=sys.stderr, flush=True)
+            except (OSError, ValueError):      # the terminal is gone (SIGHUP)
+                pass
+
+    def restore_signal_handlers(self) -> None:
+        for sig, h in self._old_handlers.items():
+            signal.signal(sig, h if h is not None else signal.SIG_DFL)
+        self._old_handlers = {}
+
+    # ------------------------------------------------------------------ logs
+    def log_path(self, name: str) -> pathlib.Path:
+        return self.logs_dir / f"{name}.log"
+
+    def _logs_into_bag(self) -> None:
+        """Once the recorder has made the bag folder, rename the logs folder into it (the open
+        log files go on being written: a rename keeps them)."""
+        if not self.record or self.logs_dir.parent == self.bag_path or not self.bag_path.is_dir():
+            return
+        dest = self.bag_path / "logs"
+        try:
+            os.rename(self.logs_dir, dest)
+        except OSError:
+            return
+        self.logs_dir = dest
+
+    def collect_logs(self) -> pathlib.Path:
+        """Where the logs end up after the run: in the bag; for a run without a bag (not recorded,
+        or the recorder never made it) they stay where they are, a staging folder renamed to
+        <bag_dir>/<run_id>-logs."""
+        self._logs_into_bag()
+        if self.record and self.logs_dir.parent != self.bag_path:
+            dest = self.bag_dir / f"{self.run_id}-logs"
+            try:
+                os.rename(self.logs_dir, dest)
+                self.logs_dir = dest
+            except OSError:
+                pass
+        return self.logs_dir
+
+    # ------------------------------------------------------------------ start
     def start(self) -> None:
+        if self.handle_signals:
+            self.install_signal_handlers()
         # compile once here if this code's kernels are not cached yet: otherwise every node process
         # would compile them at start-up, all at once (minutes on two cores)
         ensure_warm(say=lambda m: print(m, file=sys.stderr, flush=True))
+        if self.stop_signal is not None:
+            return                              # stopped while compiling: start nothing
         if os.environ.get("FLEXGAIT_SHM_CLEAN", "1") != "0":
             # a node killed in an earlier run left its Fast DDS segment in /dev/shm for good
             remove_stale_segments()
         files = self.write_params_files()
+        self.logs_dir.mkdir(parents=True, exist_ok=True)
+        me = os.getpid()
         for name, pfile in files.items():
+            if self.stop_signal is not None:
+                break
             pkg, exe = NODES[name]
-            log = open(self.run_dir / "logs" / f"{name}.log", "wb")
+            log = open(self.log_path(name), "wb")
             self.logs[name] = log
             cmd = [executable(pkg, exe), "--ros-args", "--params-file", str(pfile)]
-            self.procs[name] = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=os.environ.copy(),
-                                                start_new_session=True)
+            # one process group for the run's nodes, led by the first: a terminal's signals reach
+            # the launcher only, and stop() can end the whole group
+            p = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
+                                 env=os.environ.copy(), process_group=self.pgid or 0,
+                                 preexec_fn=_child_setup(me))
+            if self.pgid is None:
+                self.pgid = p.pid
+            self.procs[name] = p
+        self._logs_into_bag()
+
+    def node_pids(self) -> dict[str, int]:
+        return {n: p.pid for n, p in self.procs.items()}
 
     def send_schedule(self, commands: list) -> None:
         """Publish GaitCommand messages (transient-local: a planner or recorder that starts later
@@ -200,11 +322,15 @@ class GraphLauncher:
         message, ok = "", True
         try:
             while True:
+                if self.stop_signal is not None:
+                    ok, message = False, f"interrupted ({signal.Signals(self.stop_signal).name})"
+                    break
                 if self._node is not None:
                     import rclpy
                     rclpy.spin_once(self._node, timeout_sec=0.05)
                 else:
                     time.sleep(0.05)
+                self._logs_into_bag()
                 plant = self.procs.get("plant")
                 if plant is not None and plant.poll() is not None:
                     if plant.returncode != 0:
@@ -235,6 +361,7 @@ class GraphLauncher:
             ok, message = False, "interrupted (Ctrl-C)"
         wall = time.monotonic() - t0
         codes = self.stop()
+        self._logs_into_bag()
         summary = {}
         if self.summary_path.exists():
             summary = json.loads(self.summary_path.read_text())
@@ -246,12 +373,14 @@ class GraphLauncher:
         return GraphResult(ok=ok, message=message or "run complete", summary=summary, exit_codes=codes, bag=bag,
                            wall_s=wall)
 
-    def stop(self, grace_s: float = 5.0) -> dict:
-        """SIGINT every live node (each finalizes: the recorder closes its bag), SIGKILL after grace."""
+    def stop(self, grace_s: float = 3.5) -> dict:
+        """SIGINT every live node (each finalizes: the recorder closes its bag), SIGKILL after
+        ``grace_s`` (every node is gone within 5 s of a stop signal to the launcher); then the
+        group once more, for anything a node started."""
         for p in self.procs.values():
             if p.poll() is None:
                 try:
-                    os.killpg(p.pid, signal.SIGINT)
+                    os.kill(p.pid, signal.SIGINT)
                 except ProcessLookupError:
                     pass
         deadline = time.monotonic() + grace_s
@@ -259,10 +388,19 @@ class GraphLauncher:
             try:
                 p.wait(timeout=max(0.1, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
-                os.killpg(p.pid, signal.SIGKILL)
+                try:
+                    os.kill(p.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
                 p.wait()
+        if self.pgid is not None:
+            try:
+                os.killpg(self.pgid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
         for f in self.logs.values():
             f.close()
+        self.restore_signal_handlers()
         if self._node is not None:
             import rclpy
             self._node.destroy_node()
@@ -279,7 +417,7 @@ class GraphLauncher:
             self.stop()
 
     def log_tail(self, name: str, n: int = 20) -> str:
-        path = self.run_dir / "logs" / f"{name}.log"
+        path = self.log_path(name)
         if not path.exists():
             return ""
         return "\n".join(path.read_text(errors="replace").splitlines()[-n:])

@@ -157,7 +157,9 @@ class ModelNode(Node):
 
 
 def run_node(factory, args=None) -> int:
-    """Create the node, spin it, and turn SIGINT/SIGTERM into a clean shutdown."""
+    """Create the node, spin it, and turn SIGINT/SIGTERM/SIGHUP into a clean shutdown (SIGTERM is
+    also what a node started by the graph launcher gets when the launcher dies: the parent-death
+    signal; SIGHUP, a node run by hand whose terminal closes)."""
     import faulthandler
 
     faulthandler.register(signal.SIGUSR1, all_threads=True)   # `kill -USR1 <pid>` dumps the stacks
@@ -170,8 +172,8 @@ def run_node(factory, args=None) -> int:
             node.done = True
             node.stop_reason = signal.Signals(signum).name
 
-    signal.signal(signal.SIGTERM, _stop)
-    signal.signal(signal.SIGINT, _stop)
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+        signal.signal(sig, _stop)
     prof_dir = os.environ.get("FLEXGAIT_PROFILE_DIR")   # developers: cProfile each node into this folder
     prof = None
     if prof_dir:

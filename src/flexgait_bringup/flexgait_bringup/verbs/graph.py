@@ -1,6 +1,9 @@
 """``flexgait graph up``: start the node set and keep it running for an operator (what `ros2 run`
-of each node, or a launch file, would do). Ctrl-C stops every child cleanly (the recorder
-finalizes its bag).
+of each node, or a launch file, would do). Ctrl-C, SIGTERM or SIGHUP (the terminal closing)
+stops every child cleanly (the recorder finalizes its bag), also when the launcher was started
+with SIGINT ignored; if the launcher itself is killed or crashes, the nodes get SIGTERM from the
+kernel (the parent-death signal) and stop the same way. A recorded run's node logs are in its
+bag folder (logs/), whatever ended it.
 
     flexgait graph up --pace realtime            # then, in another shell: flexgait gait set ...
     flexgait graph params --out DIR              # the nodes' parameter files, for `ros2 run` by hand
@@ -53,13 +56,30 @@ def main(args) -> int:
     work = pathlib.Path(tempfile.mkdtemp(prefix=f"flexgait-{run_id}-"))
     launcher = GraphLauncher(work, ps, duration_s=args.duration, pace=args.pace, seed=args.seed,
                              record=not args.no_record, bag_dir=bag_dir, run_id=run_id, manifest=manifest,
-                             model=str(model.path))
-    launcher.start()
-    print(f"flexgait graph: nodes {', '.join(launcher.procs)} started (pace {args.pace}); logs in {work / 'logs'}; "
-          f"bag {bag_dir / run_id if not args.no_record else 'not recorded'}. Ctrl-C stops them.", flush=True)
-    res = launcher.wait()
-    print(f"flexgait graph: {res.message}; exit codes {res.exit_codes}")
+                             model=str(model.path), handle_signals=True)
+    try:
+        launcher.start()
+        pids = " ".join(f"{n}={p.pid}" for n, p in launcher.procs.items())
+        _say(f"flexgait graph: nodes started (pace {args.pace}; pids {pids}; process group {launcher.pgid}); "
+             f"logs in {launcher.logs_dir if args.no_record else bag_dir / run_id / 'logs'}; "
+             f"bag {bag_dir / run_id if not args.no_record else 'not recorded'}. Ctrl-C stops them.")
+        res = launcher.wait()
+    finally:
+        # a crash of the launcher's own code still stops the nodes (a kill: the parent-death signal)
+        if any(p.poll() is None for p in launcher.procs.values()):
+            launcher.stop()
+        launcher.restore_signal_handlers()
+    logs = launcher.collect_logs()
+    _say(f"flexgait graph: {res.message}; exit codes {res.exit_codes}; logs in {logs}")
     return 0 if res.ok or res.message.startswith("interrupted") else 1
+
+
+def _say(text: str) -> None:
+    """Print, unless the terminal is gone (a hang-up): the run's end must not fail on it."""
+    try:
+        print(text, flush=True)
+    except (OSError, ValueError):
+        pass
 
 
 def _write_params(args, ps, model) -> int:

@@ -161,7 +161,7 @@ def _run_graph(args, ps, model, bag_dir, run_id, manifest, schedule):
     work = pathlib.Path(tempfile.mkdtemp(prefix=f"flexgait-{run_id}-"))
     launcher = GraphLauncher(work, ps, duration_s=args.duration, pace=args.pace, seed=args.seed,
                              record=not args.no_record, bag_dir=bag_dir, run_id=run_id, manifest=manifest,
-                             model=str(model.path))
+                             model=str(model.path), handle_signals=True)
     with launcher:
         try:
             launcher.start()
@@ -180,9 +180,13 @@ def _run_graph(args, ps, model, bag_dir, run_id, manifest, schedule):
             tail = launcher.log_tail(name, 8)
             if tail:
                 print(f"--- {name} (last lines of its log) ---\n{tail}", file=sys.stderr)
-    dest = (bag / "logs") if bag and bag.exists() else (bag_dir / f"{run_id}-logs")
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    shutil.move(str(work / "logs"), str(dest))
+    # a recorded run's logs are in its bag already (also had the walk been killed); the others
+    # go next to where the bag would be
+    logs = launcher.collect_logs()
+    if logs.parent == work:
+        dest = bag_dir / f"{run_id}-logs"
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        shutil.move(str(logs), str(dest))
     # the nodes' ROS parameter files (what `ros2 run ... --params-file` would take) go next to the
     # logs, and the temporary work folder goes (every walk used to leave one behind in /tmp)
     params = (bag / "params") if bag and bag.exists() else (bag_dir / f"{run_id}-params")
