@@ -10,6 +10,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/GaitCommand.msg"
   "msg/GaitCommandStatus.msg"
   "msg/ActiveGait.msg"
+  "msg/GaitSwitch.msg"
   "msg/AfferentSignals.msg"
   "msg/MuscleStimulation.msg"
   "msg/DescendingCommand.msg"

@@ -18,6 +18,8 @@ from flexgait_sim.node_base import ModelNode, run_node
 from flexgait_sim.qos import qos_for
 from flexgait_sim.ros_io import LATCHED_TOPICS, SIM_STAMPED, TOPIC_TYPES, TOPICS, cdr_header_stamp_ns
 
+from flexgait_supraspinal.switch_record import SWITCH_QOS, SWITCH_TOPIC, SWITCH_TYPE
+
 from .recording import BagWriter
 from .recording.definitions import message_class
 
@@ -41,15 +43,17 @@ class RecorderNode(ModelNode):
         self.writer = BagWriter(g("bag_dir"), run_id=g("run_id") or None, manifest=manifest)
         self.clock_ns = 0
         self.count = 0
-        for topic, type_name in TOPIC_TYPES.items():
+        # the model's topics, and the planner's record of every gait switch (a stream, stamped)
+        topics = [(t, ty, qos_for(t), t in SIM_STAMPED) for t, ty in TOPIC_TYPES.items()]
+        topics.append((SWITCH_TOPIC, SWITCH_TYPE, SWITCH_QOS, True))
+        for topic, type_name, qos, stamped in topics:
             self.writer.add_topic(topic, type_name, latched=topic in LATCHED_TOPICS)
             cls = message_class(type_name)
-            self.create_subscription(cls, topic, self._callback(topic), qos_for(topic), raw=True)
+            self.create_subscription(cls, topic, self._callback(topic, stamped), qos, raw=True)
         self.heartbeat.state = self.heartbeat.msg_type.STATE_RUNNING
-        self.get_logger().info(f"recording {len(TOPIC_TYPES)} topics to {self.writer.path}")
+        self.get_logger().info(f"recording {len(topics)} topics to {self.writer.path}")
 
-    def _callback(self, topic: str):
-        stamped = topic in SIM_STAMPED
+    def _callback(self, topic: str, stamped: bool):
         is_clock = topic == TOPICS["clock"]
 
         def cb(data: bytes) -> None:

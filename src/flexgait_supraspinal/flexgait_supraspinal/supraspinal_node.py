@@ -2,8 +2,9 @@
 
 Subscribes /afferent (ascending pathway, delayed by its conduction delay) and /gait_command;
 publishes /descending (DescendingCommand, batched), /descending/initial (latched: the command in
-force before t = 0), /gait_command_status (the answer to every command) and /gait/active
-(latched: the control-parameter set in force and its source).
+force before t = 0), /gait_command_status (the answer to every command), /gait/active
+(latched: the control-parameter set in force and its source) and /gait/switches (every applied
+switch: command id and source, acceptance and apply time, the set; switch_record.py).
 
 A gait command switches the control parameters at the planner's next tick (or at its
 apply_at_s), whatever the gait phase; the status and /gait/active carry the simulated time at
@@ -18,7 +19,7 @@ import json
 
 import numpy as np
 
-from flexgait_msgs.msg import ActiveGait, GaitCommand, GaitCommandStatus
+from flexgait_msgs.msg import ActiveGait, GaitCommand, GaitCommandStatus, GaitSwitch
 
 from flexgait_sim.delays import Pathways
 from flexgait_sim.node_base import ModelNode, run_node
@@ -32,6 +33,7 @@ from .gait_commands import GaitSchedule, request_from_msg, resolve
 from .library import GaitLibrary
 from .planner import Supraspinal
 from .planner_parameters import PlannerParameters
+from .switch_record import SWITCH_QOS, SWITCH_TOPIC, fill_switch
 
 
 class SupraspinalNode(ModelNode):
@@ -76,6 +78,7 @@ class SupraspinalNode(ModelNode):
         self.pub0 = self.create_publisher(self.desc.msg_type, TOPICS["descending"] + "/initial", LATCHED_QOS)
         self.pub_status = self.create_publisher(GaitCommandStatus, TOPICS["gait_status"], STATUS_QOS)
         self.pub_active = self.create_publisher(ActiveGait, TOPICS["gait_active"], LATCHED_QOS)
+        self.pub_switch = self.create_publisher(GaitSwitch, SWITCH_TOPIC, SWITCH_QOS)
         # raw: the signal batches arrive as CDR bytes and are read with numpy (flexgait_sim.cdr)
         self.create_subscription(self.aff.msg_type, TOPICS["afferent"] + "/initial", self._on_aff0, LATCHED_QOS, raw=True)
         self.create_subscription(self.aff.msg_type, TOPICS["afferent"], self._on_aff, DATA_QOS, raw=True)
@@ -84,6 +87,7 @@ class SupraspinalNode(ModelNode):
         self.next_tick = 0
         self._pending_aff = []
         self.schedule = GaitSchedule()      # accepted switches waiting for their tick
+        self.n_accepted = self.n_refused = self.n_applied = 0
         self._active_source = ("default", float("nan"), float("nan"), [], 0)
 
     def _warm_up(self) -> None:
@@ -130,8 +134,10 @@ class SupraspinalNode(ModelNode):
             status.reason = exc.reason
             status.applied_at_s = float("nan")
             self.get_logger().warn(f"gait command {req.command_id} from {req.source!r} rejected: {exc.reason}")
+            self.n_refused += 1
             self.pub_status.publish(status)
             return
+        self.n_accepted += 1
         item = self.schedule.add(resolved, req, self.next_tick, self.tick_s)
         status.accepted = True
         status.applied_at_s = item.tick * self.tick_s
@@ -166,13 +172,18 @@ class SupraspinalNode(ModelNode):
         for i in range(out.shape[0]):
             k = first + i
             applied = False
-            for item in self.schedule.due(k):
+            due = self.schedule.due(k)
+            for item in due:
                 resolved = item.resolved
                 self.planner.set_control(resolved.control)
                 self._active_source = (resolved.source, resolved.target_cadence, resolved.target_step_length,
                                        resolved.neighbour_rows, item.request.command_id)
                 applied = True
             out[i] = self.planner.step(k)
+            for item in due:       # every switch in the record, also those a later one in the tick overrides
+                self.n_applied += 1
+                self.pub_switch.publish(fill_switch(GaitSwitch(), item, self.n_applied,
+                                                    stamp_of_tick(k, self.aff.tns), self.tick_s))
             if applied:
                 self._publish_active(k)
                 self.get_logger().info(f"t = {k * self.tick_s:.3f} s: gait switched ({self._active_source[0]})")
@@ -183,7 +194,8 @@ class SupraspinalNode(ModelNode):
         return True
 
     def finish(self) -> None:
-        pass
+        self.get_logger().info(f"gait commands: {self.n_accepted} accepted, {self.n_refused} refused; "
+                               f"{self.n_applied} switches applied, {len(self.schedule)} still pending at the end")
 
 
 def main(args=None) -> int:

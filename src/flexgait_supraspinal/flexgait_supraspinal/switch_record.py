@@ -1,0 +1,37 @@
+"""The record of gait switches: every accepted gait command that took effect, on /gait/switches.
+
+/gait/active (latched, depth 1) says which set is in force now; a recorder or client keeps only
+its last message, so a burst of switches leaves gaps there (25 switches, 11 in a bag). The
+supraspinal node therefore also publishes one GaitSwitch per applied command on this topic,
+reliable and transient-local with a history deeper than any run needs (``SWITCH_DEPTH``; a
+command is applied at most once and the command topic itself keeps 200), and the recorder
+records it like a stream. Imports rclpy's QoS types only.
+"""
+from __future__ import annotations
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+SWITCH_TOPIC = "/gait/switches"
+SWITCH_TYPE = "flexgait_msgs/msg/GaitSwitch"
+# 1000 switches: an hour's soak with a switch every 30 s has 120; at most this many can wait
+# unacknowledged for a slow reliable reader (KEEP_LAST overwrites beyond it)
+SWITCH_DEPTH = 1000
+SWITCH_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                        depth=SWITCH_DEPTH, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def fill_switch(msg, item, sequence: int, stamp, tick_s: float):
+    """A GaitSwitch message for ``item`` (a gait_commands.ScheduledSwitch) applied at its tick."""
+    r, req = item.resolved, item.request
+    msg.header.stamp = stamp
+    msg.sequence = int(sequence)
+    msg.command_id = int(req.command_id)
+    msg.command_source = str(req.source)
+    msg.source = r.source
+    msg.accepted_at_s = item.accepted_tick * tick_s
+    msg.applied_at_s = item.tick * tick_s
+    msg.target_cadence_steps_per_min = float(r.target_cadence)
+    msg.target_step_length_m = float(r.target_step_length)
+    msg.neighbour_rows = [int(x) for x in r.neighbour_rows]
+    r.control.fill_msg(msg.parameters)
+    return msg

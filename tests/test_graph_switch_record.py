@@ -1,0 +1,61 @@
+"""The bag's record of gait switches is complete (issue 25): after a burst of 50 commands, the
+recorded /gait/switches holds exactly the switches the planner accepted and applied, each with its
+command id, source, apply time and control set, while the latched /gait/active keeps fewer."""
+from __future__ import annotations
+
+import math
+import re
+
+import pytest
+
+from flexgait_bringup.recording import BagReader
+from flexgait_supraspinal.control_parameters import ControlParameters
+from flexgait_supraspinal.gait_commands import GaitRequest, resolve
+
+pytestmark = pytest.mark.ros
+
+N = 50
+
+
+def test_every_accepted_switch_of_a_burst_is_in_the_bag(graph):
+    r = graph("switches", 4.0, pace="fast", record=True)
+    ps = r.launcher.parameters
+    lib = ps.gait_library()
+    points = [tuple(map(float, g)) for g in lib.gait]
+    # 50 commands sent at once: two by two at the same simulated time, 20 ms apart, all learned gaits
+    schedule = [{"t_s": 0.5 + 0.02 * (i // 2), "cadence": points[i % len(points)][0],
+                 "step_length": points[i % len(points)][1]} for i in range(N)]
+    r.start()
+    r.launcher.send_schedule(schedule)
+    res = r.wait(timeout_s=180)
+    r.check_clean()
+    assert res.summary["fell"] is False, res.summary
+    bag = BagReader(r.bag)
+    switches = [m for _, _, m in bag.messages(topics=["/gait/switches"])]
+    statuses = [m for _, _, m in bag.messages(topics=["/gait_command_status"])]
+    accepted = [s.command_id for s in statuses if s.accepted]
+    # the planner's own count, from its log at the end of the run
+    m = re.search(r"gait commands: (\d+) accepted, (\d+) refused; (\d+) switches applied, (\d+) still pending",
+                  r.log("supraspinal"))
+    assert m, r.log("supraspinal")[-2000:]
+    n_acc, n_ref, n_applied, n_pending = map(int, m.groups())
+    assert (n_acc, n_ref, n_applied, n_pending) == (N, 0, N, 0)
+    assert len(accepted) == n_acc
+    assert len(switches) == n_applied, (len(switches), n_applied)
+    # in the order applied, each once, with what the command said and what the planner made of it
+    assert [s.sequence for s in switches] == list(range(1, N + 1))
+    assert [s.command_id for s in switches] == list(range(1, N + 1))
+    keep_v = ps.control.initial_speed_m_s
+    for s, c in zip(switches, schedule):
+        assert s.command_source == "schedule" and s.source.startswith("library:")
+        assert abs(s.applied_at_s - c["t_s"]) < 1e-9 and s.accepted_at_s <= s.applied_at_s
+        assert abs(s.header.stamp.sec + s.header.stamp.nanosec * 1e-9 - s.applied_at_s) < 1e-9
+        assert (s.target_cadence_steps_per_min, s.target_step_length_m) == (c["cadence"], c["step_length"])
+        want = resolve(GaitRequest(cadence_steps_per_min=c["cadence"], step_length_m=c["step_length"]), lib,
+                       keep_initial_speed=keep_v).control
+        assert ControlParameters.from_msg(s.parameters) == want
+    # what the latched topic kept, for comparison (it cannot hold them all)
+    active = [a.command_id for _, _, a in bag.messages(topics=["/gait/active"]) if a.command_id]
+    print(f"{len(switches)} switches recorded on /gait/switches, {len(active)} of them on /gait/active")
+    assert len(active) <= len(switches)
+    assert all(math.isfinite(s.applied_at_s) for s in switches)
