@@ -59,3 +59,12 @@ def test_every_accepted_switch_of_a_burst_is_in_the_bag(graph):
     print(f"{len(switches)} switches recorded on /gait/switches, {len(active)} of them on /gait/active")
     assert len(active) <= len(switches)
     assert all(math.isfinite(s.applied_at_s) for s in switches)
+
+
+def test_the_recorder_subscribes_to_the_switches_with_the_planners_qos():
+    from flexgait_bringup import recorder_node
+    from flexgait_supraspinal import supraspinal_node
+    from flexgait_supraspinal.switch_record import SWITCH_DEPTH
+
+    assert recorder_node.SWITCH_QOS == supraspinal_node.SWITCH_QOS
+    assert supraspinal_node.SWITCH_QOS.depth == SWITCH_DEPTH >= 1000

@@ -14,14 +14,20 @@ import os
 import pathlib
 import time
 
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
 from flexgait_sim.node_base import ModelNode, run_node
 from flexgait_sim.qos import qos_for
 from flexgait_sim.ros_io import LATCHED_TOPICS, SIM_STAMPED, TOPIC_TYPES, TOPICS, cdr_header_stamp_ns
 
-from flexgait_supraspinal.switch_record import SWITCH_QOS, SWITCH_TOPIC, SWITCH_TYPE
+from flexgait_supraspinal.switch_record import SWITCH_DEPTH, SWITCH_TOPIC, SWITCH_TYPE
 
 from .recording import BagWriter
 from .recording.definitions import message_class
+
+# /gait/switches (switch_record.py): reliable, transient-local, SWITCH_DEPTH deep
+SWITCH_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=SWITCH_DEPTH,
+                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 class RecorderNode(ModelNode):

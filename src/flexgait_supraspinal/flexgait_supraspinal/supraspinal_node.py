@@ -19,6 +19,8 @@ import json
 
 import numpy as np
 
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
 from flexgait_msgs.msg import ActiveGait, GaitCommand, GaitCommandStatus, GaitSwitch
 
 from flexgait_sim.delays import Pathways
@@ -33,7 +35,11 @@ from .gait_commands import GaitSchedule, request_from_msg, resolve
 from .library import GaitLibrary
 from .planner import Supraspinal
 from .planner_parameters import PlannerParameters
-from .switch_record import SWITCH_QOS, SWITCH_TOPIC, fill_switch
+from .switch_record import SWITCH_DEPTH, SWITCH_TOPIC, fill_switch
+
+# /gait/switches (switch_record.py): reliable, transient-local, SWITCH_DEPTH deep
+SWITCH_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=SWITCH_DEPTH,
+                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 class SupraspinalNode(ModelNode):

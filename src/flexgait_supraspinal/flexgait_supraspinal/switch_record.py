@@ -5,19 +5,17 @@ its last message, so a burst of switches leaves gaps there (25 switches, 11 in a
 supraspinal node therefore also publishes one GaitSwitch per applied command on this topic,
 reliable and transient-local with a history deeper than any run needs (``SWITCH_DEPTH``; a
 command is applied at most once and the command topic itself keeps 200), and the recorder
-records it like a stream. Imports rclpy's QoS types only.
+records it like a stream. ROS-free: the QoS profile is built from these constants in the node
+shells (``supraspinal_node.SWITCH_QOS`` and the recorder's, which a test compares).
 """
 from __future__ import annotations
-
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 SWITCH_TOPIC = "/gait/switches"
 SWITCH_TYPE = "flexgait_msgs/msg/GaitSwitch"
 # 1000 switches: an hour's soak with a switch every 30 s has 120; at most this many can wait
 # unacknowledged for a slow reliable reader (KEEP_LAST overwrites beyond it)
+# (reliable, keep-last, transient-local: a reader that joins late still gets the history)
 SWITCH_DEPTH = 1000
-SWITCH_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
-                        depth=SWITCH_DEPTH, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def fill_switch(msg, item, sequence: int, stamp, tick_s: float):
