@@ -62,11 +62,11 @@ class Launcher:
         return "".join(self.lines)
 
     def started(self):
-        m = re.search(r"pids ((?:\w+=\d+ ?)+); process group (\d+)\); logs in \S+; bag (\S+)\. Ctrl-C", self.output)
+        m = re.search(r"pids ((?:\w+=\d+ ?)+)\); logs in \S+; bag (\S+)\. Ctrl-C", self.output)
         if not m:
             return None
         pids = {k: int(v) for k, v in (x.split("=") for x in m.group(1).split())}
-        return pids, pathlib.Path(m.group(3))
+        return pids, pathlib.Path(m.group(2))
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGKILL],

@@ -14,9 +14,9 @@ run is on) is reported by name and the others are stopped; ``wait`` then returns
 ``ok=False``. Every process inherits the environment, so DDS stays where env.sh put it
 (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, the run's ROS_DOMAIN_ID).
 
-Ending (docs/RECORDING.md, "Stopping a run"): the nodes run in one process group of their own
-(so that a terminal's Ctrl-C or hang-up reaches the launcher only, which stops them in order),
-and each is started with the Linux parent-death signal set to SIGTERM, so that a node never
+Ending (docs/RECORDING.md, "Stopping a run"): each node runs in a session and process group of
+its own (so that a terminal's Ctrl-C or hang-up reaches the launcher only, which stops them in
+order), and each is started with the Linux parent-death signal set to SIGTERM, so that a node never
 outlives its launcher, whatever ends it (SIGKILL, a crash). With ``handle_signals`` the launcher
 turns SIGINT, SIGTERM and SIGHUP into a clean stop of every node (the recorder finalizes its
 bag); it sets those handlers explicitly, so a launcher started with SIGINT ignored (a background
@@ -149,7 +149,6 @@ class GraphLauncher:
         self.handle_signals = handle_signals
         self.stop_signal: int | None = None      # the signal that ended the run, if one did
         self._old_handlers: dict = {}
-        self.pgid: int | None = None             # the nodes' process group
         if self.record:
             self.bag_path = self.bag_dir / self.run_id
             self.logs_dir = self.bag_dir / f".{self.run_id}-logs"    # renamed into the bag when it exists
@@ -272,13 +271,13 @@ class GraphLauncher:
             log = open(self.log_path(name), "wb")
             self.logs[name] = log
             cmd = [executable(pkg, exe), "--ros-args", "--params-file", str(pfile)]
-            # one process group for the run's nodes, led by the first: a terminal's signals reach
-            # the launcher only, and stop() can end the whole group
+            # each node in a session (and process group) of its own that the launcher owns: a
+            # terminal's signals reach the launcher only, which stops the nodes in order, and stop()
+            # can end a node's whole group. Not one group for all: in one session the nodes would
+            # share one scheduler autogroup, where the recorder's nice 10 really starves it (its
+            # heartbeat lapsed 1.5 s into a fast run); in sessions of their own it is as measured
             p = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
-                                 env=os.environ.copy(), process_group=self.pgid or 0,
-                                 preexec_fn=_child_setup(me))
-            if self.pgid is None:
-                self.pgid = p.pid
+                                 env=os.environ.copy(), start_new_session=True, preexec_fn=_child_setup(me))
             self.procs[name] = p
         self._logs_into_bag()
 
@@ -393,9 +392,9 @@ class GraphLauncher:
                 except ProcessLookupError:
                     pass
                 p.wait()
-        if self.pgid is not None:
+        for p in self.procs.values():      # its group, led by the node: gone once the node and all it started are
             try:
-                os.killpg(self.pgid, signal.SIGKILL)
+                os.killpg(p.pid, signal.SIGKILL)
             except (ProcessLookupError, PermissionError):
                 pass
         for f in self.logs.values():

@@ -60,7 +60,7 @@ def main(args) -> int:
     try:
         launcher.start()
         pids = " ".join(f"{n}={p.pid}" for n, p in launcher.procs.items())
-        _say(f"flexgait graph: nodes started (pace {args.pace}; pids {pids}; process group {launcher.pgid}); "
+        _say(f"flexgait graph: nodes started (pace {args.pace}; pids {pids}); "
              f"logs in {launcher.logs_dir if args.no_record else bag_dir / run_id / 'logs'}; "
              f"bag {bag_dir / run_id if not args.no_record else 'not recorded'}. Ctrl-C stops them.")
         res = launcher.wait()
