@@ -5,7 +5,7 @@
 SHELL := /bin/bash
 ENV := source ros2_ws/env.sh &&
 
-.PHONY: setup walk test test-slow bench clean
+.PHONY: setup walk test test-slow bench soak clean
 setup:
 	ros2_ws/setup.sh
 
@@ -26,6 +26,12 @@ test-slow: setup
 
 bench: setup
 	$(ENV) for b in bench/*.py; do echo "== $$b"; python $$b || exit 1; done
+
+# the soak (not in CI): the graph at real-time pace for SOAK_DURATION simulated seconds, recording,
+# a gait switch every 30 s from a seeded schedule; reports RSS, pace, lost messages, falls, the bag
+SOAK_DURATION ?= 3600
+soak: setup
+	$(ENV) python tools/soak.py --duration $(SOAK_DURATION) --out bags/soak
 
 clean:
 	rm -rf ros2_ws/build ros2_ws/install ros2_ws/log ros2_ws/.stamps
