@@ -2,8 +2,9 @@
 
 Subscribes /afferent (ascending pathway, delayed by its conduction delay) and /gait_command;
 publishes /descending (DescendingCommand, batched), /descending/initial (latched: the command in
-force before t = 0), /gait_command_status (the answer to every command) and /gait/active
-(latched: the control-parameter set in force and its source).
+force before t = 0), /gait_command_status (the answer to every command), /gait/active
+(latched: the control-parameter set in force and its source) and /gait/switches (every applied
+switch: command id and source, acceptance and apply time, the set; switch_record.py).
 
 A gait command switches the control parameters at the planner's next tick (or at its
 apply_at_s), whatever the gait phase; the status and /gait/active carry the simulated time at
@@ -15,11 +16,12 @@ the allowed range; the gait in force continues.
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 
-from flexgait_msgs.msg import ActiveGait, GaitCommand, GaitCommandStatus
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from flexgait_msgs.msg import ActiveGait, GaitCommand, GaitCommandStatus, GaitSwitch
 
 from flexgait_sim.delays import Pathways
 from flexgait_sim.node_base import ModelNode, run_node
@@ -29,10 +31,15 @@ from flexgait_sim.ros_io import TOPICS, AfferentCodec, DescendingCodec, stamp_of
 from flexgait_spinal.parameters import SpinalParameters
 
 from .control_parameters import ControlParameters, GaitRequestError
-from .gait_commands import GaitRequest, resolve
+from .gait_commands import GaitSchedule, request_from_msg, resolve
 from .library import GaitLibrary
 from .planner import Supraspinal
 from .planner_parameters import PlannerParameters
+from .switch_record import SWITCH_DEPTH, SWITCH_TOPIC, fill_switch
+
+# /gait/switches (switch_record.py): reliable, transient-local, SWITCH_DEPTH deep
+SWITCH_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=SWITCH_DEPTH,
+                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 class SupraspinalNode(ModelNode):
@@ -77,6 +84,7 @@ class SupraspinalNode(ModelNode):
         self.pub0 = self.create_publisher(self.desc.msg_type, TOPICS["descending"] + "/initial", LATCHED_QOS)
         self.pub_status = self.create_publisher(GaitCommandStatus, TOPICS["gait_status"], STATUS_QOS)
         self.pub_active = self.create_publisher(ActiveGait, TOPICS["gait_active"], LATCHED_QOS)
+        self.pub_switch = self.create_publisher(GaitSwitch, SWITCH_TOPIC, SWITCH_QOS)
         # raw: the signal batches arrive as CDR bytes and are read with numpy (flexgait_sim.cdr)
         self.create_subscription(self.aff.msg_type, TOPICS["afferent"] + "/initial", self._on_aff0, LATCHED_QOS, raw=True)
         self.create_subscription(self.aff.msg_type, TOPICS["afferent"], self._on_aff, DATA_QOS, raw=True)
@@ -84,7 +92,8 @@ class SupraspinalNode(ModelNode):
         self.started = False
         self.next_tick = 0
         self._pending_aff = []
-        self._scheduled: list[tuple[int, object, GaitRequest]] = []   # (tick, resolved, request)
+        self.schedule = GaitSchedule()      # accepted switches waiting for their tick
+        self.n_accepted = self.n_refused = self.n_applied = 0
         self._active_source = ("default", float("nan"), float("nan"), [], 0)
 
     def _warm_up(self) -> None:
@@ -119,36 +128,27 @@ class SupraspinalNode(ModelNode):
             self._pending_aff.append((k0, x))
 
     def _on_command(self, msg) -> None:
-        req = GaitRequest(mode=int(msg.mode), cadence_steps_per_min=float(msg.cadence_steps_per_min),
-                          step_length_m=float(msg.step_length_m), allow_extrapolation=bool(msg.allow_extrapolation),
-                          parameters={n: getattr(msg.parameters, n) for n in ControlParameters.__dataclass_fields__}
-                          if msg.mode == GaitCommand.MODE_PARAMETERS else None,
-                          apply_at_s=float(msg.apply_at_s), source=msg.source, command_id=int(msg.command_id))
+        req = request_from_msg(msg)
         status = GaitCommandStatus()
         status.command_id = req.command_id
         status.header.stamp = stamp_of_tick(self.next_tick, self.aff.tns)
         try:
-            if req.mode == GaitCommand.MODE_PARAMETERS and all(
-                    (getattr(msg.parameters, n) == 0.0) for n in ControlParameters.__dataclass_fields__):
-                raise GaitRequestError("parameters", "the explicit control-parameter set is empty (all fields 0); "
-                                                     "every field needs a value in its allowed range")
             resolved = resolve(req, self.library, keep_initial_speed=self.planner.control.initial_speed_m_s)
         except GaitRequestError as exc:
             status.accepted = False
             status.field = exc.field
             status.reason = exc.reason
             status.applied_at_s = float("nan")
-            self.get_logger().warn(f"gait command {req.command_id} from '{req.source}' rejected: {exc.reason}")
+            self.get_logger().warn(f"gait command {req.command_id} from {req.source!r} rejected: {exc.reason}")
+            self.n_refused += 1
             self.pub_status.publish(status)
             return
-        # the first tick at or after apply_at_s that is still to be computed
-        tick = max(self.next_tick, int(math.ceil(req.apply_at_s / self.tick_s - 1e-9)))
-        self._scheduled.append((tick, resolved, req))
-        self._scheduled.sort(key=lambda x: x[0])
+        self.n_accepted += 1
+        item = self.schedule.add(resolved, req, self.next_tick, self.tick_s)
         status.accepted = True
-        status.applied_at_s = tick * self.tick_s
-        self.get_logger().info(f"gait command {req.command_id} from '{req.source}' accepted: {resolved.source}, "
-                               f"applies at t = {tick * self.tick_s:.3f} s")
+        status.applied_at_s = item.tick * self.tick_s
+        self.get_logger().info(f"gait command {req.command_id} from {req.source!r} accepted: {resolved.source}, "
+                               f"applies at t = {item.tick * self.tick_s:.3f} s")
         self.pub_status.publish(status)
 
     def _publish_active(self, tick: int) -> None:
@@ -178,13 +178,18 @@ class SupraspinalNode(ModelNode):
         for i in range(out.shape[0]):
             k = first + i
             applied = False
-            while self._scheduled and self._scheduled[0][0] <= k:
-                _, resolved, req = self._scheduled.pop(0)
+            due = self.schedule.due(k)
+            for item in due:
+                resolved = item.resolved
                 self.planner.set_control(resolved.control)
                 self._active_source = (resolved.source, resolved.target_cadence, resolved.target_step_length,
-                                       resolved.neighbour_rows, req.command_id)
+                                       resolved.neighbour_rows, item.request.command_id)
                 applied = True
             out[i] = self.planner.step(k)
+            for item in due:       # every switch in the record, also those a later one in the tick overrides
+                self.n_applied += 1
+                self.pub_switch.publish(fill_switch(GaitSwitch(), item, self.n_applied,
+                                                    stamp_of_tick(k, self.aff.tns), self.tick_s))
             if applied:
                 self._publish_active(k)
                 self.get_logger().info(f"t = {k * self.tick_s:.3f} s: gait switched ({self._active_source[0]})")
@@ -195,7 +200,8 @@ class SupraspinalNode(ModelNode):
         return True
 
     def finish(self) -> None:
-        pass
+        self.get_logger().info(f"gait commands: {self.n_accepted} accepted, {self.n_refused} refused; "
+                               f"{self.n_applied} switches applied, {len(self.schedule)} still pending at the end")
 
 
 def main(args=None) -> int:
