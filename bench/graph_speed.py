@@ -87,7 +87,7 @@ def main():
                                        f"fell={any(g[4] for g in got)}"))
     r = InProcessRunner(ps)
     r.run(0.1)
-    Q, D, X = [], [], []
+    Q, D, X, B = [], [], [], []
     orig = r.plant.tick
 
     def tick(stim):
@@ -95,7 +95,9 @@ def main():
         Q.append(r.plant._qfrc.copy())
         D.append(r.plant._dof_damping.copy())
         X.append(r.plant._xfrc.copy())
-        return orig(stim)
+        out = orig(stim)
+        B.append(r.plant._biasprm.copy())      # the contact actuators as the tick's step set them
+        return out
 
     # the in-process runs and the MuJoCo replay alternate, --repeats times each, and each keeps its
     # fastest run: this machine's speed changes within seconds (bench/inprocess_speed.py)
@@ -119,17 +121,18 @@ def main():
     qpos_end = r.plant.data.qpos.copy()
     p = r.plant
     m, d = p.model, p.data
-    Q, D, X = np.array(Q), np.array(D), np.array(X)
-    mj_args = (d.qfrc_applied, m.dof_damping, d.xfrc_applied, int(function_table()[MJ_STEP]), address(m), address(d))
-    replay_inputs(Q[:2], D[:2], X[:2], *mj_args)     # compile (or load) the replay kernel outside the timing
+    Q, D, X, B = np.array(Q), np.array(D), np.array(X), np.array(B)
+    mj_args = (d.qfrc_applied, m.dof_damping, d.xfrc_applied, p._biasprm, int(function_table()[MJ_STEP]), address(m),
+               address(d))
+    replay_inputs(Q[:2], D[:2], X[:2], B[:2], *mj_args)     # compile (or load) the replay kernel outside the timing
     mj_walls = []
     for _ in range(args.repeats):
         p.reset(initial_speed=ps.control.initial_speed_m_s)
         t0 = time.perf_counter()
-        replay_inputs(Q, D, X, *mj_args)
+        replay_inputs(Q, D, X, B, *mj_args)
         mj_walls.append(time.perf_counter() - t0)
     same = "the same trajectory bit for bit" if np.array_equal(d.qpos, qpos_end) else "did NOT retrace the run"
-    rows.append(("mujoco only", len(Q) * 0.001, min(mj_walls),
+    rows.append(("mujoco only", len(Q) * r.tick_s, min(mj_walls),
                  f"same body, the in-process run's mj_step inputs replayed from compiled code: {same}; "
                  f"fastest of {args.repeats}"))
     print(f"parameter set {ps.name}, {args.duration} s requested")

@@ -80,7 +80,7 @@ def main():
     r.run(0.2, stop_on_fall=False)   # warm caches
     r_py.run(0.2, stop_on_fall=False)
     # record the streams of one run (separately: recording costs time)
-    stims, descs, qfrcs, damps, xfrcs = [], [], [], [], []
+    stims, descs, qfrcs, damps, xfrcs, biases = [], [], [], [], [], []
     orig_tick = r.plant.tick
 
     def rec_tick(stim):
@@ -90,7 +90,9 @@ def main():
         damps.append(r.plant._dof_damping.copy())
         xfrcs.append(r.plant._xfrc.copy())
         stims.append(np.asarray(stim).copy())
-        return orig_tick(stim)
+        out = orig_tick(stim)
+        biases.append(r.plant._biasprm.copy())    # the contact actuators as the tick's step set them
+        return out
 
     r.plant.tick = rec_tick
     orig_step = r.planner.step
@@ -110,7 +112,8 @@ def main():
     m, d = p.model, p.data
     qf, xf, damp = d.qfrc_applied, d.xfrc_applied, m.dof_damping
 
-    Q, D, X = np.array(qfrcs), np.array(damps), np.array(xfrcs)
+    Q, D, X, B = np.array(qfrcs), np.array(damps), np.array(xfrcs), np.array(biases)
+    bp = p._biasprm
     step_fn, m_adr, d_adr = int(function_table()[MJ_STEP]), address(m), address(d)
 
     def mujoco_alone():
@@ -118,7 +121,7 @@ def main():
         # contact cost; copied in and stepped from compiled code, so no Python cost is counted
         p.reset(initial_speed=ps.control.initial_speed_m_s)
         t0 = time.perf_counter()
-        replay_inputs(Q, D, X, qf, damp, xf, step_fn, m_adr, d_adr)
+        replay_inputs(Q, D, X, B, qf, damp, xf, bp, step_fn, m_adr, d_adr)
         return time.perf_counter() - t0
 
     def plant_alone():
@@ -187,8 +190,12 @@ def main():
     best_plant = [math.inf] * len(starts)
     # and the loop on two threads (InProcessRunner(threads=2): the planner and the cord beside the
     # plant, pipelined through the one-tick delays; the same bits, two cores busy)
-    r2 = InProcessRunner(ps, threads=2)
-    snaps2 = r2.snapshots_at([k * r.tick_s for k in starts])
+    # (not where the spinal afferents arrive after one tick: the pipelined threads need two)
+    try:
+        r2 = InProcessRunner(ps, threads=2)
+        snaps2 = r2.snapshots_at([k * r.tick_s for k in starts])
+    except ValueError as e:
+        r2, why_no_two = None, str(e)
     best_two = [math.inf] * len(starts)
     S = np.array(stims)
     plant_replay(p._pack.P, S[:1], 0, p.dt)    # compile it before any timing (the state is restored below)
@@ -197,7 +204,8 @@ def main():
         for i, k0 in enumerate(starts):
             snap = snaps[k0 * r.tick_s]
             k1 = k0 + chunk_ticks
-            for way in ((0, 1, 2, 3) if (i + rep) % 2 == 0 else (3, 2, 1, 0)):
+            ways = (0, 1, 2, 3) if r2 is not None else (0, 1, 2)
+            for way in (ways if (i + rep) % 2 == 0 else ways[::-1]):
                 if way == 3:
                     res2 = r2.run(k1 * r.tick_s, resume=snaps2[k0 * r.tick_s], stop_on_fall=False)
                     best_two[i] = min(best_two[i], res2.wall_s)
@@ -208,7 +216,7 @@ def main():
                 elif way == 1:
                     state_snapshot.restore(snap.record)
                     t0 = time.perf_counter()
-                    replay_inputs(Q[k0:k1], D[k0:k1], X[k0:k1], qf, damp, xf, step_fn, m_adr, d_adr)
+                    replay_inputs(Q[k0:k1], D[k0:k1], X[k0:k1], B[k0:k1], qf, damp, xf, bp, step_fn, m_adr, d_adr)
                     best_mj[i] = min(best_mj[i], time.perf_counter() - t0)
                     q_mj = d.qpos.copy()
                 else:
@@ -218,13 +226,13 @@ def main():
                     best_plant[i] = min(best_plant[i], time.perf_counter() - t0)
                     q_plant = d.qpos.copy()
             chunk_same &= bool(np.array_equal(q_loop, q_mj) and np.array_equal(q_loop, q_plant)
-                               and np.array_equal(q_loop, q_two))
+                               and (r2 is None or np.array_equal(q_loop, q_two)))
     chunk_ratios = [a / b for a, b in zip(best_loop, best_mj)]
     dur = args.duration
     print(f"parameter set {ps.name}; planner period {ps.planner.constants['planner_period_s'] * 1e3:g} ms, force sharing "
           f"{ps.planner.constants['force_sharing']}; {dur} s simulated ({n} ticks); fell: {res.fell}; "
           f"median of {args.repeats} repeats")
-    print("| part | us per 1 ms tick | x real time | share of the Python loop |")
+    print(f"| part | us per {r.tick_s * 1e3:g} ms tick | x real time | share of the Python loop |")
     print("|---|---|---|---|")
     for name, t in (("mujoco (mj_step alone)", t_mj), ("plant (MuJoCo + MTUs + sensors), from Python", t_plant),
                     ("spinal cord, from Python", t_spinal), ("planner, from Python", t_planner),
@@ -250,6 +258,11 @@ def main():
           f"mj_step {t_m:.1f} us ({t_m / t_l * 100:.0f} %); the plant's own arithmetic (MTUs, sensors, soft limits) "
           f"{t_p - t_m:.1f} us ({(t_p - t_m) / t_l * 100:.0f} %; plant / mujoco {t_p / t_m:.2f}); spinal cord, planner, "
           f"delay lines and measures {t_l - t_p:.1f} us ({(t_l - t_p) / t_l * 100:.0f} %)")
+    if r2 is None:
+        print(f"the loop on two threads: not measured ({why_no_two})")
+        print("full loop over the repeats: " + ", ".join(f"{dur / t:.1f}x" for t in fulls) + " real time; Python loop: "
+              + ", ".join(f"{dur / t:.1f}x" for t in pys))
+        return
     two = [a / b for a, b in zip(best_two, best_mj)]
     q1, q2, q3 = np.percentile(two, [25, 50, 75])
     print(f"the loop on two threads (threads=2: the planner, the cord and part of the muscles beside the plant), the same chunks: {sum(best_two) / sum(best_mj):.2f} x mujoco alone "
@@ -310,7 +323,7 @@ def two_thread_timeline(ps, dur):
         if (ends > 0).any():       # a call's last tick (the one it stops at) has no end stamp
             inside += (ends[ends > 0][-1] - T[k0, 5]) * us
     outside = res.wall_s * 1e6 - inside
-    period = int(round(ps.planner.constants["planner_period_s"] / 0.001))
+    period = int(round(ps.planner.constants["planner_period_s"] / r.tick_s))
     parts = []
     for name, m in (("heavy-planner ticks", ok & (np.arange(len(T)) % period == 0)),
                     ("light ticks", ok & (np.arange(len(T)) % period != 0))):

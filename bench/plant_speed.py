@@ -62,10 +62,13 @@ def measure(params, duration, repeat):
     # one more (untimed) pass records what each tick's mj_step uses: joint torques, the soft
     # limits' implicit damping, the initial push (prepared by the tick before)
     Q, D, X = np.zeros((n, m.nv)), np.zeros((n, m.nv)), np.zeros((n, m.nbody, 6))
+    B = np.zeros((n, m.nu, 10))
+    bp = plant._biasprm
     reset_standing(plant, posture)
     for k in range(n):
         Q[k], D[k], X[k] = d.qfrc_applied, m.dof_damping, d.xfrc_applied
         plant.tick(stim)
+        B[k] = bp                 # the contact actuators as the tick's step set them
     qpos_end = d.qpos.copy()
     fell = plant.fallen
     step_fn, m_adr, d_adr = int(function_table()[MJ_STEP]), address(m), address(d)
@@ -73,7 +76,7 @@ def measure(params, duration, repeat):
     def mujoco_loop():
         reset_standing(plant, posture)
         t0 = time.perf_counter()
-        replay_inputs(Q, D, X, d.qfrc_applied, m.dof_damping, d.xfrc_applied, step_fn, m_adr, d_adr)
+        replay_inputs(Q, D, X, B, d.qfrc_applied, m.dof_damping, d.xfrc_applied, bp, step_fn, m_adr, d_adr)
         return time.perf_counter() - t0
 
     # the plant and its replay alternate, so that a slow phase of a shared machine (its speed
@@ -98,7 +101,8 @@ def measure(params, duration, repeat):
     def zero_compiled():
         reset_standing(plant, posture)
         t0 = time.perf_counter()
-        replay_inputs(zeros_q, zeros_q, zeros_x, d.qfrc_applied, m.dof_damping, d.xfrc_applied, step_fn, m_adr, d_adr)
+        replay_inputs(zeros_q, zeros_q, zeros_x, np.zeros_like(B), d.qfrc_applied, m.dof_damping, d.xfrc_applied, bp,
+                      step_fn, m_adr, d_adr)
         return time.perf_counter() - t0
 
     t_zero = best_of(zero_loop, repeat)

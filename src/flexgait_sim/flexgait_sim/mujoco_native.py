@@ -119,15 +119,17 @@ def call_full_m(typingctx, fn, m, d, dst):
 
 
 @kernel
-def replay_inputs(Q, D, X, qfrc, damping, xfrc, step_fn, m, d):
-    """mj_step once per recorded tick k with qfrc_applied = Q[k], dof_damping = D[k] and
-    xfrc_applied = X[k] (the arrays of ``d`` and ``m`` passed as ``qfrc``, ``xfrc``, ``damping``):
-    MuJoCo alone on a plant's recorded inputs, without any Python cost per step (the benchmarks'
-    physics floor). Given the same start state it retraces the plant's trajectory bit for bit."""
+def replay_inputs(Q, D, X, B, qfrc, damping, xfrc, biasprm, step_fn, m, d):
+    """mj_step once per recorded tick k with qfrc_applied = Q[k], dof_damping = D[k],
+    xfrc_applied = X[k] and actuator_biasprm = B[k] (the simscape contact's re-aimed actuators;
+    the arrays of ``d`` and ``m`` passed as ``qfrc``, ``xfrc``, ``damping``, ``biasprm``): MuJoCo
+    alone on a plant's recorded inputs, without any Python cost per step (the benchmarks' physics
+    floor). Given the same start state it retraces the plant's trajectory bit for bit."""
     for k in range(Q.shape[0]):
         qfrc[:] = Q[k]
         damping[:] = D[k]
         xfrc[:, :] = X[k]
+        biasprm[:, :] = B[k]
         call_model_data(step_fn, m, d)
 
 

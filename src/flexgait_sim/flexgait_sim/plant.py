@@ -477,6 +477,10 @@ class Plant:
         p = self.params
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
+        # the model's arrays the ticks rewrite (soft-limit damping, contact biases) start from
+        # nothing, so that a reset does not depend on the run before it
+        self._dof_damping[:] = 0.0
+        self._biasprm[:] = 0.0
         ini = p.section("initial_state")
         if initial_speed is not None:
             v = float(initial_speed)
@@ -536,6 +540,7 @@ class Plant:
             mujoco.mj_forward(m, d)
         if self.par[13]:
             self._contact_now()
+            mujoco.mj_forward(m, d)      # the initial accelerations with the contact forces in place
         self._run_kernel(0)
         return self.sample
 

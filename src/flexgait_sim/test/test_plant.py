@@ -315,3 +315,20 @@ def test_a_tick_in_parts_equals_the_whole_tick(own_memory):
                 x, y = np.delete(x, scratch, axis=0), np.delete(y, scratch, axis=0)
             assert np.array_equal(x, y, equal_nan=True)
     assert np.array_equal(a.data.qpos, b.data.qpos) and np.array_equal(a.data.qvel, b.data.qvel)
+
+
+def test_a_reset_does_not_depend_on_the_run_before_it(params):
+    """The ticks rewrite arrays of the MuJoCo model too (the soft limits' joint damping, the
+    simscape contact's actuator biases): a reset must clear them, or the initial sample (its
+    joint accelerations) and everything after it would carry the previous run's last state."""
+    p = Plant(params)
+    rng = np.random.default_rng(3)
+    S = rng.uniform(0.01, 0.3, (300, p.muscles.n))
+    runs = []
+    for _ in range(2):
+        s0 = p.reset(initial_speed=1.2).copy()
+        for k in range(len(S)):
+            p.tick(S[k])
+        runs.append((s0, p.sample.copy()))
+    assert np.array_equal(runs[0][0], runs[1][0])
+    assert np.array_equal(runs[0][1], runs[1][1])
