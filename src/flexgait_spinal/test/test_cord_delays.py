@@ -1,12 +1,14 @@
 """Conduction delays through the cord: an input step generated at t0 reaches the stimulation at
 exactly t0 + delay, for every pathway, batched and unbatched.
 
-Expected delays, derived from the original model (MODEL_REFERENCE 4.2, 4.5): one-way sensor to
-motor-neuron delays of 2.5 ms (hip), 5 ms (knee), 10 ms (ankle) and 15 + 2.5 ms (trunk roll to
-the lateral reflex). Here every loop also takes the efferent link (pathway table), and a loop is
-rounded up to whole ticks, so the afferent delay is ceil(loop / tick) - efferent ticks; the
-descending delay is one tick (1 ms): the original has none, one tick is the least a link between
-nodes can take (the table's choice for the supraspinal -> spinal link).
+Expected delays, derived from the original model (MODEL_REFERENCE 4.1, 4.2, 4.5): the stance force
+feedback takes one-way transport delays of 2.5 ms (hip muscles), 5 ms (knee), 10 ms (ankle); the
+BFSH length of knee overextension 5 ms; the trunk roll of the lateral reflex 15 + 2.5 ms. The
+stretch reflex's fibre lengths and velocities and the FMCH hip angle and leg load have low-pass
+filters but no transport delay in the original: here they take the one tick the afferent link
+needs. Every reflex loop also takes the efferent link (pathway table), so a force pathway's
+afferent delay is ceil(loop / tick) - efferent ticks; the descending delay is one tick: the
+original has none, one tick is the least a link between nodes can take.
 """
 import math
 
@@ -17,19 +19,29 @@ from scipy.spatial.transform import Rotation
 from flexgait_sim.delays import DelayError
 from flexgait_spinal.cord import R_CL, R_FMCH, R_LAT, R_PKO, R_STR
 
-LOOP_S = {"hip": 0.0025, "knee": 0.005, "ankle": 0.010, "trunk": 0.015 + 0.0025}
+LOOP_S = {"hip": 0.0025, "knee": 0.005, "ankle": 0.010}     # force feedback, sensor to muscle
+# from the signal's generation to the cord's output: a trunk-roll step reaches the lateral reflex
+# first through its rate (a filtered derivative of the undelayed roll, then 2.5 ms), the roll
+# itself after 15 + 2.5 ms (test_spinal_stance_modules)
+# (the paper form's rate comes from the angular velocity, so a roll step arrives with the roll)
+CORD_S = {"trunk": 0.0025, "trunk_paper": 0.015 + 0.0025, "bfsh": 0.005}
 # the joint whose reflexes a muscle belongs to (section 4.2: hip muscles short, knee mid, ankle long;
 # GAS is fed back with the long delay, HAM and RF with the short one)
 GROUP = {"HAB": "hip", "HAD": "hip", "HFL": "hip", "GLU": "hip", "HAM": "hip", "RF": "hip",
          "VAS": "knee", "BFSH": "knee", "GAS": "ankle", "SOL": "ankle", "TA": "ankle"}
-T0 = 30
+T0 = 60                    # past the longest start-up (the trunk roll: 35 ticks of zeros)
 FORMS = ["original", "paper"]
 FEEDS = [0, 1, 7]          # 0: push right before each step; B: batches of B samples
 
 
 def expected_ticks(cord, group):
+    """Ticks from an afferent signal's generation to the cord's output, by pathway."""
     tick = cord.tick_s
-    return math.ceil(LOOP_S[group] / tick - 1e-9) - cord.pathways.efferent_ticks
+    if group in LOOP_S:
+        return math.ceil(LOOP_S[group] / tick - 1e-9) - cord.pathways.efferent_ticks
+    if group in CORD_S:
+        return math.ceil(CORD_S[group] / tick - 1e-9)
+    return 1                   # "spindle", "joint": no transport delay in the original; the link's tick
 
 
 def first_change(series):
@@ -40,8 +52,13 @@ def first_change(series):
 
 def test_expected_delays_are_the_briefs(make_cord):
     cord = make_cord()
-    assert [expected_ticks(cord, g) for g in ("hip", "knee", "ankle", "trunk")] == [2, 4, 9, 17]
-    assert cord.descending_delay_ticks == round(0.001 / cord.tick_s)
+    # the pathway table, in ticks of the table's own tick, against the original's delays
+    al = cord.afferent_layout
+    d = cord.afferent_delay_ticks
+    for g, muscle in (("hip", "GLU_r"), ("knee", "VAS_r"), ("ankle", "SOL_r")):
+        assert d[al.force.start + cord.layout.muscle(muscle)] == expected_ticks(cord, g)
+    assert (d[al.l_ce] == 1).all() and (d[al.v_ce] == 1).all() and (d[al.phi] == 1).all()
+    assert cord.descending_delay_ticks == 1 and cord.pathways.efferent_ticks == 1
 
 
 def _pathway_cases(r, cord):
@@ -61,20 +78,22 @@ def _pathway_cases(r, cord):
     aff_case("GLU force (hip)", "hip", lambda a: a.__setitem__(r.force("GLU_r"), 100.0), R_CL, "GLU_r")
     aff_case("VAS force (knee)", "knee", lambda a: a.__setitem__(r.force("VAS_r"), 100.0), R_CL, "VAS_r")
     aff_case("SOL force (ankle)", "ankle", lambda a: a.__setitem__(r.force("SOL_r"), 100.0), R_CL, "SOL_r")
-    aff_case("trunk roll (trunk)", "trunk",
+    aff_case("trunk roll (trunk)", "trunk" if cord.form == "original" else "trunk_paper",
              lambda a: a.__setitem__(al.trunk_quat, Rotation.from_euler("x", -0.02).as_quat()[[3, 0, 1, 2]]),
              R_LAT, "HAB_r")
-    # joint signals, read through the modules that use them (with some leg load so FMCH is live)
+    # joint signals, read through the modules that use them (with some leg load so FMCH is live; the
+    # original's leg load is the muscle model's own VAS and SOL force, from l_ce and the joint angles)
     loaded = base.copy()
-    loaded[r.force("VAS_r")], loaded[r.force("SOL_r")] = 1000.0, 1000.0
-    aff_case("hip angle (hip)", "hip", lambda a: a.__setitem__(r.phi("hip_flex_r"), math.pi - 0.05), R_FMCH, "HAM_r",
-             loaded)
-    aff_case("ankle angle (ankle)", "ankle", lambda a: a.__setitem__(r.phi("ankle_r"), 1.6), R_FMCH, "HAM_r",
+    r.set_tendon_force(loaded, "VAS_r", 1000.0)
+    r.set_tendon_force(loaded, "SOL_r", 1000.0)
+    aff_case("hip angle (joint)", "joint", lambda a: a.__setitem__(r.phi("hip_flex_r"), math.pi - 0.05), R_FMCH,
+             "HAM_r", loaded)
+    aff_case("ankle angle (joint)", "joint", lambda a: a.__setitem__(r.phi("ankle_r"), 1.6), R_FMCH, "HAM_r",
              _with(loaded, r.phi("hip_flex_r"), math.pi - 0.05))
     if cord.form == "paper":
-        aff_case("knee angle (knee)", "knee", lambda a: a.__setitem__(r.phi("knee_r"), 3.0), R_PKO, "BFSH_r")
+        aff_case("knee angle (joint)", "joint", lambda a: a.__setitem__(r.phi("knee_r"), 3.0), R_PKO, "BFSH_r")
     else:
-        aff_case("BFSH length (knee)", "knee", lambda a: a.__setitem__(r.lce("BFSH_r"), 3.5 * r.lopt("BFSH")),
+        aff_case("BFSH length (bfsh)", "bfsh", lambda a: a.__setitem__(r.lce("BFSH_r"), 3.5 * r.lopt("BFSH")),
                  R_PKO, "BFSH_r")
     # descending: the threshold of one muscle, and the FMCH reference
     c1 = cmd.copy()
@@ -100,7 +119,7 @@ def test_every_pathway_delays_a_step_by_exactly_its_delay(make_cord, rig, form, 
     cord = make_cord(form)
     r = rig(cord)
     for name, delay, a0, a1, c0, c1, (row, i) in _pathway_cases(r, cord):
-        outs, _, _ = r.run(T0 + 30, lambda t: a1 if t >= T0 else a0, lambda t: c1 if t >= T0 else c0, batch=batch)
+        outs, _, _ = r.run(T0 + 40, lambda t: a1 if t >= T0 else a0, lambda t: c1 if t >= T0 else c0, batch=batch)
         s = outs[:, row, i]
         assert first_change(s) == T0 + delay, f"{name}: expected the step at tick {T0 + delay}"
         assert s[T0 + delay] != s[T0 + delay - 1]
@@ -110,7 +129,8 @@ def test_every_pathway_delays_a_step_by_exactly_its_delay(make_cord, rig, form, 
 def test_each_muscle_gets_its_joint_groups_delay(make_cord, rig, form):
     # a spindle-length step of one muscle, l_ce + 0.05 m against lambda = l_ce - 0.01 m (drive
     # 5 * 0.01 = 0.05 -> 5 * 0.06 = 0.3, never clipped, so the original's low-pass changes it in its
-    # first tick too) shows up in that muscle's stretch reflex, and only there, after its group's delay
+    # first tick too) shows up in that muscle's stretch reflex, and only there, after the spindle's
+    # one tick; the muscle's force channel takes its group's delay
     cord = make_cord(form)
     r = rig(cord)
     cmd = r.command((1, 1))
@@ -121,7 +141,7 @@ def test_each_muscle_gets_its_joint_groups_delay(make_cord, rig, form):
         a1[cord.afferent_layout.l_ce.start + i] += 0.05
         outs, _, _ = r.run(T0 + 15, lambda t: a1 if t >= T0 else a0, lambda t: cmd)
         delay = expected_ticks(cord, GROUP[name.rsplit("_", 1)[0]])
-        assert first_change(outs[:, R_STR, i]) == T0 + delay, name
+        assert first_change(outs[:, R_STR, i]) == T0 + expected_ticks(cord, "spindle"), name
         assert outs[0, R_STR, i] == pytest.approx(0.05, rel=1e-12)
         others = np.delete(outs[:, R_STR, :], i, axis=1)
         assert (others == others[0]).all(), f"{name}: the step leaked into other muscles"
@@ -170,7 +190,7 @@ def test_ready_until(make_cord, rig):
     # a tick t can be computed once every input of tick t - delay is there; with nothing pushed
     # the initial samples serve ticks up to (shortest delay - 1) of each line
     a_min, D = int(cord.afferent_delay_ticks.min()), cord.descending_delay_ticks
-    assert a_min == 2                        # the hip pathway
+    assert a_min == 1                        # the spindle and joint signals
     assert cord.ready_until() == min(a_min - 1, D - 1)
     cord.push_afferent(0, np.array([r.afferent()] * 10))
     assert cord.ready_until() == min(9 + a_min, D - 1)       # now the descending line limits it
@@ -227,9 +247,10 @@ def test_bad_phase_and_nonfinite_inputs_are_named(make_cord, rig):
     a[r.force("VAS_r")] = np.nan
     cord.push_afferent(0, np.array([a] * 10))
     cord.push_descending(0, np.array([r.command((1, 0))] * 10))
-    # the NaN force, generated from tick 0 on, arrives over the knee pathway (4 ticks); it feeds the
-    # compliant leg (VAS) and the leg load of FMCH (RF, HAM)
-    for t in range(4):
+    # the NaN force, generated from tick 0 on, arrives over the knee pathway; it feeds the
+    # compliant leg (VAS) (the FMCH leg load is the muscle model's own force from l_ce and phi)
+    k = expected_ticks(cord, "knee")
+    for t in range(k):
         cord.step(t)
-    with pytest.raises(ValueError, match="step 4: non-finite stimulation for HAM_r, RF_r, VAS_r;"):
-        cord.step(4)
+    with pytest.raises(ValueError, match=f"step {k}: non-finite stimulation for VAS_r;"):
+        cord.step(k)

@@ -268,7 +268,8 @@ def test_lateral_balance_rate_paper_form(make_cord, rig, stance_leg):
 
 
 def test_lateral_balance_rate_original_form_is_a_filtered_derivative(make_cord, rig):
-    # original form: the roll rate is the 15 ms filtered derivative of the delayed roll. For a ramp
+    # original form: the roll rate is the 15 ms filtered derivative of the undelayed roll (then
+    # delayed 2.5 ms, and the roll itself 17.5 ms: MODEL_REFERENCE 4.2). For a ramp
     # phi = c t its discrete form (filters.py) settles at c * x / (exp(x) - 1), x = dt / T
     # (steady state of e_k = (1 - a)(e_{k-1} + c dt), e = u - y, a = 1 - exp(-x), d = e / T).
     cord = make_cord("original")
@@ -287,7 +288,9 @@ def test_lateral_balance_rate_original_form_is_a_filtered_derivative(make_cord, 
     rate = sigs[-1, 1, 4]
     assert rate == pytest.approx(c * x / math.expm1(x), rel=1e-9)
     phi = sigs[-1, 1, 3]
-    assert phi == pytest.approx(c * (n - 1 - cord.afferent_delay_ticks[quat][0]) * dt, rel=1e-12)
+    roll_ticks = cord.afferent_delay_ticks[quat][0] + cord.cord_delay_ticks[0]
+    assert roll_ticks == round(0.0175 / dt)
+    assert phi == pytest.approx(c * (n - 1 - roll_ticks) * dt, rel=1e-12)
     # right stance, phi > 0 and rising: HAD_r = kp phi + kd phi_dot, HAB_r silent
     assert outs[-1, R_LAT, r.m("HAD_r")] == pytest.approx(P["lat_trunk_kp_HAD"] * phi + P["lat_trunk_kd_HAD"] * rate,
                                                           rel=1e-12)
