@@ -406,6 +406,11 @@ class Plant:
                              float(ab["min_trunk_height_m"]), float(ab["max_ankle_height_m"]),
                              math.radians(sl["abort_beyond_deg"]), 1.0, 1.0, 0.0, 0.0, 0.0,
                              *(-np.asarray(params.section("segments")["trunk"]["com_m"], dtype=float))])
+        at = self._push.get("applied_at", "trunk_reference")
+        if at not in ("trunk_reference", "trunk_com"):
+            raise ValueError(f"initial_state.initial_push.applied_at: {at!r} is not 'trunk_reference' or 'trunk_com'")
+        if at == "trunk_com":
+            self.par[14:17] = 0.0
         self.contact_model = mjcf.contact_model(params)
         self.par[13] = 1.0 if self.contact_model == "simscape" else 0.0
         # the simscape contact: its parameters, the force on each contact point [N] (world) at the

@@ -164,6 +164,7 @@ initial_state:               # section 2.6 (paramIC_02cm.mat applied to nms3D_ic
     r: [194.1, -1.0, 179.1, 78.54]             # 0.970403*200, -1, 1.085546*165 (=179.1), 90 - 0.2 rad
   initial_push:
     gain_n_per_m_s: 7000.0                     # F = gain (v_init - v_trunk_x) along the trunk's own x axis
+    applied_at: trunk_reference                # where it acts: trunk_reference (the original's) or trunk_com
     duration_s: 0.05
     default_speed_m_s: 1.25
 
