@@ -10,12 +10,20 @@ import pytest
 
 from flexgait_bringup import state_snapshot
 from flexgait_bringup.fused_loop import FusedLoop
+from flexgait_sim.delays import Pathways
 from flexgait_bringup.inprocess import InProcessRunner, RunnerSnapshot, ScheduledCommand, usable_cpus
 from flexgait_bringup.parameter_set import ParameterSet
 
 
-def _walk(fused: bool, ps, duration_s, schedule=(), stop_on_fall=True, threads=1, runner=None):
-    r = runner or InProcessRunner(ps, fused_loop=fused, threads=threads)
+TICK_S = Pathways.load().tick_s
+# the shipped table's spindle, joint and trunk signals reach the cord after one tick, as the
+# original has them; two threads pipeline the cord a tick behind the plant and need two, so the
+# two-thread comparisons run both loops on a table with those afferents one tick longer
+PIPELINED = {f"afferent.{k}": 2 * TICK_S for k in ("spindle", "joint", "trunk")}
+
+
+def _walk(fused: bool, ps, duration_s, schedule=(), stop_on_fall=True, threads=1, runner=None, pathways=None):
+    r = runner or InProcessRunner(ps, fused_loop=fused, threads=threads, pathways=pathways)
     res = r.run(duration_s, list(schedule), stop_on_fall=stop_on_fall)
     h = hashlib.sha256()
     for a in (r.plant.data.qpos, r.plant.data.qvel, r.plant.sample, r.planner.command, r.spinal._out,
@@ -40,7 +48,7 @@ def test_a_walk_with_a_gait_switch_is_the_same_in_both_loops():
     ps, to = ParameterSet.load("self_selected"), ParameterSet.load("target_100_0.70")
     sched = [ScheduledCommand(5.0, to.control, "to 100/0.70")]
     a, b = _walk(False, ps, 12.0, sched), _walk(True, ps, 12.0, sched)
-    assert not a["fell"] and a["applied"] == [(5000, "to 100/0.70")]
+    assert not a["fell"] and a["applied"] == [(round(5.0 / TICK_S), "to 100/0.70")]
     assert repr(a) == repr(b)      # repr: nan (the first step's step time) equals nan there
 
 
@@ -52,7 +60,8 @@ def test_a_fall_is_the_same_in_both_loops(stop_on_fall):
     ps.control = ps.control.replace(propulsion_m_s2=3.0 * ps.control.propulsion_m_s2)
     a, b = _walk(False, ps, 6.0, stop_on_fall=stop_on_fall), _walk(True, ps, 6.0, stop_on_fall=stop_on_fall)
     assert a["fell"] and math.isfinite(a["fall_time_s"])
-    assert (a["tick"] < 6000) if stop_on_fall else (a["tick"] == 6000)
+    n = round(6.0 / TICK_S)
+    assert (a["tick"] < n) if stop_on_fall else (a["tick"] == n)
     assert repr(a) == repr(b)
 
 
@@ -66,8 +75,9 @@ two_cpus = pytest.mark.skipif(usable_cpus() < 2, reason="threads=2 needs two pro
 def test_two_threads_give_the_bits_of_one_in_a_walk_with_a_gait_switch():
     ps, to = ParameterSet.load("self_selected"), ParameterSet.load("target_100_0.70")
     sched = [ScheduledCommand(5.0, to.control, "to 100/0.70")]
-    a, b = _walk(True, ps, 12.0, sched), _walk(True, ps, 12.0, sched, threads=2)
-    assert not a["fell"] and a["applied"] == [(5000, "to 100/0.70")]
+    pw = Pathways.load(overrides=PIPELINED)
+    a, b = _walk(True, ps, 12.0, sched, pathways=pw), _walk(True, ps, 12.0, sched, threads=2, pathways=pw)
+    assert not a["fell"] and a["applied"] == [(round(5.0 / TICK_S), "to 100/0.70")]
     assert repr(a) == repr(b)
 
 
@@ -76,15 +86,16 @@ def test_two_threads_give_the_bits_of_one_in_a_walk_with_a_gait_switch():
 def test_two_threads_give_the_bits_of_one_in_a_fall(stop_on_fall):
     ps = ParameterSet.load("self_selected")
     ps.control = ps.control.replace(propulsion_m_s2=3.0 * ps.control.propulsion_m_s2)
-    a = _walk(True, ps, 6.0, stop_on_fall=stop_on_fall)
-    b = _walk(True, ps, 6.0, stop_on_fall=stop_on_fall, threads=2)
+    pw = Pathways.load(overrides=PIPELINED)
+    a = _walk(True, ps, 6.0, stop_on_fall=stop_on_fall, pathways=pw)
+    b = _walk(True, ps, 6.0, stop_on_fall=stop_on_fall, threads=2, pathways=pw)
     assert a["fell"] and repr(a) == repr(b)
 
 
 def _poisoned_start(threads: int) -> tuple[InProcessRunner, RunnerSnapshot]:
     """A runner and a snapshot at 1 s whose planner's ascending delay line holds NaN rows: the
     next heavy tick's inputs are not finite, which the planner must report as an error."""
-    r = InProcessRunner(ParameterSet.load("self_selected"), threads=threads)
+    r = InProcessRunner(ParameterSet.load("self_selected"), threads=threads, pathways=Pathways.load(overrides=PIPELINED))
     snap = r.snapshots_at([1.0])[1.0]
     state_snapshot.restore(snap.record)
     r.planner.ascending.ring[:] = np.nan
@@ -129,7 +140,7 @@ def test_a_runs_nervous_thread_serves_all_its_fused_calls_and_ends_with_the_run(
 
     fl.FusedLoop._start_worker, fl.FusedLoop._run_two_threads = counting_start, counting_run
     try:
-        InProcessRunner(ParameterSet.load("self_selected"), threads=2).run(3.0)
+        InProcessRunner(ParameterSet.load("self_selected"), threads=2, pathways=Pathways.load(overrides=PIPELINED)).run(3.0)
         assert len(calls) > 5 and len(started) == 1      # about four calls a second of walking
         assert not nervous_threads()
         r, snap = _poisoned_start(2)
@@ -146,8 +157,9 @@ def test_two_threads_give_the_bits_of_one_whatever_the_muscle_split(split):
     # the split moves at run time (FusedLoop._rebalance); who integrates which muscle must not
     # change a bit, with the body doing almost none of them or almost all
     ps = ParameterSet.load("self_selected")
-    a = _walk(True, ps, 4.0)
-    r = InProcessRunner(ps, threads=2)
+    pw = Pathways.load(overrides=PIPELINED)
+    a = _walk(True, ps, 4.0, pathways=pw)
+    r = InProcessRunner(ps, threads=2, pathways=pw)
     r._muscle_split = split
     import flexgait_bringup.fused_loop as fl
     keep = fl.REBALANCE_TICKS
@@ -163,7 +175,7 @@ def test_two_threads_give_the_bits_of_one_whatever_the_muscle_split(split):
 def test_the_muscle_split_moves_one_muscle_toward_the_side_that_was_done_first():
     import flexgait_bringup.fused_loop as fl
 
-    r = InProcessRunner(ParameterSet.load("self_selected"), threads=2)
+    r = InProcessRunner(ParameterSet.load("self_selected"), threads=2, pathways=Pathways.load(overrides=PIPELINED))
     r.reset()
     f = fl.FusedLoop(r, threads=2)
     n = r.plant.layout.n_muscles
@@ -192,7 +204,12 @@ def test_the_muscle_split_moves_one_muscle_toward_the_side_that_was_done_first()
 
 @two_cpus
 def test_two_threads_are_refused_without_the_delays_that_allow_them():
+    # the shipped table (one-tick spindle afferents) does not allow them
     r = InProcessRunner(ParameterSet.load("self_selected"), threads=2)
+    r.reset()
+    with pytest.raises(ValueError, match="threads=2 needs .* spinal afferent delays of at least two"):
+        FusedLoop(r, threads=2)
+    r = InProcessRunner(ParameterSet.load("self_selected"), threads=2, pathways=Pathways.load(overrides=PIPELINED))
     r.reset()
     r.efferent.min_delay = 0      # as a pathway table with a zero efferent delay would build it
     with pytest.raises(ValueError, match="threads=2 needs"):

@@ -486,8 +486,11 @@ def test_the_rate_check_refuses_a_period_the_control_tick_cannot_run():
     from flexgait_bringup.optimize.rate_check import rate_check
     from flexgait_bringup.parameter_set import ParameterSet
 
-    # half of a 1 ms period is half a control tick: the planner would round it back to 1 ms
+    # half of a one-tick period is half a control tick: the planner would round it back to a tick
+    from flexgait_sim.delays import Pathways
+
+    tick = Pathways.load().tick_s
     ps = ParameterSet.load("self_selected")
-    ps.planner = ps.planner.with_constants(planner_period_s=0.001)
-    with pytest.raises(ValueError, match="0.5 ms is not allowed"):
+    ps.planner = ps.planner.with_constants(planner_period_s=tick)
+    with pytest.raises(ValueError, match=f"{tick / 2 * 1e3:g} ms is not allowed"):
         rate_check(ps, [])

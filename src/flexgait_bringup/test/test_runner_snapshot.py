@@ -32,10 +32,11 @@ class _Trace:
 def test_a_run_resumed_from_a_snapshot_equals_the_uninterrupted_run():
     ps = ParameterSet.load("self_selected")
     t_switch, t_end = 1.5, 3.0
-    k_switch = int(round(t_switch / 0.001))
+    whole = InProcessRunner(ps)
+    tick = whole.tick_s
+    k_switch = int(round(t_switch / tick))
     cmd = [ScheduledCommand(t_switch, _other_control(ps), "other")]
 
-    whole = InProcessRunner(ps)
     ref = _Trace(k_switch)
     r_ref = whole.run(t_end, cmd, on_tick=ref)
 
@@ -53,7 +54,7 @@ def test_a_run_resumed_from_a_snapshot_equals_the_uninterrupted_run():
     for _ in range(2):    # one snapshot serves any number of resumes
         tr = _Trace(k_switch)
         res = r.run(t_end, cmd, on_tick=tr, resume=snap)
-        assert tr.n == ref.n == int(round((t_end - t_switch) / 0.001))
+        assert tr.n == ref.n == int(round((t_end - t_switch) / tick))
         assert tr.h.hexdigest() == ref.h.hexdigest()
         assert res.distance_m == r_ref.distance_m
         # repr: exact for floats (shortest round-trip form) and equal for the nan of a first step

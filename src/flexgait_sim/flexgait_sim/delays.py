@@ -123,13 +123,32 @@ class Pathways:
 
     @classmethod
     def load(cls, path: str | pathlib.Path | None = None, overrides: dict | None = None) -> "Pathways":
+        """The table from ``path`` (default: the shipped one) with ``overrides`` of delays [s]:
+        ``{"efferent": 0.001}`` sets a pathway's delay, ``{"afferent.spindle": 0.001}`` one of the
+        afferent pathway's signal kinds (``spindle``, ``joint``, ``trunk``) and
+        ``{"afferent.knee": 0.004}`` one of its muscle groups."""
         p = pathlib.Path(path) if path else pathways_path()
         try:
             raw = yaml.safe_load(p.read_text())
         except (OSError, yaml.YAMLError) as exc:
             raise ValueError(f"cannot read the pathway table {p}: {exc}") from exc
         for name, delay in (overrides or {}).items():
-            raw["pathways"][name]["delay_s"] = delay
+            pathway, _, part = name.partition(".")
+            if pathway not in raw["pathways"]:
+                raise ValueError(f"delay override {name!r}: no pathway {pathway!r}; the table has "
+                                 f"{', '.join(raw['pathways'])}")
+            pw = raw["pathways"][pathway]
+            if not part:
+                pw["delay_s"] = delay
+            elif isinstance(pw["delay_s"], dict) and part in pw["delay_s"]:
+                pw["delay_s"][part] = delay
+            elif f"{part}_delay_s" in pw:
+                pw[f"{part}_delay_s"] = delay
+            else:
+                kinds = [k[:-len("_delay_s")] for k in pw if k.endswith("_delay_s")]
+                groups = list(pw["delay_s"]) if isinstance(pw["delay_s"], dict) else []
+                raise ValueError(f"delay override {name!r}: pathway {pathway} has no {part!r}; allowed: "
+                                 f"{', '.join(f'{pathway}.{k}' for k in groups + kinds) or pathway}")
         obj = cls(raw=raw, tick_s=float(raw["tick_s"]))
         obj._validate()
         return obj

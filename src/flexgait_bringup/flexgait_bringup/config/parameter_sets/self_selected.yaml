@@ -24,34 +24,35 @@ provenance:
   seed: 12
   sigma0: 0.01
   check_ensemble: 6
-  cost_eq14_20s: 500.4149253999544
+  cost_eq14_20s: 500.0367806508947
   measures_20s:
-    cost: 500.4149253999544
+    cost: 500.0367806508947
     fell: false
     fall_time_s: .nan
-    x_fall_m: 23.975358859279957
-    speed_m_s: 1.2547081216530578
-    cadence_steps_per_min: 109.46891596051938
-    step_length_m: 0.6877065205097541
-    d_steady: 0.4149253999544019
+    x_fall_m: 24.415546380794392
+    speed_m_s: 1.2258500846795393
+    cadence_steps_per_min: 109.7676387310983
+    step_length_m: 0.6700609207869805
+    d_steady: 0.03678065089469841
     sim_s: 20.0
     error: ''
-    max_turn_deg: 17.313344894366832
+    max_turn_deg: 4.540096257903321
     switch_at_s: .nan
   check:
-    cost: 501.78229581821506
+    cost: 500.02641932904123
     fell: false
     fall_time_s: .nan
-    x_fall_m: 121.04590072242989
-    speed_m_s: 1.1896790046803132
-    cadence_steps_per_min: 108.71470374940424
-    step_length_m: 0.6565877275014876
-    d_steady: 1.782295818215067
+    x_fall_m: 122.49253979458076
+    speed_m_s: 1.228385568919681
+    cadence_steps_per_min: 109.90063145272663
+    step_length_m: 0.6706343099300935
+    d_steady: 0.026419329041243264
     sim_s: 100.0
     error: ''
-    max_turn_deg: 21.61701328807723
+    max_turn_deg: 4.540096257903321
     switch_at_s: .nan
-  code_version: 3345408-dirty (the working tree held the BLAS-free propulsion solve, committed as 5652a1c)
+  code_version: 3345408-dirty (the working tree held the BLAS-free propulsion solve,
+    committed as 5652a1c)
   previous_set:
     cost_eq14_20s: 501.66287422847967
     measures_20s_as_optimized:
@@ -75,6 +76,39 @@ provenance:
       734 s of evaluation on 2 cores)'
     code_version_at_check: 54099a1
   written: '2026-12-17T14:48:31.785747+00:00'
+  rechecked:
+  - date: '2026-12-24'
+    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
+      the original''s reflex delays, the original''s stance-chain trunk, the push
+      at the trunk frame, the realized joint acceleration; found on the body before
+      these changes'
+    code_version: 8b70369-dirty
+    previous_measures_20s:
+      cost: 500.4149253999544
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 23.975358859279957
+      speed_m_s: 1.2547081216530578
+      cadence_steps_per_min: 109.46891596051938
+      step_length_m: 0.6877065205097541
+      d_steady: 0.4149253999544019
+      sim_s: 20.0
+      error: ''
+      max_turn_deg: 17.313344894366832
+      switch_at_s: .nan
+    previous_check:
+      cost: 501.78229581821506
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 121.04590072242989
+      speed_m_s: 1.1896790046803132
+      cadence_steps_per_min: 108.71470374940424
+      step_length_m: 0.6565877275014876
+      d_steady: 1.782295818215067
+      sim_s: 100.0
+      error: ''
+      max_turn_deg: 21.61701328807723
+      switch_at_s: .nan
 spinal:
   basis_stim_HAB: 0.021894084262562404
   basis_stim_HAD: 0.01327588568119195

@@ -4,18 +4,17 @@ provenance:
   stage: target
   cost: 252.75509358100823
   measures:
-    cost: 252.75509358100823
+    cost: 500.0428447959273
     fell: false
     fall_time_s: .nan
-    x_fall_m: 34.031622567001946
-    speed_m_s: 1.201027006283451
-    cadence_steps_per_min: 110.75509358100824
-    step_length_m: 0.6506393344726842
-    d_steady: 0.5271512580237566
+    x_fall_m: 34.35135719993752
+    speed_m_s: 1.1631552040726876
+    cadence_steps_per_min: 111.96524635709628
+    step_length_m: 0.6233122733618498
+    d_steady: 0.09310899053140102
     sim_s: 160.0
-    wall_s: 4.306524402999912
     error: ''
-    max_turn_deg: 22.29488365576715
+    max_turn_deg: 4.540096257903321
     switch_at_s: 9.0
   seed: 31
   evaluations: 250
@@ -23,21 +22,21 @@ provenance:
   wall_s: 535.0226718580002
   cores: 2
   backend: local
-  code_version: 5652a1c-dirty (the working tree added --check-ensemble, committed with this set)
+  code_version: 5652a1c-dirty (the working tree added --check-ensemble, committed
+    with this set)
   check:
-    cost: 500.0287103094737
+    cost: 500.04277636097703
     fell: false
     fall_time_s: .nan
-    x_fall_m: 117.59577057795583
-    speed_m_s: 1.2347103094736993
-    cadence_steps_per_min: 110.90853800426297
-    step_length_m: 0.6679613661986462
-    d_steady: 0.402184584197836
+    x_fall_m: 141.97115713504854
+    speed_m_s: 1.1632236390229749
+    cadence_steps_per_min: 111.98132400180823
+    step_length_m: 0.6232594494082915
+    d_steady: 0.11467592247689608
     sim_s: 560.0
-    wall_s: 17.47213349599997
     error: ''
-    max_turn_deg: 31.576278502772723
-    switch_at_s: 0.0
+    max_turn_deg: 5.713153895335393
+    switch_at_s: 21.0
   rejected_by_check: 3
   check_ensemble: 0
   started_from: self_selected (re-derived 2026-12-17)
@@ -56,12 +55,48 @@ provenance:
     with_rest: true
     check_all_switches: true
   written: '2026-12-17T15:07:58.512869+00:00'
-  note: 'misses the cadence margin: 110.8 steps/min in its worst run (target 108, margin 2); speed inside
-    in every run (1.201 m/s at worst, target 1.206); walks 100 s from rest and after each of its four
-    training switches; kept as a basis point of the library for the gait it walks'
-  why_again: '2026-12-17: re-optimized for the re-derived self_selected body after the propulsion solve
-    and the gait measures stopped depending on the CPU''s BLAS kernels (docs/OPTIMIZATION.md, ''Re-derived
-    on 2026-12-17'')'
+  note: 'misses the cadence margin: 110.8 steps/min in its worst run (target 108,
+    margin 2); speed inside in every run (1.201 m/s at worst, target 1.206); walks
+    100 s from rest and after each of its four training switches; kept as a basis
+    point of the library for the gait it walks'
+  why_again: '2026-12-17: re-optimized for the re-derived self_selected body after
+    the propulsion solve and the gait measures stopped depending on the CPU''s BLAS
+    kernels (docs/OPTIMIZATION.md, ''Re-derived on 2026-12-17'')'
+  rechecked:
+  - date: '2026-12-24'
+    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
+      the original''s reflex delays, the original''s stance-chain trunk, the push
+      at the trunk frame, the realized joint acceleration; found on the body before
+      these changes'
+    code_version: 8b70369-dirty
+    previous_measures:
+      cost: 252.75509358100823
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 34.031622567001946
+      speed_m_s: 1.201027006283451
+      cadence_steps_per_min: 110.75509358100824
+      step_length_m: 0.6506393344726842
+      d_steady: 0.5271512580237566
+      sim_s: 160.0
+      wall_s: 4.306524402999912
+      error: ''
+      max_turn_deg: 22.29488365576715
+      switch_at_s: 9.0
+    previous_check:
+      cost: 500.0287103094737
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 117.59577057795583
+      speed_m_s: 1.2347103094736993
+      cadence_steps_per_min: 110.90853800426297
+      step_length_m: 0.6679613661986462
+      d_steady: 0.402184584197836
+      sim_s: 560.0
+      wall_s: 17.47213349599997
+      error: ''
+      max_turn_deg: 31.576278502772723
+      switch_at_s: 0.0
 spinal:
   basis_stim_HAB: 0.021894084262562404
   basis_stim_HAD: 0.01327588568119195

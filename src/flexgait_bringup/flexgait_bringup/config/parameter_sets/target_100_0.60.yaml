@@ -4,18 +4,17 @@ provenance:
   stage: target
   cost: 259.6746055682517
   measures:
-    cost: 259.6746055682517
+    cost: 500.22496288180236
     fell: false
     fall_time_s: .nan
-    x_fall_m: 21.21882546752572
-    speed_m_s: 0.9814179156192678
-    cadence_steps_per_min: 109.67460556825169
-    step_length_m: 0.5369071047218059
-    d_steady: 1.3792896057534145
+    x_fall_m: 23.961345271702882
+    speed_m_s: 1.22496288180233
+    cadence_steps_per_min: 115.03682415925097
+    step_length_m: 0.6389064844696453
+    d_steady: 0.6355531471700389
     sim_s: 20.0
-    wall_s: 0.956196044000535
     error: ''
-    max_turn_deg: 14.779718239897905
+    max_turn_deg: 6.435003405846776
     switch_at_s: .nan
   seed: 42
   evaluations: 400
@@ -25,22 +24,22 @@ provenance:
   backend: local
   code_version: e2da484
   check:
-    cost: 500.283155165111
+    cost: 500.2225233006439
     fell: false
     fall_time_s: .nan
-    x_fall_m: 121.72229450356765
-    speed_m_s: 1.2831551651109827
-    cadence_steps_per_min: 112.10400275511397
-    step_length_m: 0.6867668237934248
-    d_steady: 0.3621667807670363
+    x_fall_m: 121.38529274273375
+    speed_m_s: 1.222523300643876
+    cadence_steps_per_min: 115.1013461518048
+    step_length_m: 0.6372766304739035
+    d_steady: 0.4041371246066652
     sim_s: 100.0
-    wall_s: 3.8646473419976246
     error: ''
-    max_turn_deg: 14.779718239897905
+    max_turn_deg: 6.435003405846776
     switch_at_s: .nan
   rejected_by_check: 15
   check_ensemble: 4
-  started_from: self_selected with swing_duration_s set to 0.64 s (the 2026-12-17 swing-duration sweep, docs/OPTIMIZATION.md)
+  started_from: self_selected with swing_duration_s set to 0.64 s (the 2026-12-17
+    swing-duration sweep, docs/OPTIMIZATION.md)
   sigma0: 0.05
   target:
     cadence_steps_per_min: 100.0
@@ -48,6 +47,41 @@ provenance:
   sagittal: false
   switch_in: null
   written: '2026-12-17T20:22:34.004370+00:00'
+  rechecked:
+  - date: '2026-12-24'
+    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
+      the original''s reflex delays, the original''s stance-chain trunk, the push
+      at the trunk frame, the realized joint acceleration; found on the body before
+      these changes'
+    code_version: 8b70369-dirty
+    previous_measures:
+      cost: 259.6746055682517
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 21.21882546752572
+      speed_m_s: 0.9814179156192678
+      cadence_steps_per_min: 109.67460556825169
+      step_length_m: 0.5369071047218059
+      d_steady: 1.3792896057534145
+      sim_s: 20.0
+      wall_s: 0.956196044000535
+      error: ''
+      max_turn_deg: 14.779718239897905
+      switch_at_s: .nan
+    previous_check:
+      cost: 500.283155165111
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 121.72229450356765
+      speed_m_s: 1.2831551651109827
+      cadence_steps_per_min: 112.10400275511397
+      step_length_m: 0.6867668237934248
+      d_steady: 0.3621667807670363
+      sim_s: 100.0
+      wall_s: 3.8646473419976246
+      error: ''
+      max_turn_deg: 14.779718239897905
+      switch_at_s: .nan
 spinal:
   basis_stim_HAB: 0.021894084262562404
   basis_stim_HAD: 0.01327588568119195

@@ -4,18 +4,17 @@ provenance:
   stage: target
   cost: 252.99033698931726
   measures:
-    cost: 252.99033698931726
+    cost: 500.0295773131278
     fell: false
     fall_time_s: .nan
-    x_fall_m: 23.450669920077996
-    speed_m_s: 1.1865566515900787
-    cadence_steps_per_min: 102.99033698931727
-    step_length_m: 0.6912629007397976
-    d_steady: 0.9356034532121396
+    x_fall_m: 23.705417023000216
+    speed_m_s: 1.1962439797944415
+    cadence_steps_per_min: 106.33309006604047
+    step_length_m: 0.6749981472661924
+    d_steady: 0.023311973341975087
     sim_s: 20.0
-    wall_s: 0.6288489209998716
     error: ''
-    max_turn_deg: 12.131493020336857
+    max_turn_deg: 3.363991522449226
     switch_at_s: .nan
   seed: 3
   evaluations: 600
@@ -23,25 +22,26 @@ provenance:
   wall_s: 171.57925420600054
   cores: 2
   backend: local
-  code_version: 5652a1c-dirty (the working tree added --check-ensemble, committed with this set)
+  code_version: 5652a1c-dirty (the working tree added --check-ensemble, committed
+    with this set)
   check:
-    cost: 500.02081101590744
+    cost: 500.02927939084935
     fell: false
     fall_time_s: .nan
-    x_fall_m: 116.95849675255089
-    speed_m_s: 1.145855650759224
-    cadence_steps_per_min: 102.33386387374439
-    step_length_m: 0.6718337062927303
-    d_steady: 0.993762102213106
+    x_fall_m: 119.33759932486143
+    speed_m_s: 1.1959460575160348
+    cadence_steps_per_min: 106.2740662373896
+    step_length_m: 0.6752048358691336
+    d_steady: 0.05944668932021528
     sim_s: 100.0
-    wall_s: 3.4634996299998875
     error: ''
-    max_turn_deg: 14.040304109647456
+    max_turn_deg: 3.363991522449226
     switch_at_s: .nan
   rejected_by_check: 79
   check_ensemble: 4
-  started_from: 'start: the control section of the previous target_100_0.70 on the re-derived self_selected
-    body (the previous set''s spinal parameters and gains no longer match it)'
+  started_from: 'start: the control section of the previous target_100_0.70 on the
+    re-derived self_selected body (the previous set''s spinal parameters and gains
+    no longer match it)'
   sigma0: 0.05
   target:
     cadence_steps_per_min: 100.0
@@ -49,11 +49,47 @@ provenance:
   sagittal: false
   switch_in: null
   written: '2026-12-17T14:56:39.221570+00:00'
-  note: 'misses the cadence margin: 103.0 steps/min in its 20 s evaluation (target 100, margin 2); speed
-    inside (1.187 m/s, target 1.167); kept as a basis point of the library for the gait it walks'
-  why_again: '2026-12-17: re-optimized for the re-derived self_selected body after the propulsion solve
-    and the gait measures stopped depending on the CPU''s BLAS kernels (docs/OPTIMIZATION.md, ''Re-derived
-    on 2026-12-17'')'
+  note: 'misses the cadence margin: 103.0 steps/min in its 20 s evaluation (target
+    100, margin 2); speed inside (1.187 m/s, target 1.167); kept as a basis point
+    of the library for the gait it walks'
+  why_again: '2026-12-17: re-optimized for the re-derived self_selected body after
+    the propulsion solve and the gait measures stopped depending on the CPU''s BLAS
+    kernels (docs/OPTIMIZATION.md, ''Re-derived on 2026-12-17'')'
+  rechecked:
+  - date: '2026-12-24'
+    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
+      the original''s reflex delays, the original''s stance-chain trunk, the push
+      at the trunk frame, the realized joint acceleration; found on the body before
+      these changes'
+    code_version: 8b70369-dirty
+    previous_measures:
+      cost: 252.99033698931726
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 23.450669920077996
+      speed_m_s: 1.1865566515900787
+      cadence_steps_per_min: 102.99033698931727
+      step_length_m: 0.6912629007397976
+      d_steady: 0.9356034532121396
+      sim_s: 20.0
+      wall_s: 0.6288489209998716
+      error: ''
+      max_turn_deg: 12.131493020336857
+      switch_at_s: .nan
+    previous_check:
+      cost: 500.02081101590744
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 116.95849675255089
+      speed_m_s: 1.145855650759224
+      cadence_steps_per_min: 102.33386387374439
+      step_length_m: 0.6718337062927303
+      d_steady: 0.993762102213106
+      sim_s: 100.0
+      wall_s: 3.4634996299998875
+      error: ''
+      max_turn_deg: 14.040304109647456
+      switch_at_s: .nan
 spinal:
   basis_stim_HAB: 0.021894084262562404
   basis_stim_HAD: 0.01327588568119195

@@ -4,18 +4,17 @@ provenance:
   stage: target
   cost: 257.371572060796
   measures:
-    cost: 257.371572060796
+    cost: 252.9481604460822
     fell: false
     fall_time_s: .nan
-    x_fall_m: 25.596947637121314
-    speed_m_s: 1.3026373634325763
-    cadence_steps_per_min: 112.62842793920404
-    step_length_m: 0.6939477291483087
-    d_steady: 2.4313906095440214
+    x_fall_m: 25.20191497926479
+    speed_m_s: 1.3041090237537516
+    cadence_steps_per_min: 117.0518395539178
+    step_length_m: 0.6684776738530644
+    d_steady: 0.029339588710889486
     sim_s: 20.0
-    wall_s: 0.7761456489997727
     error: ''
-    max_turn_deg: 8.983923219697576
+    max_turn_deg: 6.930706027551116
     switch_at_s: .nan
   seed: 5
   evaluations: 600
@@ -23,20 +22,20 @@ provenance:
   wall_s: 187.25747617699608
   cores: 2
   backend: local
-  code_version: 5652a1c-dirty (the working tree added --check-ensemble, committed with this set)
+  code_version: 5652a1c-dirty (the working tree added --check-ensemble, committed
+    with this set)
   check:
-    cost: 256.8528289219982
+    cost: 253.0419534095694
     fell: false
     fall_time_s: .nan
-    x_fall_m: 123.20519076984804
-    speed_m_s: 1.2806327507758373
-    cadence_steps_per_min: 113.1471710780018
-    step_length_m: 0.6790975356651153
-    d_steady: 4.646295162813026
+    x_fall_m: 128.82633333723174
+    speed_m_s: 1.3025817552410075
+    cadence_steps_per_min: 116.9580465904306
+    step_length_m: 0.6682302551456516
+    d_steady: 0.01572102924098205
     sim_s: 100.0
-    wall_s: 3.9866855430000214
     error: ''
-    max_turn_deg: 29.342677637698372
+    max_turn_deg: 7.0385722183091435
     switch_at_s: .nan
   rejected_by_check: 89
   check_ensemble: 4
@@ -48,12 +47,47 @@ provenance:
   sagittal: false
   switch_in: null
   written: '2026-12-17T15:17:10.944588+00:00'
-  note: 'misses the cadence margin: 112.6 steps/min (target 120, margin 2); speed inside (1.303 m/s, target
-    1.300), so its steps are longer than the target''s (0.694 m); kept as a basis point of the library
-    for the gait it walks'
-  why_again: '2026-12-17: re-optimized for the re-derived self_selected body after the propulsion solve
-    and the gait measures stopped depending on the CPU''s BLAS kernels (docs/OPTIMIZATION.md, ''Re-derived
-    on 2026-12-17'')'
+  note: 'misses the cadence margin: 112.6 steps/min (target 120, margin 2); speed
+    inside (1.303 m/s, target 1.300), so its steps are longer than the target''s (0.694
+    m); kept as a basis point of the library for the gait it walks'
+  why_again: '2026-12-17: re-optimized for the re-derived self_selected body after
+    the propulsion solve and the gait measures stopped depending on the CPU''s BLAS
+    kernels (docs/OPTIMIZATION.md, ''Re-derived on 2026-12-17'')'
+  rechecked:
+  - date: '2026-12-24'
+    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
+      the original''s reflex delays, the original''s stance-chain trunk, the push
+      at the trunk frame, the realized joint acceleration; found on the body before
+      these changes'
+    code_version: 8b70369-dirty
+    previous_measures:
+      cost: 257.371572060796
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 25.596947637121314
+      speed_m_s: 1.3026373634325763
+      cadence_steps_per_min: 112.62842793920404
+      step_length_m: 0.6939477291483087
+      d_steady: 2.4313906095440214
+      sim_s: 20.0
+      wall_s: 0.7761456489997727
+      error: ''
+      max_turn_deg: 8.983923219697576
+      switch_at_s: .nan
+    previous_check:
+      cost: 256.8528289219982
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 123.20519076984804
+      speed_m_s: 1.2806327507758373
+      cadence_steps_per_min: 113.1471710780018
+      step_length_m: 0.6790975356651153
+      d_steady: 4.646295162813026
+      sim_s: 100.0
+      wall_s: 3.9866855430000214
+      error: ''
+      max_turn_deg: 29.342677637698372
+      switch_at_s: .nan
 spinal:
   basis_stim_HAB: 0.021894084262562404
   basis_stim_HAD: 0.01327588568119195

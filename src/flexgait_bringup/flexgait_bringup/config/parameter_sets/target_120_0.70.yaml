@@ -4,18 +4,17 @@ provenance:
   stage: target
   cost: 255.35858493852393
   measures:
-    cost: 255.35858493852393
+    cost: 500.0481132797322
     fell: false
     fall_time_s: .nan
-    x_fall_m: 27.14153134277476
-    speed_m_s: 1.3863997718308163
-    cadence_steps_per_min: 114.64141506147607
-    step_length_m: 0.7256015312201254
-    d_steady: 0.6157422282177067
+    x_fall_m: 26.467104813092547
+    speed_m_s: 1.3518867202678013
+    cadence_steps_per_min: 115.75758725605326
+    step_length_m: 0.700716083833429
+    d_steady: 0.4466407449949943
     sim_s: 20.0
-    wall_s: 1.031779610999365
     error: ''
-    max_turn_deg: 9.420188110195243
+    max_turn_deg: 6.931960310538007
     switch_at_s: .nan
   seed: 41
   evaluations: 400
@@ -25,22 +24,22 @@ provenance:
   backend: local
   code_version: e2da484
   check:
-    cost: 500.0207372193686
+    cost: 500.044912163994
     fell: false
     fall_time_s: .nan
-    x_fall_m: 138.52909808309673
-    speed_m_s: 1.3792627806314117
-    cadence_steps_per_min: 115.35181617363348
-    step_length_m: 0.7174205797793116
-    d_steady: 1.6776614786978683
+    x_fall_m: 134.03755840290148
+    speed_m_s: 1.3550878360059648
+    cadence_steps_per_min: 115.74372387219114
+    step_length_m: 0.7024594288165329
+    d_steady: 0.02551202888085012
     sim_s: 100.0
-    wall_s: 3.7844619030001923
     error: ''
-    max_turn_deg: 9.420188110195243
+    max_turn_deg: 7.35538589975161
     switch_at_s: .nan
   rejected_by_check: 38
   check_ensemble: 4
-  started_from: self_selected with swing_duration_s set to 0.58 s (the 2026-12-17 swing-duration sweep, docs/OPTIMIZATION.md)
+  started_from: self_selected with swing_duration_s set to 0.58 s (the 2026-12-17
+    swing-duration sweep, docs/OPTIMIZATION.md)
   sigma0: 0.05
   target:
     cadence_steps_per_min: 120.0
@@ -48,6 +47,41 @@ provenance:
   sagittal: false
   switch_in: null
   written: '2026-12-17T20:18:24.503136+00:00'
+  rechecked:
+  - date: '2026-12-24'
+    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
+      the original''s reflex delays, the original''s stance-chain trunk, the push
+      at the trunk frame, the realized joint acceleration; found on the body before
+      these changes'
+    code_version: 8b70369-dirty
+    previous_measures:
+      cost: 255.35858493852393
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 27.14153134277476
+      speed_m_s: 1.3863997718308163
+      cadence_steps_per_min: 114.64141506147607
+      step_length_m: 0.7256015312201254
+      d_steady: 0.6157422282177067
+      sim_s: 20.0
+      wall_s: 1.031779610999365
+      error: ''
+      max_turn_deg: 9.420188110195243
+      switch_at_s: .nan
+    previous_check:
+      cost: 500.0207372193686
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 138.52909808309673
+      speed_m_s: 1.3792627806314117
+      cadence_steps_per_min: 115.35181617363348
+      step_length_m: 0.7174205797793116
+      d_steady: 1.6776614786978683
+      sim_s: 100.0
+      wall_s: 3.7844619030001923
+      error: ''
+      max_turn_deg: 9.420188110195243
+      switch_at_s: .nan
 spinal:
   basis_stim_HAB: 0.021894084262562404
   basis_stim_HAD: 0.01327588568119195

@@ -4,18 +4,17 @@ provenance:
   stage: target
   cost: 259.071749875857
   measures:
-    cost: 259.071749875857
+    cost: 500.0504100396665
     fell: false
     fall_time_s: .nan
-    x_fall_m: 23.652541968230196
-    speed_m_s: 1.115090738829044
-    cadence_steps_per_min: 107.07174987585702
-    step_length_m: 0.624865516882981
-    d_steady: 1.0659198192487795
+    x_fall_m: 22.99655880772336
+    speed_m_s: 1.1610767063331628
+    cadence_steps_per_min: 111.32382756645232
+    step_length_m: 0.6257833915960626
+    d_steady: 0.15075962854080396
     sim_s: 20.0
-    wall_s: 0.7260413240001071
     error: ''
-    max_turn_deg: 9.196350125603571
+    max_turn_deg: 5.012443768657878
     switch_at_s: .nan
   seed: 43
   evaluations: 400
@@ -25,18 +24,17 @@ provenance:
   backend: local
   code_version: e2da484
   check:
-    cost: 500.08480400655816
+    cost: 500.04787179549044
     fell: false
     fall_time_s: .nan
-    x_fall_m: 118.75156950843885
-    speed_m_s: 1.1954706732248221
-    cadence_steps_per_min: 107.4862600555724
-    step_length_m: 0.6673247385889554
-    d_steady: 1.267645914095602
+    x_fall_m: 115.58821237082425
+    speed_m_s: 1.1585384621571044
+    cadence_steps_per_min: 111.08384801192315
+    step_length_m: 0.6257643120354022
+    d_steady: 0.13335579970978417
     sim_s: 100.0
-    wall_s: 4.272337963000609
     error: ''
-    max_turn_deg: 20.745243026682306
+    max_turn_deg: 5.1146166932405785
     switch_at_s: .nan
   rejected_by_check: 39
   check_ensemble: 4
@@ -48,6 +46,41 @@ provenance:
   sagittal: false
   switch_in: null
   written: '2026-12-17T20:28:44.999128+00:00'
+  rechecked:
+  - date: '2026-12-24'
+    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
+      the original''s reflex delays, the original''s stance-chain trunk, the push
+      at the trunk frame, the realized joint acceleration; found on the body before
+      these changes'
+    code_version: 8b70369-dirty
+    previous_measures:
+      cost: 259.071749875857
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 23.652541968230196
+      speed_m_s: 1.115090738829044
+      cadence_steps_per_min: 107.07174987585702
+      step_length_m: 0.624865516882981
+      d_steady: 1.0659198192487795
+      sim_s: 20.0
+      wall_s: 0.7260413240001071
+      error: ''
+      max_turn_deg: 9.196350125603571
+      switch_at_s: .nan
+    previous_check:
+      cost: 500.08480400655816
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 118.75156950843885
+      speed_m_s: 1.1954706732248221
+      cadence_steps_per_min: 107.4862600555724
+      step_length_m: 0.6673247385889554
+      d_steady: 1.267645914095602
+      sim_s: 100.0
+      wall_s: 4.272337963000609
+      error: ''
+      max_turn_deg: 20.745243026682306
+      switch_at_s: .nan
 spinal:
   basis_stim_HAB: 0.021894084262562404
   basis_stim_HAD: 0.01327588568119195
