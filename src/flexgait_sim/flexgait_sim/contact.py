@@ -7,15 +7,26 @@ the ground box) computes each sphere's force from its own penetration and slip a
     f_t = -mu(|v_t|) * f_n * v_t / |v_t|                                   (friction, in the ground plane)
 
 with penetration d [m] (> 0 in contact), the transition width w, stiffness k and damping b, and a
-smooth stick-slip friction coefficient mu(v) that reaches mu_s at the critical velocity v_c and
-tends to mu_k above it. MathWorks publishes s and mu only as graphs, so the two functions are this
-project's choice, with the published anchor points (docs/FIDELITY.md):
+smooth stick-slip friction coefficient mu(v) that peaks at mu_s at the critical velocity v_c and tends
+to mu_k above it. MathWorks publishes s and mu only as graphs, but the original's compiled
+rapid-accelerator executable (slprj/raccel/ramadan_2021/ramadan_2021, Simscape's sm_core linked in
+statically) contains the law; disassembled (sm_core_compiler_computeContactWrenches at 0x1000e5970,
+its friction helper at 0x1000e3f10, constants read from the executable's __TEXT,__const), it is
 
-    s(x)  = x^2 (3 - 2 x)                     for 0 <= x <= 1, 1 above   (C1 smoothstep)
-    mu(v) = mu_s * x (2 - x),  x = v / v_c     for v <= v_c              (rises to mu_s, slope 0 there)
-    mu(v) = mu_k + (mu_s - mu_k) exp(-(x - 1)^2)  for v > v_c             (C1, decays to mu_k)
+    s(x)  = x^2 (3 - 2 x),  x = min(d / w, 1)                           (C1 smoothstep)
+    f_n   = max(0, s (k d - b v_n))           v_n: normal separation velocity (= -d_dot)
+    mu(v) = mu_k tanh(2 u) + A [exp(-(u - 1)^2) - exp(-(u + 1)^2)],   u = v / v_s
+          = mu_k tanh(2 u) + 2 A exp(-(1 + u^2)) sinh(2 u)
+    f_t   = -mu(|v_t|) f_n v_t / (|v_t| + 1e-12)
 
-Integration. The damping b (1766 N s/m) and the friction's slope near stick (2 mu_s f_n / v_c, up
+with the constants (A, v_s) that Simscape solves for (sm_core_compiler_computeSmoothStickSlipConstants)
+so that mu has its maximum, mu(v_c) = mu_s, at v_c: mu'(v_c) = 0. For mu_s = 0.9, mu_k = 0.8,
+v_c = 0.01 m/s the compiled model passes A = 0.1185159684804053, v_s = 8.163427856437172e-3 m/s
+(ramadan_2021_5be9147a_1_deriv.c, the arguments of sm_core_compiler_computeContactWrenches);
+:func:`stick_slip_constants` reproduces them to 4e-11 (relative). Simscape applies the force at the midpoint
+of the penetration; here it acts at the sphere's lowest point (d/2 lower, < 3 mm).
+
+Integration. The damping b (1766 N s/m) and the friction's slope near stick ((2 mu_k + 4 A / e) f_n / v_s = 217 f_n s/m, up
 to ~1e5 N s/m per loaded sphere) are far too stiff for an explicit step at any tick this model can
 afford. The plant therefore applies each sphere's force through three MuJoCo actuators (world x,
 y, z at the sphere's contact point, a site transmission with a world reference site), whose affine
@@ -40,9 +51,39 @@ import numpy as np
 
 from .compiled import kernel
 
-# slots of the contact parameter vector CP
-CP_K, CP_B, CP_W, CP_MU_S, CP_MU_K, CP_V_C = range(6)
-CP_SIZE = 6
+# slots of the contact parameter vector CP (A and V_S: the stick-slip constants derived from the rest)
+CP_K, CP_B, CP_W, CP_MU_S, CP_MU_K, CP_V_C, CP_A, CP_V_S = range(8)
+CP_SIZE = 8
+
+
+def stick_slip_constants(mu_s: float, mu_k: float, v_c: float) -> tuple[float, float]:
+    """(A, v_s) of the smooth stick-slip mu(v) (module docstring) such that mu(v_c) = mu_s is its
+    maximum, mu'(v_c) = 0: the conditions Simscape imposes (for 0.9, 0.8, 0.01 the compiled model
+    has A = 0.1185159684804053, v_s = 8.163427856437172e-3). Solved for u_c = v_c / v_s by bisection
+    on mu'(v_c) with A eliminated by mu(v_c) = mu_s."""
+    if not 0.0 < mu_k < mu_s:
+        raise ValueError(f"stick-slip constants need 0 < mu_k < mu_s; got {mu_k}, {mu_s}")
+
+    def amp(u):                   # A from mu(v_c) = mu_s at u = v_c / v_s
+        return (mu_s - mu_k * math.tanh(2.0 * u)) / (2.0 * math.exp(-(1.0 + u * u)) * math.sinh(2.0 * u))
+
+    def slope(u):                 # v_s * d mu / dv at u, with A = amp(u)
+        a = amp(u)
+        e = math.exp(-(1.0 + u * u))
+        return (2.0 * mu_k / math.cosh(2.0 * u) ** 2
+                + 2.0 * a * e * (2.0 * math.cosh(2.0 * u) - 2.0 * u * math.sinh(2.0 * u)))
+
+    lo, hi = 1e-3, 10.0           # slope > 0 at small u, < 0 at large u
+    if not (slope(lo) > 0.0 > slope(hi)):
+        raise ValueError(f"stick-slip constants: no maximum at v_c for mu_s={mu_s}, mu_k={mu_k}")
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if slope(mid) > 0.0:
+            lo = mid
+        else:
+            hi = mid
+    u = 0.5 * (lo + hi)
+    return amp(u), v_c / u
 
 
 def contact_parameters(section: dict) -> np.ndarray:
@@ -54,9 +95,10 @@ def contact_parameters(section: dict) -> np.ndarray:
     cp[CP_MU_S] = float(section["static_friction"])
     cp[CP_MU_K] = float(section["kinetic_friction"])
     cp[CP_V_C] = float(section["critical_velocity_m_s"])
-    if not (cp > 0).all() or cp[CP_MU_K] > cp[CP_MU_S]:
+    if not (cp[:CP_A] > 0).all() or cp[CP_MU_K] >= cp[CP_MU_S]:
         raise ValueError(f"contact: stiffness, damping, transition width, friction coefficients and critical "
-                         f"velocity must be positive, with kinetic <= static friction; got {cp.tolist()}")
+                         f"velocity must be positive, with kinetic < static friction; got {cp[:CP_A].tolist()}")
+    cp[CP_A], cp[CP_V_S] = stick_slip_constants(cp[CP_MU_S], cp[CP_MU_K], cp[CP_V_C])
     return cp
 
 
@@ -71,21 +113,22 @@ def transition(x):
 
 
 @kernel(inline="always")
-def friction_coefficient(v, mu_s, mu_k, v_c):
+def friction_coefficient(v, mu_k, a, v_s):
     """Smooth stick-slip mu(v) for a slip speed v >= 0 (see the module docstring)."""
-    x = v / v_c
-    if x <= 1.0:
-        return mu_s * x * (2.0 - x)
-    return mu_k + (mu_s - mu_k) * math.exp(-(x - 1.0) * (x - 1.0))
+    u = v / v_s                   # the difference form: exp(-(1+u^2)) sinh(2u) overflows to 0 * inf at u > 355
+    return mu_k * math.tanh(2.0 * u) + a * (math.exp(-(u - 1.0) * (u - 1.0)) - math.exp(-(u + 1.0) * (u + 1.0)))
 
 
 @kernel(inline="always")
-def friction_secant(v, f_n, mu_s, mu_k, v_c):
-    """c = mu(v) f_n / v [N s/m], continuous at v = 0 (2 mu_s f_n / v_c): friction = -c v_t."""
-    x = v / v_c
-    if x <= 1.0:
-        return f_n * mu_s * (2.0 - x) / v_c
-    return f_n * friction_coefficient(v, mu_s, mu_k, v_c) / v
+def friction_secant(v, f_n, mu_k, a, v_s):
+    """c = mu(v) f_n / v [N s/m], continuous at v = 0 ((2 mu_k + 4 A / e) f_n / v_s): friction = -c v_t.
+    (Simscape divides by |v_t| + 1e-12; the difference is below 1e-12 relative for v > 1 um/s.)"""
+    u = v / v_s
+    if u < 1e-4:                  # tanh(2u)/u and sinh(2u)/u by their series (error ~u^4)
+        u2 = u * u
+        g = mu_k * (2.0 - 8.0 / 3.0 * u2) + 2.0 * a * math.exp(-(1.0 + u2)) * (2.0 + 4.0 / 3.0 * u2)
+        return f_n * g / v_s
+    return f_n * friction_coefficient(v, mu_k, a, v_s) / v
 
 
 @kernel(inline="always")
@@ -102,7 +145,7 @@ def sphere_law(z, vx, vy, vz, cp, out):
     if f_n <= 0.0:
         return
     vt = math.sqrt(vx * vx + vy * vy)
-    c = friction_secant(vt, f_n, cp[CP_MU_S], cp[CP_MU_K], cp[CP_V_C])
+    c = friction_secant(vt, f_n, cp[CP_MU_K], cp[CP_A], cp[CP_V_S])
     out[0] = -c * vx
     out[1] = -c * vy
     out[2] = f_n

@@ -24,7 +24,7 @@ import numpy as np
 from . import mjcf
 from .angles import AngleMap
 from .compiled import kernel
-from .contact import contact_forces, contact_parameters
+from .contact import CP_SIZE, contact_forces, contact_parameters
 from .layout import LEFT, RIGHT, Layout
 from .mujoco_native import MJ_STEP1, MJ_STEP2, address, call_model_data, function_table, no_stage_timers
 from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, integrate_muscles_range, joint_torques,
@@ -410,7 +410,7 @@ class Plant:
         self.par[13] = 1.0 if self.contact_model == "simscape" else 0.0
         # the simscape contact: its parameters, the force on each contact point [N] (world) at the
         # last completed sample, and the sensordata addresses of the points' positions and velocities
-        self.contact_par = contact_parameters(c) if self.contact_model == "simscape" else np.zeros(6)
+        self.contact_par = contact_parameters(c) if self.contact_model == "simscape" else np.zeros(CP_SIZE)
         self.contact_force = np.zeros((8, 3))
         self._contact_adr = np.concatenate([self.SA[SA_CPOINT_POS:SA_CPOINT_POS + 8],
                                             self.SA[SA_CPOINT_VEL:SA_CPOINT_VEL + 8]]).astype(np.int64)

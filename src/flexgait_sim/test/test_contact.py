@@ -1,7 +1,8 @@
 """The simscape ground contact (flexgait_sim.contact) against independent references.
 
 1. The law at hand-worked points (MODEL_REFERENCE 2.5 constants, the transition and friction
-   functions of the contact module's docstring).
+   functions of the contact module's docstring: the original's compiled Simscape law, with the
+   stick-slip constants the compiled model passes).
 2. Its integration in the plant's way (three actuators a point, re-aimed after mj_step1, implicit
    in velocity through ``implicitfast``, at the plant's tick) against an explicit reference: the
    same body and the same law applied as external forces, integrated at 2 us with MuJoCo's
@@ -17,13 +18,17 @@ import numpy as np
 import pytest
 
 from flexgait_sim import mjcf
-from flexgait_sim.contact import CP_B, CP_K, CP_MU_K, CP_MU_S, CP_V_C, CP_W, contact_forces, contact_parameters, sphere_force
+from flexgait_sim.contact import (CP_A, CP_B, CP_K, CP_MU_K, CP_MU_S, CP_V_C, CP_V_S, CP_W, contact_forces,
+                                  contact_parameters, sphere_force)
 from flexgait_sim.params import load_model
 
 P = load_model("human_3d")
 TICK_S = float(P.section("world")["timestep_s"])
 CP = contact_parameters(P.section("contact"))
 REF_DT = 2e-6
+# the smooth stick-slip constants the original's compiled model passes for 0.9 / 0.8 / 0.01 m/s
+# (ramadan_2021_5be9147a_1_deriv.c, arguments of sm_core_compiler_computeContactWrenches)
+A_ORIG, VS_ORIG = 0.1185159684804053, 8.163427856437172e-3
 
 
 # ---------------------------------------------------------------- 1. the law
@@ -32,6 +37,9 @@ def test_parameters_are_the_originals():
     assert CP[CP_K] == pytest.approx(60 * 9.81 / 0.01)
     assert CP[CP_B] == pytest.approx(CP[CP_K] * 0.03)
     assert (CP[CP_W], CP[CP_MU_S], CP[CP_MU_K], CP[CP_V_C]) == (0.005, 0.9, 0.8, 0.01)
+    # the stick-slip constants Simscape derives from them
+    assert CP[CP_A] == pytest.approx(A_ORIG, rel=1e-9)
+    assert CP[CP_V_S] == pytest.approx(VS_ORIG, rel=1e-9)
 
 
 def test_normal_force_at_hand_worked_points():
@@ -49,10 +57,12 @@ def test_normal_force_at_hand_worked_points():
 
 
 @pytest.mark.parametrize("slip, mu", [
-    (0.005, 0.9 * 0.5 * 1.5),                          # x = 0.5: mu_s x (2 - x)
-    (0.010, 0.9),                                      # the critical velocity: mu_s
-    (0.020, 0.8 + 0.1 * math.exp(-1.0)),               # x = 2: mu_k + (mu_s - mu_k) e^-1
-    (1.000, 0.8),                                      # far above: mu_k (e^-9801 underflows)
+    # u = v / v_s; mu = mu_k tanh(2u) + A (exp(-(u-1)^2) - exp(-(u+1)^2))
+    (VS_ORIG, 0.8 * math.tanh(2.0) + A_ORIG * (1.0 - math.exp(-4.0))),          # u = 1
+    (2 * VS_ORIG, 0.8 * math.tanh(4.0) + A_ORIG * (math.exp(-1.0) - math.exp(-9.0))),  # u = 2
+    (0.010, 0.9),                                      # the critical velocity: the maximum, mu_s
+    (1.000, 0.8),                                      # far above: mu_k (tanh -> 1, exp underflows)
+    (5.000, 0.8),                                      # a fast touch-down slip: still finite, mu_k
 ])
 def test_friction_at_hand_worked_points(slip, mu):
     d = 0.010
@@ -61,16 +71,16 @@ def test_friction_at_hand_worked_points(slip, mu):
     v = (slip * math.cos(angle), slip * math.sin(angle), 0.0)
     f = sphere_force(-d, v, CP)
     assert f[2] == pytest.approx(f_n, rel=1e-12)
-    assert math.hypot(f[0], f[1]) == pytest.approx(mu * f_n, rel=1e-12)
+    assert math.hypot(f[0], f[1]) == pytest.approx(mu * f_n, rel=1e-9)
     # it opposes the slip
-    assert f[0] * v[0] + f[1] * v[1] == pytest.approx(-mu * f_n * slip, rel=1e-12)
+    assert f[0] * v[0] + f[1] * v[1] == pytest.approx(-mu * f_n * slip, rel=1e-9)
 
 
 def test_friction_is_continuous_through_zero_slip():
     f_n = 58860.0 * 0.01
     tiny = [np.hypot(*sphere_force(-0.01, (v, 0, 0), CP)[:2]) / v for v in (1e-9, 1e-7, 1e-5)]
-    # the secant c = mu(v) f_n / v tends to 2 mu_s f_n / v_c
-    assert tiny == pytest.approx([2 * 0.9 * f_n / 0.01] * 3, rel=1e-3)
+    # the secant c = mu(v) f_n / v tends to (2 mu_k + 4 A / e) f_n / v_s
+    assert tiny == pytest.approx([(2 * 0.8 + 4 * A_ORIG / math.e) * f_n / VS_ORIG] * 3, rel=1e-3)
     assert np.all(sphere_force(-0.01, (0, 0, 0), CP)[:2] == 0.0)
 
 
