@@ -24,32 +24,32 @@ provenance:
   seed: 12
   sigma0: 0.01
   check_ensemble: 6
-  cost_eq14_20s: 500.0367806508947
+  cost_eq14_20s: 500.04299950378083
   measures_20s:
-    cost: 500.0367806508947
+    cost: 500.04299950378083
     fell: false
     fall_time_s: .nan
-    x_fall_m: 24.415546380794392
-    speed_m_s: 1.2258500846795393
-    cadence_steps_per_min: 109.7676387310983
-    step_length_m: 0.6700609207869805
-    d_steady: 0.03678065089469841
+    x_fall_m: 24.398705696514913
+    speed_m_s: 1.2250024203598715
+    cadence_steps_per_min: 109.75573478354329
+    step_length_m: 0.6696702032613321
+    d_steady: 0.04299950378082727
     sim_s: 20.0
     error: ''
-    max_turn_deg: 4.540096257903321
+    max_turn_deg: 4.348292415639716
     switch_at_s: .nan
   check:
-    cost: 500.02641932904123
+    cost: 500.03722962981107
     fell: false
     fall_time_s: .nan
-    x_fall_m: 122.49253979458076
-    speed_m_s: 1.228385568919681
-    cadence_steps_per_min: 109.90063145272663
-    step_length_m: 0.6706343099300935
-    d_steady: 0.026419329041243264
+    x_fall_m: 122.33578510317078
+    speed_m_s: 1.2267945700820573
+    cadence_steps_per_min: 109.88466730042067
+    step_length_m: 0.6698630119494537
+    d_steady: 0.037229629811068796
     sim_s: 100.0
     error: ''
-    max_turn_deg: 4.540096257903321
+    max_turn_deg: 4.348292415639716
     switch_at_s: .nan
   code_version: 3345408-dirty (the working tree held the BLAS-free propulsion solve,
     committed as 5652a1c)
@@ -78,11 +78,11 @@ provenance:
   written: '2026-12-17T14:48:31.785747+00:00'
   rechecked:
   - date: '2026-12-24'
-    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
-      the original''s reflex delays, the original''s stance-chain trunk, the push
-      at the trunk frame, the realized joint acceleration; found on the body before
-      these changes'
-    code_version: 8b70369-dirty
+    why: 'fidelity (issue 21): the original''s penalty contact (its friction curve
+      read from the compiled model), a 0.5 ms tick with the original''s reflex delays,
+      the original''s stance-chain trunk, the push at the trunk frame, the realized
+      joint acceleration; found on the body before these changes'
+    code_version: 0531da4-dirty
     previous_measures_20s:
       cost: 500.4149253999544
       fell: false

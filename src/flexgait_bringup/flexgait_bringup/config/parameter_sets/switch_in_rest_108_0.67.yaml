@@ -4,17 +4,17 @@ provenance:
   stage: target
   cost: 252.75509358100823
   measures:
-    cost: 500.0428447959273
+    cost: 500.04558414827284
     fell: false
     fall_time_s: .nan
-    x_fall_m: 34.35135719993752
-    speed_m_s: 1.1631552040726876
-    cadence_steps_per_min: 111.96524635709628
-    step_length_m: 0.6233122733618498
-    d_steady: 0.09310899053140102
+    x_fall_m: 34.29949699092397
+    speed_m_s: 1.1604158517271832
+    cadence_steps_per_min: 111.95581519318961
+    step_length_m: 0.6218966918644379
+    d_steady: 0.06559969417776498
     sim_s: 160.0
     error: ''
-    max_turn_deg: 4.540096257903321
+    max_turn_deg: 4.348292415639716
     switch_at_s: 9.0
   seed: 31
   evaluations: 250
@@ -25,17 +25,17 @@ provenance:
   code_version: 5652a1c-dirty (the working tree added --check-ensemble, committed
     with this set)
   check:
-    cost: 500.04277636097703
+    cost: 500.04542674612674
     fell: false
     fall_time_s: .nan
-    x_fall_m: 141.97115713504854
-    speed_m_s: 1.1632236390229749
-    cadence_steps_per_min: 111.98132400180823
-    step_length_m: 0.6232594494082915
-    d_steady: 0.11467592247689608
+    x_fall_m: 141.79180594024243
+    speed_m_s: 1.1605732538732818
+    cadence_steps_per_min: 111.96491835779263
+    step_length_m: 0.6219304783474657
+    d_steady: 0.16256528289838007
     sim_s: 560.0
     error: ''
-    max_turn_deg: 5.713153895335393
+    max_turn_deg: 4.999719671127534
     switch_at_s: 21.0
   rejected_by_check: 3
   check_ensemble: 0
@@ -64,11 +64,11 @@ provenance:
     kernels (docs/OPTIMIZATION.md, ''Re-derived on 2026-12-17'')'
   rechecked:
   - date: '2026-12-24'
-    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
-      the original''s reflex delays, the original''s stance-chain trunk, the push
-      at the trunk frame, the realized joint acceleration; found on the body before
-      these changes'
-    code_version: 8b70369-dirty
+    why: 'fidelity (issue 21): the original''s penalty contact (its friction curve
+      read from the compiled model), a 0.5 ms tick with the original''s reflex delays,
+      the original''s stance-chain trunk, the push at the trunk frame, the realized
+      joint acceleration; found on the body before these changes'
+    code_version: 0531da4-dirty
     previous_measures:
       cost: 252.75509358100823
       fell: false

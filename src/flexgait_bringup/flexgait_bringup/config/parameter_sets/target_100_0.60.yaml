@@ -4,17 +4,17 @@ provenance:
   stage: target
   cost: 259.6746055682517
   measures:
-    cost: 500.22496288180236
+    cost: 500.22094516778174
     fell: false
     fall_time_s: .nan
-    x_fall_m: 23.961345271702882
-    speed_m_s: 1.22496288180233
-    cadence_steps_per_min: 115.03682415925097
-    step_length_m: 0.6389064844696453
-    d_steady: 0.6355531471700389
+    x_fall_m: 23.92881899272627
+    speed_m_s: 1.2209451677817447
+    cadence_steps_per_min: 115.04293909644173
+    step_length_m: 0.6367771081151951
+    d_steady: 0.5321895509672417
     sim_s: 20.0
     error: ''
-    max_turn_deg: 6.435003405846776
+    max_turn_deg: 5.874662512640486
     switch_at_s: .nan
   seed: 42
   evaluations: 400
@@ -24,17 +24,17 @@ provenance:
   backend: local
   code_version: e2da484
   check:
-    cost: 500.2225233006439
+    cost: 500.22020932894605
     fell: false
     fall_time_s: .nan
-    x_fall_m: 121.38529274273375
-    speed_m_s: 1.222523300643876
-    cadence_steps_per_min: 115.1013461518048
-    step_length_m: 0.6372766304739035
-    d_steady: 0.4041371246066652
+    x_fall_m: 121.05140092088794
+    speed_m_s: 1.2202093289460672
+    cadence_steps_per_min: 114.94163688944053
+    step_length_m: 0.6369542118769838
+    d_steady: 0.6053117054234959
     sim_s: 100.0
     error: ''
-    max_turn_deg: 6.435003405846776
+    max_turn_deg: 6.391053256657215
     switch_at_s: .nan
   rejected_by_check: 15
   check_ensemble: 4
@@ -49,11 +49,11 @@ provenance:
   written: '2026-12-17T20:22:34.004370+00:00'
   rechecked:
   - date: '2026-12-24'
-    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
-      the original''s reflex delays, the original''s stance-chain trunk, the push
-      at the trunk frame, the realized joint acceleration; found on the body before
-      these changes'
-    code_version: 8b70369-dirty
+    why: 'fidelity (issue 21): the original''s penalty contact (its friction curve
+      read from the compiled model), a 0.5 ms tick with the original''s reflex delays,
+      the original''s stance-chain trunk, the push at the trunk frame, the realized
+      joint acceleration; found on the body before these changes'
+    code_version: 0531da4-dirty
     previous_measures:
       cost: 259.6746055682517
       fell: false

@@ -4,17 +4,17 @@ provenance:
   stage: target
   cost: 252.99033698931726
   measures:
-    cost: 500.0295773131278
+    cost: 500.02858618134576
     fell: false
     fall_time_s: .nan
-    x_fall_m: 23.705417023000216
-    speed_m_s: 1.1962439797944415
-    cadence_steps_per_min: 106.33309006604047
-    step_length_m: 0.6749981472661924
-    d_steady: 0.023311973341975087
+    x_fall_m: 23.680830437215064
+    speed_m_s: 1.195252848012451
+    cadence_steps_per_min: 106.29457768349886
+    step_length_m: 0.674683247665606
+    d_steady: 0.021508177789899358
     sim_s: 20.0
     error: ''
-    max_turn_deg: 3.363991522449226
+    max_turn_deg: 3.4467633503287085
     switch_at_s: .nan
   seed: 3
   evaluations: 600
@@ -25,17 +25,17 @@ provenance:
   code_version: 5652a1c-dirty (the working tree added --check-ensemble, committed
     with this set)
   check:
-    cost: 500.02927939084935
+    cost: 500.0281087478931
     fell: false
     fall_time_s: .nan
-    x_fall_m: 119.33759932486143
-    speed_m_s: 1.1959460575160348
-    cadence_steps_per_min: 106.2740662373896
-    step_length_m: 0.6752048358691336
-    d_steady: 0.05944668932021528
+    x_fall_m: 119.18051467956134
+    speed_m_s: 1.194775414559777
+    cadence_steps_per_min: 106.25986731335918
+    step_length_m: 0.6746340522163824
+    d_steady: 0.014543873495904427
     sim_s: 100.0
     error: ''
-    max_turn_deg: 3.363991522449226
+    max_turn_deg: 3.5270513007717557
     switch_at_s: .nan
   rejected_by_check: 79
   check_ensemble: 4
@@ -57,11 +57,11 @@ provenance:
     kernels (docs/OPTIMIZATION.md, ''Re-derived on 2026-12-17'')'
   rechecked:
   - date: '2026-12-24'
-    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
-      the original''s reflex delays, the original''s stance-chain trunk, the push
-      at the trunk frame, the realized joint acceleration; found on the body before
-      these changes'
-    code_version: 8b70369-dirty
+    why: 'fidelity (issue 21): the original''s penalty contact (its friction curve
+      read from the compiled model), a 0.5 ms tick with the original''s reflex delays,
+      the original''s stance-chain trunk, the push at the trunk frame, the realized
+      joint acceleration; found on the body before these changes'
+    code_version: 0531da4-dirty
     previous_measures:
       cost: 252.99033698931726
       fell: false

@@ -4,17 +4,17 @@ provenance:
   stage: target
   cost: 257.371572060796
   measures:
-    cost: 252.9481604460822
+    cost: 252.9454918672899
     fell: false
     fall_time_s: .nan
-    x_fall_m: 25.20191497926479
-    speed_m_s: 1.3041090237537516
-    cadence_steps_per_min: 117.0518395539178
-    step_length_m: 0.6684776738530644
-    d_steady: 0.029339588710889486
+    x_fall_m: 25.169221994438143
+    speed_m_s: 1.3021790791453438
+    cadence_steps_per_min: 117.0545081327101
+    step_length_m: 0.6674731797611776
+    d_steady: 0.012694380941498135
     sim_s: 20.0
     error: ''
-    max_turn_deg: 6.930706027551116
+    max_turn_deg: 6.781098132645453
     switch_at_s: .nan
   seed: 5
   evaluations: 600
@@ -25,17 +25,17 @@ provenance:
   code_version: 5652a1c-dirty (the working tree added --check-ensemble, committed
     with this set)
   check:
-    cost: 253.0419534095694
+    cost: 253.04600960576892
     fell: false
     fall_time_s: .nan
-    x_fall_m: 128.82633333723174
-    speed_m_s: 1.3025817552410075
-    cadence_steps_per_min: 116.9580465904306
-    step_length_m: 0.6682302551456516
-    d_steady: 0.01572102924098205
+    x_fall_m: 128.67635894774392
+    speed_m_s: 1.3006256693393123
+    cadence_steps_per_min: 116.95399039423108
+    step_length_m: 0.6672499150931754
+    d_steady: 0.009282791182332953
     sim_s: 100.0
     error: ''
-    max_turn_deg: 7.0385722183091435
+    max_turn_deg: 6.944570149583996
     switch_at_s: .nan
   rejected_by_check: 89
   check_ensemble: 4
@@ -55,11 +55,11 @@ provenance:
     kernels (docs/OPTIMIZATION.md, ''Re-derived on 2026-12-17'')'
   rechecked:
   - date: '2026-12-24'
-    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
-      the original''s reflex delays, the original''s stance-chain trunk, the push
-      at the trunk frame, the realized joint acceleration; found on the body before
-      these changes'
-    code_version: 8b70369-dirty
+    why: 'fidelity (issue 21): the original''s penalty contact (its friction curve
+      read from the compiled model), a 0.5 ms tick with the original''s reflex delays,
+      the original''s stance-chain trunk, the push at the trunk frame, the realized
+      joint acceleration; found on the body before these changes'
+    code_version: 0531da4-dirty
     previous_measures:
       cost: 257.371572060796
       fell: false

@@ -4,17 +4,17 @@ provenance:
   stage: target
   cost: 255.35858493852393
   measures:
-    cost: 500.0481132797322
+    cost: 500.0529191272264
     fell: false
     fall_time_s: .nan
-    x_fall_m: 26.467104813092547
-    speed_m_s: 1.3518867202678013
-    cadence_steps_per_min: 115.75758725605326
-    step_length_m: 0.700716083833429
-    d_steady: 0.4466407449949943
+    x_fall_m: 26.367011576246355
+    speed_m_s: 1.3470808727736117
+    cadence_steps_per_min: 115.81490168833533
+    step_length_m: 0.6978795577094311
+    d_steady: 0.6661329555849277
     sim_s: 20.0
     error: ''
-    max_turn_deg: 6.931960310538007
+    max_turn_deg: 7.334007827360377
     switch_at_s: .nan
   seed: 41
   evaluations: 400
@@ -24,17 +24,17 @@ provenance:
   backend: local
   code_version: e2da484
   check:
-    cost: 500.044912163994
+    cost: 500.04629517831154
     fell: false
     fall_time_s: .nan
-    x_fall_m: 134.03755840290148
-    speed_m_s: 1.3550878360059648
-    cadence_steps_per_min: 115.74372387219114
-    step_length_m: 0.7024594288165329
-    d_steady: 0.02551202888085012
+    x_fall_m: 133.760926954928
+    speed_m_s: 1.353704821688452
+    cadence_steps_per_min: 115.74495826525535
+    step_length_m: 0.7017350087523307
+    d_steady: 0.046480201205029145
     sim_s: 100.0
     error: ''
-    max_turn_deg: 7.35538589975161
+    max_turn_deg: 7.36269835189807
     switch_at_s: .nan
   rejected_by_check: 38
   check_ensemble: 4
@@ -49,11 +49,11 @@ provenance:
   written: '2026-12-17T20:18:24.503136+00:00'
   rechecked:
   - date: '2026-12-24'
-    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
-      the original''s reflex delays, the original''s stance-chain trunk, the push
-      at the trunk frame, the realized joint acceleration; found on the body before
-      these changes'
-    code_version: 8b70369-dirty
+    why: 'fidelity (issue 21): the original''s penalty contact (its friction curve
+      read from the compiled model), a 0.5 ms tick with the original''s reflex delays,
+      the original''s stance-chain trunk, the push at the trunk frame, the realized
+      joint acceleration; found on the body before these changes'
+    code_version: 0531da4-dirty
     previous_measures:
       cost: 255.35858493852393
       fell: false

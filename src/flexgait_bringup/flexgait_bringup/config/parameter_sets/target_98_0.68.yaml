@@ -4,17 +4,17 @@ provenance:
   stage: target
   cost: 259.071749875857
   measures:
-    cost: 500.0504100396665
+    cost: 500.0483029524547
     fell: false
     fall_time_s: .nan
-    x_fall_m: 22.99655880772336
-    speed_m_s: 1.1610767063331628
-    cadence_steps_per_min: 111.32382756645232
-    step_length_m: 0.6257833915960626
-    d_steady: 0.15075962854080396
+    x_fall_m: 22.969808575517888
+    speed_m_s: 1.158969619121397
+    cadence_steps_per_min: 111.320001156932
+    step_length_m: 0.624669209707007
+    d_steady: 0.20710599261936652
     sim_s: 20.0
     error: ''
-    max_turn_deg: 5.012443768657878
+    max_turn_deg: 4.945510268064493
     switch_at_s: .nan
   seed: 43
   evaluations: 400
@@ -24,17 +24,17 @@ provenance:
   backend: local
   code_version: e2da484
   check:
-    cost: 500.04787179549044
+    cost: 500.0463930954199
     fell: false
     fall_time_s: .nan
-    x_fall_m: 115.58821237082425
-    speed_m_s: 1.1585384621571044
-    cadence_steps_per_min: 111.08384801192315
-    step_length_m: 0.6257643120354022
-    d_steady: 0.13335579970978417
+    x_fall_m: 115.40653291078934
+    speed_m_s: 1.1570597620865681
+    cadence_steps_per_min: 111.10345180080134
+    step_length_m: 0.6248553451756336
+    d_steady: 0.035977003448668526
     sim_s: 100.0
     error: ''
-    max_turn_deg: 5.1146166932405785
+    max_turn_deg: 5.115884713190128
     switch_at_s: .nan
   rejected_by_check: 39
   check_ensemble: 4
@@ -48,11 +48,11 @@ provenance:
   written: '2026-12-17T20:28:44.999128+00:00'
   rechecked:
   - date: '2026-12-24'
-    why: 'fidelity (issue 21): the original''s penalty contact, a 0.5 ms tick with
-      the original''s reflex delays, the original''s stance-chain trunk, the push
-      at the trunk frame, the realized joint acceleration; found on the body before
-      these changes'
-    code_version: 8b70369-dirty
+    why: 'fidelity (issue 21): the original''s penalty contact (its friction curve
+      read from the compiled model), a 0.5 ms tick with the original''s reflex delays,
+      the original''s stance-chain trunk, the push at the trunk frame, the realized
+      joint acceleration; found on the body before these changes'
+    code_version: 0531da4-dirty
     previous_measures:
       cost: 259.071749875857
       fell: false
