@@ -19,7 +19,9 @@ import numpy as np
 
 from flexgait_sim.delays import DelayLine, Pathways
 from flexgait_sim.gait_measures import GaitMeasures
+from flexgait_sim.layout import Layout
 from flexgait_sim.params import ModelParams, load_model
+from flexgait_sim.signals import AfferentLayout
 from flexgait_sim.plant import Plant
 from flexgait_spinal.cord import SpinalCord
 from flexgait_supraspinal.control_parameters import ControlParameters
@@ -87,6 +89,19 @@ class RunResult:
                 "wall_s": self.wall_s, "realtime_factor": self.realtime_factor}
 
 
+def two_thread_refusal(pathways: Pathways) -> str | None:
+    """Why the two-thread loop cannot run on this pathway table (None if it can): it pipelines the
+    nervous side one tick behind the body, so every link needs a tick and the cord's afferents two."""
+    al = AfferentLayout(Layout.from_params(load_model("human_3d")))
+    aff = int(pathways.afferent_ticks(al).min())
+    got = (pathways.ascending_ticks, pathways.descending_ticks, pathways.efferent_ticks, aff)
+    if min(got[:3]) >= 1 and aff >= 2:
+        return None
+    return ("threads=2 needs ascending, descending and efferent delays of at least one tick and spinal afferent "
+            f"delays of at least two (this pathway table: {got[0]}, {got[1]}, {got[2]} and {aff} ticks; the "
+            "original has no transport delay on the stretch reflex, so the shipped table gives its spindles one)")
+
+
 def usable_cpus() -> int:
     """Processors this process may run on (its affinity mask where the system has one)."""
     try:
@@ -122,6 +137,8 @@ class InProcessRunner:
             # the two sides wait for each other tick by tick: on one processor each wait lasts
             # until the other is scheduled (measured: 11 x real time against 39 x on one thread)
             raise ValueError(f"threads=2 needs two processors; this process may use {usable_cpus()}")
+        if threads == 2 and (why := two_thread_refusal(self.pathways)):
+            raise ValueError(why)
         self.threads = int(threads)
         self._muscle_split = None     # threads=2: where FusedLoop._rebalance left the split, for the next run
         if abs(self.plant.dt - self.tick_s) > 1e-12:

@@ -55,10 +55,16 @@ def warm() -> float:
         for tb in ("textbook",):
             ps.planner = ps.planner.with_constants(minjerk_form=tb)
             InProcessRunner(ps).run(0.02)
-    from flexgait_bringup.inprocess import usable_cpus
+    from flexgait_bringup.inprocess import two_thread_refusal, usable_cpus
+    from flexgait_sim.delays import Pathways
 
-    if usable_cpus() >= 2:      # the two-thread loop's kernels (threads=2 is refused on one processor)
-        InProcessRunner(ParameterSet.reference(), threads=2).run(0.02)
+    # the two-thread loop's kernels (threads=2 is refused on one processor and on the shipped
+    # table's one-tick spindle afferents: warmed on a table that allows it)
+    if usable_cpus() >= 2:
+        pw = Pathways.load()
+        if two_thread_refusal(pw):
+            pw = Pathways.load(overrides={f"afferent.{k}": 2 * pw.tick_s for k in ("spindle", "joint", "trunk")})
+        InProcessRunner(ParameterSet.reference(), pathways=pw, threads=2).run(0.02)
     from flexgait_sim.plant import Plant
 
     Plant(sagittal=True).step(__import__("numpy").full(22, 0.05), 0.01)

@@ -204,11 +204,9 @@ def test_the_muscle_split_moves_one_muscle_toward_the_side_that_was_done_first()
 
 @two_cpus
 def test_two_threads_are_refused_without_the_delays_that_allow_them():
-    # the shipped table (one-tick spindle afferents) does not allow them
-    r = InProcessRunner(ParameterSet.load("self_selected"), threads=2)
-    r.reset()
+    # the shipped table (one-tick spindle afferents) does not allow them: the runner says so
     with pytest.raises(ValueError, match="threads=2 needs .* spinal afferent delays of at least two"):
-        FusedLoop(r, threads=2)
+        InProcessRunner(ParameterSet.load("self_selected"), threads=2)
     r = InProcessRunner(ParameterSet.load("self_selected"), threads=2, pathways=Pathways.load(overrides=PIPELINED))
     r.reset()
     r.efferent.min_delay = 0      # as a pathway table with a zero efferent delay would build it

@@ -52,18 +52,17 @@ def test_switch_to_another_control_set_changes_the_run(tmp_path):
 
 
 @pytest.mark.skipif(usable_cpus() < 2, reason="threads=2 needs two processors")
-def test_threads_two_walks_the_same_walk_and_is_refused_where_it_does_not_apply():
-    # the two-thread loop gives the bits of one thread (test_fused_loop), so the summaries match
-    # except for the wall time; with recording or on the graph the flag would do nothing, so it
-    # is refused rather than ignored
-    one = _summary(_walk("--duration", "4", "--switch-to", "2", "target_100_0.70"))
-    two = _summary(_walk("--duration", "4", "--switch-to", "2", "target_100_0.70", "--threads", "2"))
-    for k in ("distance_m", "cadence_steps_per_min", "step_length_m", "speed_m_s", "fell"):
-        assert one[k] == two[k], k
+def test_threads_two_is_refused_where_it_does_not_apply():
+    # with recording or on the graph the flag would do nothing, so it is refused rather than
+    # ignored; with the shipped delay table (one-tick spindle afferents, as the original's stretch
+    # reflex has no transport delay) the pipelined threads cannot run, and the refusal says why
+    # (that the two threads give the bits of one is test_fused_loop's, on a table that allows them)
     cmd = [sys.executable, "-m", "flexgait_bringup.cli", "walk", "--runner", "inprocess", "--duration", "1",
            "--threads", "2"]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and "--threads 2" in p.stderr and "--no-record" in p.stderr
+    p = _walk("--duration", "1", "--threads", "2")
+    assert p.returncode == 2 and "spinal afferent delays of at least two" in p.stderr
 
 
 def test_switch_to_a_set_for_another_body_is_refused():

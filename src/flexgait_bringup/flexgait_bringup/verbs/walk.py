@@ -69,6 +69,13 @@ def main(args) -> int:
 
         if usable_cpus() < 2:
             return _fail(f"--threads 2 needs two processors; this process may use {usable_cpus()}")
+        from flexgait_sim.delays import Pathways
+
+        from ..inprocess import two_thread_refusal
+
+        why = two_thread_refusal(Pathways.load())
+        if why:
+            return _fail(f"--threads 2 is not possible: {why}")
     try:
         model = load_model(args.model)
         ps = ParameterSet.load(args.params or default_parameter_set())
