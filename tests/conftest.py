@@ -18,12 +18,13 @@ import pytest
 from flexgait_bringup.graph import GraphLauncher
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.recording import BagReader
+from flexgait_sim.delays import Pathways
 from flexgait_sim.layout import Layout
 from flexgait_sim.params import load_model
 from flexgait_sim.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
 from flexgait_sim.signals import AfferentLayout, DescendingLayout
 
-TICK_S = 0.001
+TICK_S = Pathways.load().tick_s     # the control tick of the shipped delay table
 
 
 def walking_parameters() -> ParameterSet:

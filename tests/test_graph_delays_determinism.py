@@ -13,7 +13,7 @@ from flexgait_bringup.inprocess_record import InProcessRecorder
 from flexgait_bringup.recording import BagWriter
 from flexgait_sim.delays import Pathways
 
-from conftest import Streams, first_difference, walking_parameters
+from conftest import TICK_S, Streams, first_difference, walking_parameters
 
 pytestmark = pytest.mark.ros
 
@@ -39,13 +39,13 @@ def test_two_graph_runs_give_identical_physics(baseline):
     a, b = (Streams(r.bag) for r in baseline)
     for topic in ("/afferent", "/efferent", "/descending"):
         x, y = a.array(topic), b.array(topic)
-        assert len(x) == len(y) and len(x) >= DURATION_S / 0.001 - 2
+        assert len(x) == len(y) and len(x) >= DURATION_S / TICK_S - 2
         assert np.array_equal(x, y, equal_nan=True), f"{topic} differs between two identical runs"
 
 
 def test_the_plant_publishes_whole_batches(graph, baseline):
-    # the shortest loops through the plant are 3 ticks (efferent 1 + hip afferent 2; efferent 1 +
-    # descending 1 + ascending 1), so a batch of the plant can hold 3 ticks, and the plant waits
+    # the shortest loop through the plant (efferent 1 + spindle afferent 1 = 2 ticks, against
+    # efferent 1 + descending 1 + ascending 1) bounds a batch of the plant, and the plant waits
     # for them (min_batch_ticks) even when its input comes one tick per message, as it does once a
     # graph has fallen into one-tick messages (forced here: the spinal cord publishes every tick
     # alone). Without the wait the plant answers each efferent tick with a one-tick batch and the
@@ -53,15 +53,17 @@ def test_the_plant_publishes_whole_batches(graph, baseline):
     # it to batch with), the run's remainder, and a batch cut short by the 5 ms bound if a peer
     # stalls (a loaded CI machine): at most a tenth. Batching never changes the values.
     pw = Pathways.load()
-    assert pw.efferent_ticks + pw.descending_ticks + pw.ascending_ticks == 3
+    aff = int(pw.afferent_ticks(Streams(baseline[0].bag).al).min())
+    loop = min(pw.efferent_ticks + aff, pw.efferent_ticks + pw.descending_ticks + pw.ascending_ticks)
+    assert loop == 2
     r = graph("one_tick_cord", DURATION_S, overrides={"spinal_cord": {"max_batch_ticks": 1}}).start()
     r.wait()
     r.check_clean()
     got = Streams(r.bag)
     assert max(got.batches["/efferent"]) == 1
     for sizes in (got.batches["/afferent"], Streams(baseline[0].bag).batches["/afferent"]):
-        assert max(sizes) == 3
-        assert sum(n == 3 for n in sizes) >= 0.9 * len(sizes), sizes
+        assert max(sizes) == loop
+        assert sum(n == loop for n in sizes) >= 0.9 * len(sizes), sizes
     base = Streams(baseline[0].bag)
     for topic in ("/afferent", "/efferent", "/descending"):
         assert np.array_equal(got.array(topic), base.array(topic), equal_nan=True), topic
@@ -76,7 +78,7 @@ def test_graph_and_inprocess_runner_are_bit_identical(baseline, tmp_path):
     for topic in ("/afferent", "/efferent", "/descending"):
         x, y = g.array(topic), ip.array(topic)
         n = min(len(x), len(y))
-        assert n >= DURATION_S / 0.001 - 2
+        assert n >= DURATION_S / TICK_S - 2
         assert np.array_equal(x[:n], y[:n], equal_nan=True), f"{topic}: graph and in-process runner differ"
 
 
@@ -89,15 +91,18 @@ def _perturbed(graph, name, node, index, delta, **kw):
     return Streams(r.bag)
 
 
-@pytest.mark.parametrize("muscle,group", [("GLU_l", "hip"), ("VAS_l", "knee"), ("SOL_l", "ankle")])
-def test_afferent_delay_by_muscle_group(graph, baseline, muscle, group):
+# the steps are large enough that G * step lifts the stance sum above its 0.01 floor (SOL's gain
+# in the walking set is 2.9e-6 / N)
+@pytest.mark.parametrize("muscle,group,step_n", [("GLU_l", "hip", 500.0), ("VAS_l", "knee", 500.0),
+                                                 ("SOL_l", "ankle", 5000.0)])
+def test_afferent_delay_by_muscle_group(graph, baseline, muscle, group, step_n):
     """A step in the stance leg's force signal of a compliant-leg muscle (positive force feedback
     S += G F(t - delay)) changes the spinal cord's output exactly one group delay later."""
     pw = Pathways.load()
     base = Streams(baseline[0].bag)
     al = base.al
     idx = al.force.start + al.layout.muscle(muscle)
-    pert = _perturbed(graph, f"aff-{group}", "plant", idx, 500.0)
+    pert = _perturbed(graph, f"aff-{group}", "plant", idx, step_n)
     # the plant's own afferent stream carries the step at T0 (only there)
     da = first_difference(base.array("/afferent"), pert.array("/afferent"))
     assert da == T0
@@ -107,7 +112,8 @@ def test_afferent_delay_by_muscle_group(graph, baseline, muscle, group):
 
 def test_afferent_delay_of_the_trunk(graph):
     """The trunk's roll rate reaches the stance leg's lateral balance (HAB/HAD) after the trunk
-    delay (15 + 2.5 ms in the original, 17 ticks here). The paper form of the spinal cord reads
+    roll's delay (15 + 2.5 ms in the original: one tick on the afferent link, the rest the cord's
+    own delay line). The paper form of the spinal cord reads
     the delayed angular velocity itself, which no other node reads (the planner takes the trunk's
     orientation, the original form differentiates the roll angle), so only this pathway carries
     the step."""
@@ -120,12 +126,12 @@ def test_afferent_delay_of_the_trunk(graph):
     pert = _perturbed(graph, "aff-trunk", "plant", idx, 2.0, spinal_form="paper")
     assert first_difference(base.array("/afferent"), pert.array("/afferent")) == T0
     de = first_difference(base.array("/efferent"), pert.array("/efferent"))
-    assert de == T0 + pw.ticks(pw.raw["pathways"]["afferent"]["trunk_delay_s"], "trunk")
+    assert de == T0 + pw.ticks(pw.cord_delay_s("trunk_roll"), "trunk roll")
 
 
 def test_ascending_delay(graph, baseline):
     """A step in the stance leg's knee angle reaches the planner one ascending delay later (the
-    planner's heavy part runs on even ticks; T0 + 1 = 50 is one)."""
+    planner's heavy part runs every planner period; T0 + 1 is one of its ticks)."""
     pw = Pathways.load()
     base = Streams(baseline[0].bag)
     idx = base.al.phi.start + base.al.layout.joint("knee_l")

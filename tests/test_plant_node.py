@@ -6,6 +6,7 @@ import time
 import numpy as np
 import pytest
 
+from conftest import TICK_S
 from flexgait_bringup.graph import executable
 
 pytestmark = pytest.mark.ros
@@ -56,9 +57,9 @@ def test_plant_node_publishes_its_topics_at_the_declared_rates(tmp_path):
     stamps = np.array([m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in got["afferent"]])
     assert np.all(np.diff(stamps) > 0)                             # in order, no repeats
     n_samples = sum(m.n_samples for m in got["afferent"])
-    t_end = stamps[-1] + got["afferent"][-1].n_samples * 0.001
+    t_end = stamps[-1] + got["afferent"][-1].n_samples * TICK_S
     assert t_end > 0.2, log
-    assert n_samples == round(t_end / 0.001)                       # one afferent sample per 1 ms tick
+    assert n_samples == round(t_end / TICK_S)                       # one afferent sample per tick
     # the other topics: no gap within each stream (one message per declared period between its first
     # and its last stamp: reliable delivery), and the stream covers the run to within one period at
     # the end. The plant waits only for /afferent's reader (afferent_subscribers): a topic whose

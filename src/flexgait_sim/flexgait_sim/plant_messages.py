@@ -21,15 +21,27 @@ from .plant import Plant
 from .ros_io import TOPICS, AfferentCodec, stamp_of_tick, tick_ns
 
 
+# how often the plant's outputs for people and tools are published, in simulated time
+BODY_PERIOD_S = VIZ_PERIOD_S = CLOCK_PERIOD_S = 0.010
+MARKERS_PERIOD_S = 0.033
+
+
+def _ticks(period_s: float, tick_s: float) -> int:
+    return max(1, round(period_s / tick_s))
+
+
 class PlantMessages:
-    def __init__(self, plant: Plant, measures: GaitMeasures, tick_s: float, *, body_every: int = 10,
-                 viz_every: int = 10, markers_every: int = 33, clock_every: int = 10):
+    def __init__(self, plant: Plant, measures: GaitMeasures, tick_s: float, *, body_every: int | None = None,
+                 viz_every: int | None = None, markers_every: int | None = None, clock_every: int | None = None):
+        """``*_every``: publish every so many ticks (default: the periods above in ticks of ``tick_s``)."""
         self.plant = plant
         self.measures = measures
         self.tick_s = tick_s
         self.tns = tick_ns(tick_s)
-        self.body_every, self.viz_every, self.markers_every = body_every, viz_every, markers_every
-        self.clock_every = clock_every
+        self.body_every = body_every or _ticks(BODY_PERIOD_S, tick_s)
+        self.viz_every = viz_every or _ticks(VIZ_PERIOD_S, tick_s)
+        self.markers_every = markers_every or _ticks(MARKERS_PERIOD_S, tick_s)
+        self.clock_every = clock_every or _ticks(CLOCK_PERIOD_S, tick_s)
         self.aff_codec = AfferentCodec(plant.afferent_layout, tick_s)
         self.digest = plant.params.digest()
         self.reset()

@@ -29,7 +29,7 @@ from .gait_measures import GaitMeasures
 from .node_base import ModelNode, run_node
 from .params import load_model
 from .plant import Plant
-from .plant_messages import PlantMessages
+from .plant_messages import BODY_PERIOD_S, MARKERS_PERIOD_S, VIZ_PERIOD_S, PlantMessages
 from .qos import DATA_QOS, LATCHED_QOS
 from .ros_io import TOPICS, AfferentCodec, StimulationCodec, tick_ns
 
@@ -46,9 +46,10 @@ class PlantNode(ModelNode):
         # compute a batch only once this many ticks can be computed (-1: the shortest loop through
         # the plant in the pathway table, 3 ticks), see advance()
         dp("min_batch_ticks", -1)
-        dp("body_state_every_ticks", 10)
-        dp("viz_every_ticks", 10)
-        dp("markers_every_ticks", 33)
+        # -1: every 10 ms (body state, joint states, wrenches), 33 ms (markers) of simulated time
+        dp("body_state_every_ticks", -1)
+        dp("viz_every_ticks", -1)
+        dp("markers_every_ticks", -1)
         dp("max_batch_ticks", 50)
         dp("seed", 0)
         dp("summary_path", "")
@@ -68,9 +69,12 @@ class PlantNode(ModelNode):
         self.rate = float(g("realtime_rate"))
         if not (math.isfinite(self.rate) and self.rate > 0):
             raise ValueError(f"realtime_rate: {self.rate} must be a positive number")
-        self.every_body = max(1, int(g("body_state_every_ticks")))
-        self.every_viz = max(1, int(g("viz_every_ticks")))
-        self.every_markers = max(1, int(g("markers_every_ticks")))
+        def every(name: str, period_s: float) -> int:
+            n = int(g(name))
+            return n if n > 0 else max(1, round(period_s / self.tick_s))
+        self.every_body = every("body_state_every_ticks", BODY_PERIOD_S)
+        self.every_viz = every("viz_every_ticks", VIZ_PERIOD_S)
+        self.every_markers = every("markers_every_ticks", MARKERS_PERIOD_S)
         self.max_batch = max(1, int(g("max_batch_ticks")))
         self.summary_path = str(g("summary_path"))
         v0 = float(g("initial_speed_m_s"))
