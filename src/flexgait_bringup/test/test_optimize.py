@@ -467,11 +467,20 @@ def test_the_period_check_of_the_optimizer_records_its_verdict():
     verdicts = {}
     ok, r = _check_periods(Objective(), z, 2, "nominal", verdicts)
     v = verdicts[z.tobytes()]
-    # three walks (x 1 and two factors) at half, at and at double the shipped 2 ms period
+    # three walks (x 1 and two factors) at the periods the check takes for the set's period: at
+    # the shipped one-tick period (no half of it exists) one, two and four ticks
+    from flexgait_bringup.optimize.rate_check import check_periods_of
+    from flexgait_sim.delays import Pathways
+
+    tick = Pathways.load().tick_s
+    periods = check_periods_of(ParameterSet.load("self_selected"))
+    assert ParameterSet.load("self_selected").planner.constants["planner_period_s"] == tick
+    assert periods == [tick, 2 * tick, 4 * tick]
+    names = {f"{p:g}" for p in periods}
     assert r == "nominal" and v["members_per_period"] == 3 and v["se_factor"] == 1.0
-    assert set(v["falls"]) == {"0.001", "0.002", "0.004"} and all(m == 3 for _, m in v["falls"].values())
+    assert set(v["falls"]) == names and all(m == 3 for _, m in v["falls"].values())
     assert ok == v["ok"] and ok == (v["reason"] == "")
-    assert set(v["d_heading_speed_m_s"]) == {"0.001", "0.004"}
+    assert set(v["d_heading_speed_m_s"]) == names - {f"{tick:g}"}
     # the optimizer runs the check's walks on its pool: every walk is deterministic, so the same verdict
     pool = LocalPoolBackend(ShiftedEllipsoid(CENTER), 2)     # any picklable objective: run() does not use it
     try:
@@ -486,11 +495,16 @@ def test_the_rate_check_refuses_a_period_the_control_tick_cannot_run():
     from flexgait_bringup.optimize.rate_check import rate_check
     from flexgait_bringup.parameter_set import ParameterSet
 
-    # half of a one-tick period is half a control tick: the planner would round it back to a tick
+    # half a control tick: the planner would round it back to a tick. A set with a two-tick period
+    # is checked at one, two and four ticks; asked for half a tick explicitly, the check refuses
+    from flexgait_bringup.optimize.rate_check import check_periods_of
     from flexgait_sim.delays import Pathways
 
     tick = Pathways.load().tick_s
     ps = ParameterSet.load("self_selected")
-    ps.planner = ps.planner.with_constants(planner_period_s=tick)
+    ps.planner = ps.planner.with_constants(planner_period_s=2 * tick)
+    assert check_periods_of(ps) == [tick, 2 * tick, 4 * tick]
     with pytest.raises(ValueError, match=f"{tick / 2 * 1e3:g} ms is not allowed"):
-        rate_check(ps, [])
+        check_periods_of(ps, [tick / 2, tick])
+    with pytest.raises(ValueError, match=f"{tick / 2 * 1e3:g} ms is not allowed"):
+        rate_check(ps, [], periods_s=[tick / 2, tick])

@@ -109,13 +109,19 @@ def judge(ensembles: dict, default_period_s: float, se_factor: float = 0.0) -> R
 
 def check_periods_of(ps, periods_s=None) -> list[float]:
     """The periods [s] the check walks: ``periods_s``, or half, one and two times the set's planner
-    period. ValueError naming the period if one is not a whole number of control ticks: the planner
-    would round it silently, and a "halved" 1 ms period would be the default again."""
+    period (one and two, and four, where the period is one control tick already and has no half).
+    ValueError naming the period if one is not a whole number of control ticks: the planner
+    would round it silently, and a "halved" one-tick period would be the default again."""
     from flexgait_sim.delays import Pathways
 
     default = float(ps.planner.constants["planner_period_s"])
-    periods = [float(p) for p in (periods_s or (default / 2, default, default * 2))]
     tick_s = Pathways.load().tick_s
+    if periods_s:
+        periods = [float(p) for p in periods_s]
+    elif default / 2 >= tick_s - 1e-12 and abs(default / 2 / tick_s - round(default / 2 / tick_s)) < 1e-9:
+        periods = [default / 2, default, default * 2]
+    else:
+        periods = [default, default * 2, default * 4]
     for p in periods:
         if not (p >= tick_s - 1e-12 and abs(p / tick_s - round(p / tick_s)) < 1e-9):
             raise ValueError(f"a planner period of {p * 1e3:g} ms is not allowed in the period check (a whole "
