@@ -23,7 +23,7 @@ import numpy as np
 import re
 
 from flexgait_bringup.graph import NODES, GraphLauncher
-from flexgait_bringup.inprocess import InProcessRunner
+from flexgait_bringup.inprocess import InProcessRunner, two_thread_refusal
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
 from flexgait_sim.mujoco_native import MJ_STEP, address, function_table, replay_inputs
@@ -101,18 +101,24 @@ def main():
 
     # the in-process runs and the MuJoCo replay alternate, --repeats times each, and each keeps its
     # fastest run: this machine's speed changes within seconds (bench/inprocess_speed.py)
-    r2 = InProcessRunner(ps, threads=2)
-    r2.run(0.1)
+    why_no_two = two_thread_refusal(r.pathways)
+    r2 = None if why_no_two else InProcessRunner(ps, threads=2)
+    if r2 is not None:
+        r2.run(0.1)
     ip_runs, ip2_runs = [], []
     for _ in range(args.repeats):
         ip_runs.append(r.run(args.duration))
-        ip2_runs.append(r2.run(args.duration))
+        if r2 is not None:
+            ip2_runs.append(r2.run(args.duration))
     res = min(ip_runs, key=lambda x: x.wall_s)
-    res2 = min(ip2_runs, key=lambda x: x.wall_s)
     rows.append(("in-process", res.duration_s, res.wall_s, f"fell={res.fell}; fastest of {args.repeats}"))
-    same2 = "the same bits" if np.array_equal(r2.plant.data.qpos, r.plant.data.qpos) else "NOT the same bits"
-    rows.append(("in-process, two threads", res2.duration_s, res2.wall_s,
-                 f"threads=2: planner and cord beside the plant, two cores busy; {same2}; fastest of {args.repeats}"))
+    if r2 is not None:
+        res2 = min(ip2_runs, key=lambda x: x.wall_s)
+        same2 = "the same bits" if np.array_equal(r2.plant.data.qpos, r.plant.data.qpos) else "NOT the same bits"
+        rows.append(("in-process, two threads", res2.duration_s, res2.wall_s,
+                     f"threads=2: planner and cord beside the plant, two cores busy; {same2}; fastest of {args.repeats}"))
+    else:
+        print(f"in-process, two threads: not measured ({why_no_two})")
     r.plant.tick = tick
     r.fused_loop = False        # the recording needs Plant.tick called per tick (the same bits either way)
     r.run(args.duration)
@@ -150,10 +156,10 @@ def main():
             print(f"| {label} | {name} | {loop / sim:.2f} | {adv / sim:.2f} | {spin / sim:.2f} |")
         tot = sum(c[0] for c in cpu.values())
         print(f"| {label} | all nodes | {tot / sim:.2f} | | | (wall {wall / sim:.2f} s per sim s) |")
-    ip = rows[2][1] / rows[2][2]
-    ip2 = rows[3][1] / rows[3][2]
-    mj = rows[4][1] / rows[4][2]
-    print(f"in-process / mujoco-only speed ratio: {ip / mj:.2f} on one thread, {ip2 / mj:.2f} on two "
+    speed = {label: sim / wall for label, sim, wall, _ in rows}
+    mj = speed["mujoco only"]
+    two = (f", {speed['in-process, two threads'] / mj:.2f} on two" if "in-process, two threads" in speed else "")
+    print(f"in-process / mujoco-only speed ratio: {speed['in-process'] / mj:.2f} on one thread{two} "
           f"(target >= 0.5, i.e. within 2x); bench/inprocess_speed.py gives the ratio from alternating chunks")
 
 
