@@ -221,18 +221,13 @@ def sensors_xml(p: ModelParams) -> str:
     for leg in p.legs:
         for pt in BODY_POINTS:
             out.append(f'<framepos name="{pt}_{leg}_pos" objtype="site" objname="{pt}_{leg}"/>')
-    for leg in p.legs:
-        for nm in FOOT_SPHERES:
-            out.append(f'<framepos name="{nm}_{leg}_pos" objtype="geom" objname="{nm}_{leg}"/>')
-    for leg in p.legs:
-        for nm in FOOT_SPHERES:
-            out.append(f'<framepos name="{nm}_{leg}_point_pos" objtype="site" objname="{nm}_{leg}_point"/>')
-    for leg in p.legs:
-        for nm in FOOT_SPHERES:
-            out.append(f'<framelinvel name="{nm}_{leg}_point_vel" objtype="site" objname="{nm}_{leg}_point"/>')
-    for leg in p.legs:
-        for nm in FOOT_SPHERES:
-            out.append(f'<touch name="{nm}_{leg}_touch" site="{nm}_{leg}_touch"/>')
+    # per foot sphere, in blocks of 8 (legs, then spheres): its centre, its contact point's position
+    # and velocity, its touch sensor
+    for pattern in ('<framepos name="{n}_pos" objtype="geom" objname="{n}"/>',
+                    '<framepos name="{n}_point_pos" objtype="site" objname="{n}_point"/>',
+                    '<framelinvel name="{n}_point_vel" objtype="site" objname="{n}_point"/>',
+                    '<touch name="{n}_touch" site="{n}_touch"/>'):
+        out += [pattern.format(n=f"{nm}_{leg}") for leg in p.legs for nm in FOOT_SPHERES]
     # the accelerometer makes MuJoCo compute cfrc_ext, i.e. the full ground reaction on each foot
     out.append('<accelerometer name="trunk_acc" site="trunk_ref"/>')
     return "".join(out)

@@ -5,13 +5,15 @@
 # A sample stamped t (the simulated time its signal was generated) takes effect at the receiver
 # at exactly t + delay. All delays are whole control ticks (tick_s), and none is zero.
 #
-# Sources: MODEL_REFERENCE.md section 4.5 (delays.short 2.5 ms, mid 5 ms, long 10 ms, longloop
-# 30 ms, from nms3D_cInit.m and the Simulink model, itself after Song & Geyer 2015). The original
-# model applies each transport delay once between sensor and motor neuron and has no efferent
-# delay. Here every inter-node link has a delay, so a reflex loop is afferent + efferent; the
-# efferent link takes one tick and the afferent link the rest, with loops rounded up to the tick:
-#   hip loop 2.5 ms -> 3 ms (2 + 1), knee 5 ms (4 + 1), ankle 10 ms (9 + 1),
-#   trunk roll to the lateral-balance reflex 15 + 2.5 ms -> 18 ms (17 + 1).
+# Sources: the original model's delays (MODEL_REFERENCE.md sections 4.1, 4.2, 4.5: delays.short
+# 2.5 ms, mid 5 ms, long 10 ms, longloop 30 ms, from nms3D_cInit.m and the Simulink model, itself
+# after Song & Geyer 2015). The original applies each transport delay once between sensor and motor
+# neuron, has no efferent delay, and none at all on the stretch reflex's and FMCH's inputs (only
+# low-pass filters). Here every inter-node link has a delay of at least one 0.5 ms tick, so a reflex
+# loop is afferent + efferent: the efferent link takes one tick and the afferent link the rest:
+#   force feedback hip 2.5 ms (2 + 0.5), knee 5 ms (4.5 + 0.5), ankle 10 ms (9.5 + 0.5); spindles
+#   and joints (no transport delay in the original) one tick each way; the trunk orientation one
+#   tick, its roll's 15 + 2.5 ms and its rate's 2.5 ms inside the cord (cord_delays_s).
 
 tick_s: 0.0005
 
@@ -51,14 +53,14 @@ pathways:
     spindle_delay_s: 0.0005
     joint_delay_s: 0.0005
     trunk_delay_s: 0.0005
-    source: "delays.short/mid/long (2.5/5/10 ms) sensor-to-motor-neuron loops minus the efferent tick, rounded up; trunk orientation one tick, the trunk roll's transport delays are the cord's own (cord_delays_s)"
+    source: "force feedback: delays.short/mid/long (2.5/5/10 ms) sensor-to-motor-neuron loops minus the efferent tick; spindles, joints and trunk orientation: no transport delay in the original, one tick (the trunk roll's delays are the cord's own, cord_delays_s)"
   ascending:
     from: plant
     to: supraspinal
     topic: /afferent
     message: flexgait_msgs/AfferentSignals
     delay_s: 0.0005
-    source: "the original model has no transport delay here (MODEL_REFERENCE 5.2, 13.6: balance, minimal-jerk replanning and inverse models read current signals; its 10 ms filters, kept in the planner, stand in); one tick is the least a link can take. With delays.long (10 ms) here and 5 ms descending the published parameters walk 3.0 s instead of 6.6 s (docs/DELAYS.md)"
+    source: "the original model has no transport delay here (MODEL_REFERENCE 5.2, 13.6: balance, minimal-jerk replanning and inverse models read current signals; its 10 ms filters, kept in the planner, stand in); one tick is the least a link can take"
   descending:
     from: supraspinal
     to: spinal_cord
