@@ -93,6 +93,8 @@ def main() -> int:
     ap.add_argument("--switch-every", type=float, default=30.0, help="simulated seconds between gait switches")
     ap.add_argument("--sample-every", type=float, default=10.0, help="wall seconds between RSS samples")
     ap.add_argument("--seed", type=int, default=25)
+    ap.add_argument("--rate", type=float, default=1.0,
+                    help="simulated seconds per wall second the plant paces to (below 1 where the graph cannot keep real time)")
     ap.add_argument("--params", default=None, help="walking parameter set (default: the shipped one)")
     ap.add_argument("--out", default=None, help="folder for the bag and the report (default: a new temporary one)")
     args = ap.parse_args()
@@ -104,14 +106,19 @@ def main() -> int:
     from flexgait_bringup.parameter_set import ParameterSet
     from flexgait_bringup.recording import BagReader
     from flexgait_bringup.verbs.walk import default_parameter_set
+    from flexgait_sim.delays import Pathways
 
     out = pathlib.Path(args.out) if args.out else pathlib.Path(tempfile.mkdtemp(prefix="flexgait-soak-"))
     out.mkdir(parents=True, exist_ok=True)
     ps = ParameterSet.load(args.params or default_parameter_set())
     schedule = random_schedule(ps.gait_library(), args.duration, args.switch_every, args.seed)
     run_id = f"soak-{time.strftime('%Y%m%dT%H%M%S')}"
+    if not (0.0 < args.rate <= 10.0):
+        print(f"soak: --rate {args.rate} is not allowed (0 < rate <= 10 simulated s per wall s)", file=sys.stderr)
+        return 2
     g = GraphLauncher(out / "work", ps, duration_s=args.duration, pace="realtime", record=True,
-                      bag_dir=out / "bags", run_id=run_id, manifest={"soak": vars(args)}, handle_signals=True)
+                      bag_dir=out / "bags", run_id=run_id, manifest={"soak": vars(args)}, handle_signals=True,
+                      node_overrides={"plant": {"realtime_rate": float(args.rate)}})
     rss: dict[str, list[tuple[float, int]]] = {}
     g.start()
     g.send_schedule(schedule)
@@ -140,7 +147,7 @@ def main() -> int:
               "fell": res.summary.get("fell"), "fall_time_s": res.summary.get("fall_time_s"),
               "simulated_s": res.summary.get("duration_s"), "plant_wall_s": res.summary.get("wall_s")}
     if report["simulated_s"] and report["plant_wall_s"]:
-        report["pace_error"] = report["plant_wall_s"] / report["simulated_s"] - 1.0
+        report["pace_error"] = report["plant_wall_s"] * args.rate / report["simulated_s"] - 1.0
     report["rss_kib"] = {n: {"first": v[0][1], "last": v[-1][1], "max": max(x for _, x in v),
                              "growth_kib_per_h": slope_per_hour(v), "samples": len(v)} for n, v in rss.items()}
     bag_path = g.bag_path
@@ -148,7 +155,7 @@ def main() -> int:
         bag = BagReader(bag_path)
         report["bag"] = {"path": str(bag_path), "complete": bag.complete, "size_bytes": bag.size_bytes,
                          "messages": bag.message_count, "problems": bag.problems}
-        report["streams"] = stream_gaps(bag, 0.001)
+        report["streams"] = stream_gaps(bag, Pathways.load().tick_s)
         switches = sum(1 for _ in bag.messages(topics=["/gait/switches"]))
         accepted = sum(1 for _, _, m in bag.messages(topics=["/gait_command_status"]) if m.accepted)
         report["switches"] = {"scheduled": len(schedule), "accepted": accepted, "in_bag": switches}
