@@ -20,6 +20,7 @@ s = re.sub(r"^tick_s: [0-9.e-]+", "tick_s: 0.001", s, flags=re.M)
 s = re.sub(r"^    delay_s: 0\.0005$", "    delay_s: 0.001", s, flags=re.M)
 s = s.replace("{hip: 0.002, knee: 0.0045, ankle: 0.0095}", "{hip: 0.002, knee: 0.004, ankle: 0.009}")
 s = re.sub(r"_delay_s: 0\.0005$", "_delay_s: 0.001", s, flags=re.M)
+s = s.replace("trunk_roll: 0.0175", "trunk_roll: 0.018").replace("trunk_roll_rate: 0.0025", "trunk_roll_rate: 0.003")
 open(pw, "w").write(s)
 s = open(pl).read(); s = re.sub(r"^  planner_period_s: [0-9.e-]+", "  planner_period_s: 0.001", s, flags=re.M); open(pl, "w").write(s)
 PY
