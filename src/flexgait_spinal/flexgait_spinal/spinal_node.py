@@ -28,7 +28,7 @@ class SpinalNode(ModelNode):
         dp = self.declare_parameter
         dp("model", "human_3d")
         dp("sagittal", False)
-        dp("parameters", "spinal_reference")
+        dp("parameters", "reference")
         dp("form", "original")
         dp("max_batch_ticks", 50)
         pw = Pathways.load()

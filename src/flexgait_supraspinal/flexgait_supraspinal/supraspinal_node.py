@@ -51,7 +51,7 @@ class SupraspinalNode(ModelNode):
         dp("planner", "planner_reference")
         dp("gains", [0.0])
         dp("planner_constants_json", "")
-        dp("spinal_parameters", "spinal_reference")
+        dp("spinal_parameters", "reference")
         dp("form", "original")
         dp("control_json", "")
         dp("library", "")
