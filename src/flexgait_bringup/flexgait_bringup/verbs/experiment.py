@@ -2,6 +2,7 @@
 
   flexgait experiment transfer [--library original|FILE] [--rows 1,5,7-9] [--duration 20]
                                [--out DIR] [--workers N]
+  flexgait experiment pca [--library original|FILE] [--normalize raw|range|zscore|all] [--out DIR]
 
 Each sub-command is a module ``flexgait_bringup.experiments.<module>`` with
 ``add_arguments(parser)`` and ``main(args) -> int``; add an experiment by adding it to
@@ -14,6 +15,7 @@ import importlib
 # sub-command -> (module under flexgait_bringup.experiments, one-line help)
 EXPERIMENTS = {
     "transfer": ("transfer", "walk each basis gait of a gait library on this body; CSV, figure and summary"),
+    "pca": ("pca", "explained variance of a gait library's control parameters per principal component (fig. 8)"),
 }
 
 
