@@ -1,0 +1,172 @@
+"""Generalization: walk gaits no optimization learned, interpolated from a library (paper 3.3, figs. 3-4).
+
+    flexgait experiment generalization --grid coarse|fine --library original [--duration 20]
+                                       [--out DIR] [--workers N]
+
+Targets: a lattice over the normal human walking region widened by 10 % of each of its three
+interval widths (cadence 91-135 steps/min, step length 0.625-0.925 m, speed 1.105-1.80 m/s), the
+points inside all three widened intervals. ``coarse``: 5 x 5 over the widened cadence and step
+length ranges, 19 points inside, the paper's 19. ``fine``: 20 x 20, 329 inside; the paper's 340
+comes from a lattice it does not describe, and no evenly spaced lattice under this rule gives 340.
+Each target's control parameters are the library's five-nearest-neighbour combination (the
+original's ``LinearCombinationsNN``, library method ``original``, extrapolating where the target
+lies outside the library's points), walked from rest with the reference spinal parameters and
+gains, in-process. Success: ``duration_s`` without a fall (the paper: 20 s). The error is realized
+minus target gait over the last 10 s, for the walks that succeed.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import pathlib
+import statistics
+import sys
+import time
+
+import numpy as np
+
+from . import map_jobs
+
+GRIDS = {"coarse": 5, "fine": 20}
+MARGIN = 0.10
+COLUMNS = ("target", "cadence_target", "step_length_target", "fell", "fall_time_s", "cadence_steps_per_min",
+           "step_length_m", "error_cadence", "error_step_length_m", "refused")
+PAPER = {"coarse": "12 of 19 stable", "fine": "179 of 340 stable; errors 0.0297 +- 0.0520 m and 0.96 +- 1.76 steps/min"}
+
+
+class GeneralizationInputError(ValueError):
+    """A refused argument; the message names what was wrong and what is allowed."""
+
+
+def targets(grid: str) -> list[tuple[float, float]]:
+    """The lattice's (cadence [steps/min], step length [m]) points inside the widened region."""
+    from flexgait_supraspinal.gait_region import HUMAN_CADENCE_STEPS_PER_MIN, HUMAN_SPEED_M_S, HUMAN_STEP_LENGTH_M
+
+    if grid not in GRIDS:
+        raise GeneralizationInputError(f"--grid {grid!r}: allowed {', '.join(GRIDS)}")
+    n = GRIDS[grid]
+    (c0, c1), (s0, s1), (v0, v1) = HUMAN_CADENCE_STEPS_PER_MIN, HUMAN_STEP_LENGTH_M, HUMAN_SPEED_M_S
+    dc, ds, dv = MARGIN * (c1 - c0), MARGIN * (s1 - s0), MARGIN * (v1 - v0)
+    out = []
+    for s in np.linspace(s0 - ds, s1 + ds, n):
+        for c in np.linspace(c0 - dc, c1 + dc, n):
+            v = c * s / 60.0
+            if v0 - dv - 1e-12 <= v <= v1 + dv + 1e-12:
+                out.append((float(c), float(s)))
+    return out
+
+
+def _walk(job) -> dict:
+    """One target (in a worker process): interpolate, walk, measure."""
+    import dataclasses
+
+    from flexgait_supraspinal.control_parameters import ControlParameterError
+
+    from ..inprocess import InProcessRunner
+    from ..parameter_set import ParameterSet
+
+    k, (c, s), library, duration_s = job
+    out = {"target": k, "cadence_target": c, "step_length_target": s, "fell": None, "fall_time_s": None,
+           "cadence_steps_per_min": None, "step_length_m": None, "error_cadence": None,
+           "error_step_length_m": None, "refused": ""}
+    try:
+        ip = library.interpolate(c, s, method="original", allow_extrapolation=True)
+    except (ControlParameterError, ValueError) as e:
+        out["refused"] = str(e)
+        return out
+    res = InProcessRunner(dataclasses.replace(ParameterSet.reference(), control=ip.parameters)).run(duration_s)
+    sm = res.summary()
+    fin = lambda x: float(x) if x is not None and math.isfinite(x) else None  # noqa: E731
+    out.update(fell=bool(res.fell), fall_time_s=float(res.fall_time_s) if res.fell else None,
+               cadence_steps_per_min=fin(sm["cadence_steps_per_min"]), step_length_m=fin(sm["step_length_m"]))
+    if not res.fell and out["cadence_steps_per_min"] is not None and out["step_length_m"] is not None:
+        out["error_cadence"] = out["cadence_steps_per_min"] - c
+        out["error_step_length_m"] = out["step_length_m"] - s
+    return out
+
+
+def summarize(results: list[dict]) -> dict:
+    """Stable count, and mean +- SD of the absolute errors of the stable walks (the paper's form)."""
+    ok = [r for r in results if r["fell"] is False]
+    err_c = [abs(r["error_cadence"]) for r in ok if r["error_cadence"] is not None]
+    err_s = [abs(r["error_step_length_m"]) for r in ok if r["error_step_length_m"] is not None]
+    stat = lambda x: (statistics.fmean(x), statistics.pstdev(x)) if x else (None, None)  # noqa: E731
+    return {"targets": len(results), "stable": len(ok), "refused": sum(bool(r["refused"]) for r in results),
+            "abs_error_cadence_mean_sd": stat(err_c), "abs_error_step_length_m_mean_sd": stat(err_s)}
+
+
+def run(library: str, grid: str, duration_s: float, out: str | None, workers: int | None) -> dict:
+    from ..inprocess import usable_cpus
+    from .transfer import TransferInputError, check_duration, load
+
+    try:
+        name, lib = load(library)
+        duration_s = check_duration(duration_s)
+    except TransferInputError as e:
+        raise GeneralizationInputError(str(e)) from None
+    pts = targets(grid)
+    t0 = time.monotonic()
+    jobs = [(k + 1, p, lib, duration_s) for k, p in enumerate(pts)]
+    results = map_jobs(_walk, jobs, max(1, min(workers or usable_cpus(), len(jobs))))
+    s = summarize(results)
+    folder = pathlib.Path(out) if out else pathlib.Path("out") / "experiments" / f"generalization-{grid}-{name}"
+    folder.mkdir(parents=True, exist_ok=True)
+    with (folder / "generalization.csv").open("w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(COLUMNS)
+        for r in results:
+            w.writerow(["" if r[c] is None else r[c] for c in COLUMNS])
+    _plot(results, folder / "generalization.png", f"{name}, {grid} grid: {s['stable']} of {s['targets']} stable")
+    ec, es = s["abs_error_cadence_mean_sd"], s["abs_error_step_length_m_mean_sd"]
+    err = (f"; errors {es[0]:.4f} +- {es[1]:.4f} m and {ec[0]:.2f} +- {ec[1]:.2f} steps/min" if ec[0] is not None
+           else "")
+    s["line"] = (f"generalization {name}, {grid} grid: {s['stable']} of {s['targets']} stable over {duration_s:g} s"
+                 f"{err}; paper: {PAPER[grid]}; wall {time.monotonic() - t0:.0f} s")
+    s.update(library=name, grid=grid, duration_s=duration_s)
+    (folder / "summary.json").write_text(json.dumps(s, indent=1))
+    s["out"] = str(folder)
+    return s
+
+
+def _plot(results: list[dict], path: pathlib.Path, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for r in results:
+        c, s = r["cadence_target"], r["step_length_target"]
+        if r["fell"] is False:
+            ax.plot(c, s, "o", mfc="none", mec="tab:blue")
+            if r["cadence_steps_per_min"] is not None:
+                ax.annotate("", (r["cadence_steps_per_min"], r["step_length_m"]), (c, s),
+                            arrowprops={"arrowstyle": "->", "color": "tab:blue", "lw": 0.8})
+        else:
+            ax.plot(c, s, "x", color="tab:red")
+    ax.set_xlabel("cadence [steps/min]")
+    ax.set_ylabel("step length [m]")
+    ax.set_title(f"{title} (o stable: target -> realized; x fell or refused)", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def add_arguments(p) -> None:
+    p.add_argument("--grid", default="coarse", help=f"{' or '.join(GRIDS)} (default coarse, the paper's 19 targets)")
+    p.add_argument("--library", default="original", help="'original' or the path of a library CSV")
+    p.add_argument("--duration", type=float, default=20.0, help="seconds a walk must last to count as stable")
+    p.add_argument("--out", default=None)
+    p.add_argument("--workers", type=int, default=None)
+
+
+def main(args) -> int:
+    try:
+        s = run(args.library, args.grid, args.duration, args.out, args.workers)
+    except GeneralizationInputError as e:
+        print(f"flexgait experiment generalization: {e}", file=sys.stderr)
+        return 2
+    print(f"wrote {s['out']}/generalization.csv, generalization.png, summary.json")
+    print(s["line"])
+    return 0

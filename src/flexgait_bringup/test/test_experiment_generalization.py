@@ -1,0 +1,50 @@
+"""`flexgait experiment generalization`: its lattice, success rule and error bookkeeping."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from flexgait_bringup.experiments.generalization import GeneralizationInputError, summarize, targets
+
+
+def test_the_coarse_lattice_is_the_papers_19_points_inside_the_widened_region():
+    pts = targets("coarse")
+    assert len(pts) == 19
+    # the widened intervals: cadence 91-135 +- 4.4, step length 0.625-0.925 +- 0.03, speed 1.105-1.80 +- 0.0695
+    for c, s in pts:
+        assert 86.6 - 1e-9 <= c <= 139.4 + 1e-9 and 0.595 - 1e-9 <= s <= 0.955 + 1e-9
+        assert 1.0355 - 1e-9 <= c * s / 60 <= 1.8695 + 1e-9
+    assert (86.6, 0.775) in [(round(c, 4), round(s, 4)) for c, s in pts]      # a corner of the cadence range
+    assert len(targets("fine")) == 329
+    with pytest.raises(GeneralizationInputError, match="allowed coarse, fine"):
+        targets("340")
+
+
+def test_success_and_errors_are_counted_as_the_paper_does():
+    # two stable walks with errors (+1, -0.02) and (-3, +0.04), one fall, one refused target:
+    # 2 stable; |errors| mean 2 +- 1 steps/min and 0.03 +- 0.01 m (population SD)
+    base = {"fall_time_s": None, "cadence_steps_per_min": 0.0, "step_length_m": 0.0, "refused": ""}
+    rs = [dict(base, fell=False, error_cadence=1.0, error_step_length_m=-0.02),
+          dict(base, fell=False, error_cadence=-3.0, error_step_length_m=0.04),
+          dict(base, fell=True, fall_time_s=2.0, error_cadence=None, error_step_length_m=None),
+          dict(base, fell=None, error_cadence=None, error_step_length_m=None, refused="outside")]
+    s = summarize(rs)
+    assert (s["targets"], s["stable"], s["refused"]) == (4, 2, 1)
+    assert s["abs_error_cadence_mean_sd"] == pytest.approx((2.0, 1.0))
+    assert s["abs_error_step_length_m_mean_sd"] == pytest.approx((0.03, 0.01))
+
+
+def test_the_command_walks_the_coarse_grid_and_writes_its_results(tmp_path):
+    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "experiment", "generalization", "--grid", "coarse",
+           "--duration", "0.5", "--out", str(tmp_path)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["targets"] == 19 and 0 <= s["stable"] <= 19 and "of 19 stable" in p.stdout
+    assert (tmp_path / "generalization.csv").read_text().count("\n") == 20
+    bad = subprocess.run(cmd[:-2] + ["--duration", "-5", "--out", str(tmp_path / "x")], capture_output=True,
+                         text=True, timeout=120)
+    assert bad.returncode == 2 and "--duration -5" in bad.stderr and not (tmp_path / "x").exists()
