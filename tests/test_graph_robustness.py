@@ -125,7 +125,9 @@ def test_a_killed_node_is_reported_within_two_seconds(tmp_path, victim):
     logs = bag / "logs"
 
     def running_pid(name):
-        out = subprocess.run(["pgrep", "-f", f"lib/{exes[name]} "], capture_output=True, text=True).stdout.split()
+        # this walk's own node only (-P: a child of its launcher), never another run's on the machine
+        out = subprocess.run(["pgrep", "-P", str(walk.pid), "-f", f"lib/{exes[name]} "], capture_output=True,
+                             text=True).stdout.split()
         pids = [int(p) for p in out if int(p) != os.getpid()]
         return pids[0] if pids else None
 
