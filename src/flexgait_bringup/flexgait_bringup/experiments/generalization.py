@@ -21,12 +21,11 @@ import json
 import math
 import pathlib
 import statistics
-import sys
 import time
 
 import numpy as np
 
-from . import map_jobs
+from . import map_jobs, report
 
 GRIDS = {"coarse": 5, "fine": 20}
 MARGIN = 0.10
@@ -162,11 +161,4 @@ def add_arguments(p) -> None:
 
 
 def main(args) -> int:
-    try:
-        s = run(args.library, args.grid, args.duration, args.out, args.workers)
-    except GeneralizationInputError as e:
-        print(f"flexgait experiment generalization: {e}", file=sys.stderr)
-        return 2
-    print(f"wrote {s['out']}/generalization.csv, generalization.png, summary.json")
-    print(s["line"])
-    return 0
+    return report("generalization", lambda: run(args.library, args.grid, args.duration, args.out, args.workers), GeneralizationInputError, ("generalization.csv", "generalization.png", "summary.json"))

@@ -15,9 +15,10 @@ from __future__ import annotations
 import csv
 import json
 import pathlib
-import sys
 
 import numpy as np
+
+from . import report
 
 NORMALIZATIONS = ("raw", "range", "zscore")
 PAPER = {"two_components_below": 0.65, "four_components_above": 0.90}
@@ -118,11 +119,4 @@ def add_arguments(p) -> None:
 
 
 def main(args) -> int:
-    try:
-        s = run(args.library, args.normalize, args.out)
-    except PcaInputError as e:
-        print(f"flexgait experiment pca: {e}", file=sys.stderr)
-        return 2
-    print(f"wrote {s['out']}/pca.csv, pca.png, summary.json")
-    print(s["line"])
-    return 0
+    return report("pca", lambda: run(args.library, args.normalize, args.out), PcaInputError, ("pca.csv", "pca.png", "summary.json"))
