@@ -3,6 +3,7 @@
   flexgait experiment transfer [--library original|FILE] [--rows 1,5,7-9] [--duration 20]
                                [--out DIR] [--workers N]
   flexgait experiment generalization [--grid coarse|fine] [--library original|FILE] [--duration 20]
+  flexgait experiment transitions [--library original|FILE] [--segment 20]
   flexgait experiment pca [--library original|FILE] [--normalize raw|range|zscore|all] [--out DIR]
 
 Each sub-command is a module ``flexgait_bringup.experiments.<module>`` with
@@ -18,6 +19,7 @@ EXPERIMENTS = {
     "transfer": ("transfer", "walk each basis gait of a gait library on this body; CSV, figure and summary"),
     "generalization": ("generalization", "walk interpolated gaits on the paper's lattice over the human region "
                        "(figs. 3-4): stable count and errors"),
+    "transitions": ("transitions", "six paths of seven gaits switched in real time (figs. 5-6): falls and errors"),
     "pca": ("pca", "explained variance of a gait library's control parameters per principal component (fig. 8)"),
 }
 

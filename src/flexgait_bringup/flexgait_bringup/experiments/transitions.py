@@ -1,0 +1,166 @@
+"""Transitions: walk paths of gaits switched in real time (paper 3.4, figs. 5-6).
+
+    flexgait experiment transitions --library original [--segment 20] [--out DIR] [--workers N]
+
+Six paths of seven target gaits each, ``segment_s`` per gait (the paper: 20 s, 140 s a path),
+switched irrespective of the gait phase by the planner's scheduled commands; the first gait walks
+from rest with its interpolated initial speed, later ones keep the running gait (v_init acts at
+t = 0 only). Three paths change speed at a constant cadence/step-length ratio (the ratios of the
+human region's centre and of its two quarter points along its cadence range), three keep a constant speed
+(the region's centre speed and the two quarter speeds) while the ratio changes. Each path runs
+through the part of its line inside the library's covered region, seven evenly spaced targets.
+The paper shows its paths only in figures; these are this project's, by that rule. Control
+parameters: the library's five-nearest-neighbour combination (method ``original``) on the
+reference spinal parameters and gains. Per segment: the realized gait over its last 10 s against
+the target; a path that falls ends there. In-process only for now (the graph runner gives the
+same bits on the same schedule: tests/test_graph_delays_determinism.py).
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import pathlib
+import time
+
+import numpy as np
+
+from . import map_jobs, report
+
+N_PATHS, N_GAITS = 6, 7
+COLUMNS = ("path", "kind", "segment", "t_start_s", "cadence_target", "step_length_target", "fell", "fall_time_s",
+           "cadence_steps_per_min", "step_length_m", "error_cadence", "error_step_length_m")
+PAPER = "six paths, no falls; mean (max) error 0.53 (4.60) cm and 0.25 (1.08) steps/min"
+
+
+class TransitionsInputError(ValueError):
+    """A refused argument; the message names what was wrong and what is allowed."""
+
+
+def paths(library) -> list[dict]:
+    """The six paths: ``{"kind", "targets": [(cadence, step length), ...] x 7}`` inside ``library``."""
+    from flexgait_supraspinal.gait_region import HUMAN_CADENCE_STEPS_PER_MIN, HUMAN_STEP_LENGTH_M
+
+    (c0, c1), (s0, s1) = HUMAN_CADENCE_STEPS_PER_MIN, HUMAN_STEP_LENGTH_M
+    cm, sm = (c0 + c1) / 2, (s0 + s1) / 2
+    out = []
+    # constant ratio r = c / s (speed changes): c = r s over the step lengths
+    for c_ref in (cm - (c1 - c0) / 4, cm, cm + (c1 - c0) / 4):
+        r = c_ref / sm
+        line = [(r * s, s) for s in np.linspace(s0 - 0.2, s1 + 0.2, 400)]
+        out.append({"kind": f"ratio {r:.1f} steps/min per m", "targets": _inside(library, line)})
+    # constant speed v = c s / 60 (ratio changes): s = 60 v / c over the cadences
+    for v in (cm * sm / 60 * f for f in (0.85, 1.0, 1.15)):
+        line = [(c, 60 * v / c) for c in np.linspace(c0 - 20, c1 + 20, 400)]
+        out.append({"kind": f"speed {v:.2f} m/s", "targets": _inside(library, line)})
+    return out
+
+
+def _inside(library, line) -> list[tuple[float, float]]:
+    """Seven evenly spaced points of the longest run of ``line`` inside the library's cover."""
+    inside = [library.covers(c, s) for c, s in line]
+    best, cur = (0, -1), None
+    for i, ok in enumerate(inside + [False]):
+        if ok and cur is None:
+            cur = i
+        elif not ok and cur is not None:
+            if i - 1 - cur > best[1] - best[0]:
+                best = (cur, i - 1)
+            cur = None
+    if best[1] < best[0] + 1:
+        raise TransitionsInputError(f"library {library.name}: a transition path has no stretch inside the "
+                                    f"library's covered region")
+    pts = np.array(line[best[0]:best[1] + 1])
+    idx = np.linspace(0, len(pts) - 1, N_GAITS).round().astype(int)
+    return [(float(c), float(s)) for c, s in pts[idx]]
+
+
+def _walk(job) -> list[dict]:
+    """One path in one run (in a worker process): the segments' rows."""
+    import dataclasses
+
+    from ..inprocess import InProcessRunner, ScheduledCommand
+    from ..parameter_set import ParameterSet
+
+    k, path, library, seg_s = job
+    ctrl = [library.interpolate(c, s, method="original", allow_extrapolation=True).parameters
+            for c, s in path["targets"]]
+    v0 = ctrl[0].initial_speed_m_s
+    ps = dataclasses.replace(ParameterSet.reference(), control=ctrl[0])
+    sched = [ScheduledCommand(i * seg_s, cp.replace(initial_speed_m_s=v0), f"gait {i + 1}")
+             for i, cp in enumerate(ctrl) if i > 0]
+    r = InProcessRunner(ps)
+    res = r.run(seg_s * len(ctrl), sched)
+    rows = []
+    for i, (c, s) in enumerate(path["targets"]):
+        t0, t1 = i * seg_s, (i + 1) * seg_s
+        row = {"path": k, "kind": path["kind"], "segment": i + 1, "t_start_s": t0, "cadence_target": c,
+               "step_length_target": s, "fell": bool(res.fell and res.fall_time_s <= t1),
+               "fall_time_s": float(res.fall_time_s) if res.fell else None, "cadence_steps_per_min": None,
+               "step_length_m": None, "error_cadence": None, "error_step_length_m": None}
+        if not res.fell or res.fall_time_s > t1:
+            w = res.measures.window_stats(max(t0, t1 - 10.0), t1)
+            if math.isfinite(w["cadence_steps_per_min"]) and math.isfinite(w["step_length_m"]):
+                row.update(cadence_steps_per_min=w["cadence_steps_per_min"], step_length_m=w["step_length_m"],
+                           error_cadence=w["cadence_steps_per_min"] - c, error_step_length_m=w["step_length_m"] - s)
+        rows.append(row)
+        if row["fell"]:
+            break
+    return rows
+
+
+def summarize(rows: list[dict]) -> dict:
+    """Falls per path, and the mean (max) absolute errors of the measured segments, as the paper."""
+    paths_fell = sorted({r["path"] for r in rows if r["fell"]})
+    ec = [abs(r["error_cadence"]) for r in rows if r["error_cadence"] is not None]
+    es = [abs(r["error_step_length_m"]) for r in rows if r["error_step_length_m"] is not None]
+    m = lambda x: (float(np.mean(x)), float(np.max(x))) if x else (None, None)  # noqa: E731
+    return {"paths": len({r["path"] for r in rows}), "paths_fell": paths_fell, "segments_measured": len(ec),
+            "abs_error_cadence_mean_max": m(ec), "abs_error_step_length_m_mean_max": m(es)}
+
+
+def run(library: str, segment_s: float, out: str | None, workers: int | None) -> dict:
+    from ..inprocess import usable_cpus
+    from .transfer import TransferInputError, load
+
+    if not (isinstance(segment_s, (int, float)) and math.isfinite(segment_s) and segment_s > 0):
+        raise TransitionsInputError(f"--segment {segment_s}: not allowed; expected a finite positive number of "
+                                    f"seconds per gait (the paper: 20)")
+    try:
+        name, lib = load(library)
+    except TransferInputError as e:
+        raise TransitionsInputError(str(e)) from None
+    ps_ = paths(lib)
+    t0 = time.monotonic()
+    jobs = [(k + 1, p, lib, segment_s) for k, p in enumerate(ps_)]
+    rows = [r for path_rows in map_jobs(_walk, jobs, max(1, min(workers or usable_cpus(), len(jobs))))
+            for r in path_rows]
+    s = summarize(rows)
+    folder = pathlib.Path(out) if out else pathlib.Path("out") / "experiments" / f"transitions-{name}"
+    folder.mkdir(parents=True, exist_ok=True)
+    with (folder / "transitions.csv").open("w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(COLUMNS)
+        for r in rows:
+            w.writerow(["" if r[c] is None else r[c] for c in COLUMNS])
+    ec, es = s["abs_error_cadence_mean_max"], s["abs_error_step_length_m_mean_max"]
+    err = (f"; mean (max) error {es[0] * 100:.2f} ({es[1] * 100:.2f}) cm and {ec[0]:.2f} ({ec[1]:.2f}) steps/min "
+           f"over {s['segments_measured']} segments" if ec[0] is not None else "")
+    s["line"] = (f"transitions {name}: {s['paths'] - len(s['paths_fell'])} of {s['paths']} paths without a fall"
+                 f"{err}; paper: {PAPER}; wall {time.monotonic() - t0:.0f} s")
+    s.update(library=name, segment_s=segment_s, targets=[p["targets"] for p in ps_], kinds=[p["kind"] for p in ps_])
+    (folder / "summary.json").write_text(json.dumps(s, indent=1))
+    s["out"] = str(folder)
+    return s
+
+
+def add_arguments(p) -> None:
+    p.add_argument("--library", default="original", help="'original' or the path of a library CSV")
+    p.add_argument("--segment", type=float, default=20.0, help="seconds per gait (the paper: 20)")
+    p.add_argument("--out", default=None)
+    p.add_argument("--workers", type=int, default=None)
+
+
+def main(args) -> int:
+    return report("transitions", lambda: run(args.library, args.segment, args.out, args.workers),
+                  TransitionsInputError, ("transitions.csv", "summary.json"))

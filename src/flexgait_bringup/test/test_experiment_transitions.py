@@ -1,0 +1,55 @@
+"""`flexgait experiment transitions`: its paths, per-segment bookkeeping and summary."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from flexgait_bringup.experiments.transitions import paths, summarize
+from flexgait_supraspinal.library import load_library
+
+
+def test_six_paths_of_seven_covered_targets_three_at_a_ratio_three_at_a_speed():
+    lib = load_library()
+    ps = paths(lib)
+    assert len(ps) == 6 and all(len(p["targets"]) == 7 for p in ps)
+    for p in ps:
+        assert all(lib.covers(c, s) for c, s in p["targets"])
+    for p in ps[:3]:            # cadence / step length constant, speed rising
+        r = [c / s for c, s in p["targets"]]
+        assert max(r) - min(r) < 1e-9 * max(r)
+        v = [c * s for c, s in p["targets"]]
+        assert v == sorted(v) and v[-1] > v[0]
+    for p in ps[3:]:            # speed constant, the ratio changing
+        v = [c * s / 60 for c, s in p["targets"]]
+        assert max(v) - min(v) < 1e-9
+        r = [c / s for c, s in p["targets"]]
+        assert r[-1] > r[0]
+
+
+def test_the_summary_counts_falls_per_path_and_the_papers_mean_and_max_errors():
+    # path 1: two segments with errors (+1 steps/min, -0.01 m) and (-2, +0.03); path 2 falls in
+    # its first segment: 1 of 2 paths fell; mean (max) |error| 1.5 (2) steps/min, 0.02 (0.03) m
+    rows = [{"path": 1, "fell": False, "error_cadence": 1.0, "error_step_length_m": -0.01},
+            {"path": 1, "fell": False, "error_cadence": -2.0, "error_step_length_m": 0.03},
+            {"path": 2, "fell": True, "error_cadence": None, "error_step_length_m": None}]
+    s = summarize(rows)
+    assert s["paths"] == 2 and s["paths_fell"] == [2] and s["segments_measured"] == 2
+    assert s["abs_error_cadence_mean_max"] == pytest.approx((1.5, 2.0))
+    assert s["abs_error_step_length_m_mean_max"] == pytest.approx((0.02, 0.03))
+
+
+def test_the_command_walks_the_paths_and_writes_its_results(tmp_path):
+    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "experiment", "transitions", "--segment", "0.5",
+           "--workers", "1", "--out", str(tmp_path)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["paths"] == 6 and len(s["targets"]) == 6 and "paths without a fall" in p.stdout
+    lines = (tmp_path / "transitions.csv").read_text().splitlines()
+    assert lines[0].startswith("path,kind,segment") and len(lines) >= 7      # at least one segment a path
+    bad = subprocess.run(cmd[:-2] + ["--segment", "nan", "--out", str(tmp_path / "x")], capture_output=True,
+                         text=True, timeout=120)
+    assert bad.returncode == 2 and "--segment nan" in bad.stderr and not (tmp_path / "x").exists()
