@@ -4,6 +4,7 @@
                                [--out DIR] [--workers N]
   flexgait experiment generalization [--grid coarse|fine] [--library original|FILE] [--duration 20]
   flexgait experiment transitions [--library original|FILE] [--segment 20]
+  flexgait experiment random-transitions [--library original|FILE] [--walks 12] [--duration 120]
   flexgait experiment pca [--library original|FILE] [--normalize raw|range|zscore|all] [--out DIR]
 
 Each sub-command is a module ``flexgait_bringup.experiments.<module>`` with
@@ -20,6 +21,8 @@ EXPERIMENTS = {
     "generalization": ("generalization", "walk interpolated gaits on the paper's lattice over the human region "
                        "(figs. 3-4): stable count and errors"),
     "transitions": ("transitions", "six paths of seven gaits switched in real time (figs. 5-6): falls and errors"),
+    "random-transitions": ("random_transitions", "random gait jumps every 20 s within +-1 ... +-10 (fig. 7): "
+                           "success rate per interval"),
     "pca": ("pca", "explained variance of a gait library's control parameters per principal component (fig. 8)"),
 }
 

@@ -1,0 +1,134 @@
+"""Random transitions: how far the gait can jump at once (paper 3.4, fig. 7).
+
+    flexgait experiment random-transitions --library original [--walks 12] [--duration 120]
+                                           [--seed 7] [--out DIR] [--workers N]
+
+Walks of up to ``duration_s`` from three start points of similar speed (the library's three basis
+points nearest its median speed), a new target every 20 s drawn uniformly from +-I steps/min and
++-I cm around the current target, for I = 1, 3, 5, 7.5, 10 (the paper's five intervals), control
+parameters by the library's five-nearest-neighbour combination. A draw outside the library's
+covered region is drawn again (up to 1000 times, then the walk is refused). ``walks`` per start
+and interval (the paper: 180 walks in all, 12 per start and interval). Success: the whole
+duration without a fall. Each walk has its own seed from (seed, interval, start, walk), so every
+walk is reproducible alone.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import pathlib
+import time
+
+import numpy as np
+
+from . import map_jobs, report
+
+INTERVALS = (1.0, 3.0, 5.0, 7.5, 10.0)      # steps/min and cm
+SEGMENT_S = 20.0
+COLUMNS = ("interval", "start_row", "walk", "seed", "fell", "fall_time_s", "switches", "targets")
+
+
+class RandomTransitionsInputError(ValueError):
+    """A refused argument; the message names what was wrong and what is allowed."""
+
+
+def start_rows(library) -> list[int]:
+    """The three 0-based rows whose speed (cadence x step length / 60) is nearest the median."""
+    v = library.gait[:, 0] * library.gait[:, 1] / 60.0
+    return [int(i) for i in np.argsort(np.abs(v - np.median(v)), kind="stable")[:3]]
+
+
+def schedule(library, start: int, interval: float, n_switches: int, seed: int) -> list[tuple[float, float]]:
+    """The targets after the start gait: each drawn around the previous within +-interval."""
+    rng = np.random.default_rng(seed)
+    c, s = (float(x) for x in library.gait[start])
+    out = []
+    for _ in range(n_switches):
+        for _try in range(1000):
+            c2 = c + rng.uniform(-interval, interval)
+            s2 = s + rng.uniform(-interval, interval) / 100.0
+            if library.covers(c2, s2):
+                break
+        else:
+            raise RandomTransitionsInputError(f"no target within +-{interval:g} of ({c:.1f}, {s:.3f}) inside the "
+                                              f"library's covered region in 1000 draws")
+        c, s = c2, s2
+        out.append((c, s))
+    return out
+
+
+def _walk(job) -> dict:
+    import dataclasses
+
+    from ..inprocess import InProcessRunner, ScheduledCommand
+    from ..parameter_set import ParameterSet
+
+    interval, start, k, seed, library, duration_s = job
+    n = max(0, int(math.ceil(duration_s / SEGMENT_S)) - 1)
+    targets = schedule(library, start, interval, n, seed)
+    cp0 = library.points[start].parameters
+    sched = [ScheduledCommand((i + 1) * SEGMENT_S, library.interpolate(c, s, method="original").parameters.replace(
+        initial_speed_m_s=cp0.initial_speed_m_s), f"target {i + 1}") for i, (c, s) in enumerate(targets)]
+    res = InProcessRunner(dataclasses.replace(ParameterSet.reference(), control=cp0)).run(duration_s, sched)
+    return {"interval": interval, "start_row": start + 1, "walk": k, "seed": seed, "fell": bool(res.fell),
+            "fall_time_s": float(res.fall_time_s) if res.fell else None, "switches": len(res.applied),
+            "targets": json.dumps([[round(c, 4), round(s, 5)] for c, s in targets])}
+
+
+def summarize(rows: list[dict]) -> dict:
+    """Success rate per interval."""
+    by = {}
+    for r in rows:
+        by.setdefault(r["interval"], []).append(not r["fell"])
+    return {"walks": len(rows), "success_rate": {f"{i:g}": sum(v) / len(v) for i, v in sorted(by.items())},
+            "successes": {f"{i:g}": sum(v) for i, v in sorted(by.items())}}
+
+
+def run(library: str, walks: int, duration_s: float, seed: int, out: str | None, workers: int | None) -> dict:
+    from ..inprocess import usable_cpus
+    from .transfer import TransferInputError, check_duration, load
+
+    if isinstance(walks, bool) or not isinstance(walks, int) or walks < 1:
+        raise RandomTransitionsInputError(f"--walks {walks}: not allowed; expected a whole number >= 1 per start "
+                                          f"and interval (the paper: 12)")
+    try:
+        name, lib = load(library)
+        duration_s = check_duration(duration_s)
+    except TransferInputError as e:
+        raise RandomTransitionsInputError(str(e)) from None
+    starts = start_rows(lib)
+    jobs = [(iv, st, k, int(np.random.SeedSequence([seed, int(iv * 10), st, k]).generate_state(1)[0]), lib,
+             duration_s) for iv in INTERVALS for st in starts for k in range(walks)]
+    t0 = time.monotonic()
+    rows = map_jobs(_walk, jobs, max(1, min(workers or usable_cpus(), len(jobs))))
+    s = summarize(rows)
+    folder = pathlib.Path(out) if out else pathlib.Path("out") / "experiments" / f"random-transitions-{name}"
+    folder.mkdir(parents=True, exist_ok=True)
+    with (folder / "random_transitions.csv").open("w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(COLUMNS)
+        for r in rows:
+            w.writerow(["" if r[c] is None else r[c] for c in COLUMNS])
+    rates = ", ".join(f"+-{i}: {s['successes'][i]}/{len(starts) * walks}" for i in s["success_rate"])
+    s["line"] = (f"random transitions {name}: walks lasting {duration_s:g} s per interval {rates}; paper: success "
+                 f"falls as the interval grows (fig. 7); wall {time.monotonic() - t0:.0f} s")
+    s.update(library=name, start_rows=[x + 1 for x in starts], duration_s=duration_s, seed=seed)
+    (folder / "summary.json").write_text(json.dumps(s, indent=1))
+    s["out"] = str(folder)
+    return s
+
+
+def add_arguments(p) -> None:
+    p.add_argument("--library", default="original", help="'original' or the path of a library CSV")
+    p.add_argument("--walks", type=int, default=12, help="walks per start point and interval (the paper: 12)")
+    p.add_argument("--duration", type=float, default=120.0, help="seconds a walk must last (the paper: 120)")
+    p.add_argument("--seed", type=int, default=7)
+    p.add_argument("--out", default=None)
+    p.add_argument("--workers", type=int, default=None)
+
+
+def main(args) -> int:
+    return report("random-transitions", lambda: run(args.library, args.walks, args.duration, args.seed, args.out,
+                                                    args.workers),
+                  RandomTransitionsInputError, ("random_transitions.csv", "summary.json"))

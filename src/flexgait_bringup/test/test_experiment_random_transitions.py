@@ -1,0 +1,61 @@
+"""`flexgait experiment random-transitions`: start points, target draws and success counting."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from flexgait_bringup.experiments.random_transitions import (RandomTransitionsInputError, schedule, start_rows,
+                                                             summarize)
+from flexgait_supraspinal.library import load_library
+
+
+def test_start_points_are_the_three_nearest_the_median_speed():
+    lib = load_library()
+    rows = start_rows(lib)
+    v = lib.gait[:, 0] * lib.gait[:, 1] / 60
+    dist = np.abs(v - np.median(v))
+    assert len(set(rows)) == 3 and max(dist[rows]) <= np.sort(dist)[2] + 1e-12
+
+
+@pytest.mark.parametrize("interval", [1.0, 10.0])
+def test_each_target_lies_within_the_interval_of_the_previous_and_inside_the_cover(interval):
+    lib = load_library()
+    start = start_rows(lib)[0]
+    t = schedule(lib, start, interval, 5, seed=3)
+    prev = tuple(lib.gait[start])
+    for c, s in t:
+        assert abs(c - prev[0]) <= interval and abs(s - prev[1]) <= interval / 100 + 1e-12
+        assert lib.covers(c, s)
+        prev = (c, s)
+    assert schedule(lib, start, interval, 5, seed=3) == t          # a seed gives the same walk
+    assert schedule(lib, start, interval, 5, seed=4) != t
+
+
+def test_success_is_counted_per_interval():
+    rows = [{"interval": 1.0, "fell": False}, {"interval": 1.0, "fell": True}, {"interval": 10.0, "fell": True}]
+    s = summarize(rows)
+    assert s["walks"] == 3 and s["success_rate"] == {"1": 0.5, "10": 0.0} and s["successes"] == {"1": 1, "10": 0}
+
+
+def test_the_command_runs_and_refuses_bad_counts(tmp_path):
+    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "experiment", "random-transitions", "--walks", "1",
+           "--duration", "1", "--workers", "1", "--out", str(tmp_path)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["walks"] == 15 and set(s["success_rate"]) == {"1", "3", "5", "7.5", "10"}
+    bad = subprocess.run(cmd[:5] + ["--walks", "0", "--out", str(tmp_path / "x")], capture_output=True, text=True,
+                         timeout=120)
+    assert bad.returncode == 2 and "--walks 0" in bad.stderr and not (tmp_path / "x").exists()
+    with pytest.raises(RandomTransitionsInputError, match="1000 draws"):
+        # a one-point library covers nothing around its point: no draw can land inside
+        class Tiny:
+            gait = np.array([[100.0, 0.7]])
+
+            def covers(self, c, s):
+                return False
+        schedule(Tiny(), 0, 1.0, 1, seed=0)
