@@ -5,6 +5,7 @@
   flexgait experiment generalization [--grid coarse|fine] [--library original|FILE] [--duration 20]
   flexgait experiment transitions [--library original|FILE] [--segment 20]
   flexgait experiment random-transitions [--library original|FILE] [--walks 12] [--duration 120]
+  flexgait experiment report [--from out/experiments] [--out FILE]
   flexgait experiment pca [--library original|FILE] [--normalize raw|range|zscore|all] [--out DIR]
 
 Each sub-command is a module ``flexgait_bringup.experiments.<module>`` with
@@ -23,6 +24,7 @@ EXPERIMENTS = {
     "transitions": ("transitions", "six paths of seven gaits switched in real time (figs. 5-6): falls and errors"),
     "random-transitions": ("random_transitions", "random gait jumps every 20 s within +-1 ... +-10 (fig. 7): "
                            "success rate per interval"),
+    "report": ("paper_report", "one markdown table of the experiments' results beside the paper's"),
     "pca": ("pca", "explained variance of a gait library's control parameters per principal component (fig. 8)"),
 }
 

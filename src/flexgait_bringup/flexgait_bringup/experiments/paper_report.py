@@ -1,0 +1,103 @@
+"""Report: the experiments' results beside the paper's, in one markdown file.
+
+    flexgait experiment report [--from out/experiments] [--out out/experiments/report.md]
+
+Reads the ``summary.json`` that each experiment wrote under ``--from`` (one folder per run,
+``<experiment>-<...>``), and writes a table with each run's one-line result, the paper's number,
+the figure where there is one, and the command that reproduces it, with the code version.
+"""
+from __future__ import annotations
+
+import json
+import pathlib
+import subprocess
+
+from . import report as _report   # the sub-commands' common ending
+
+PAPER = {
+    "transfer": "the original model: every basis point walks >= 100 s at its recorded gait",
+    "generalization": "coarse: 12 of 19 stable; fine: 179 of 340, errors 0.0297 +- 0.0520 m, 0.96 +- 1.76 steps/min",
+    "transitions": "six paths, no falls; mean (max) error 0.53 (4.60) cm, 0.25 (1.08) steps/min",
+    "random-transitions": "success falls as the interval grows (fig. 7)",
+    "pca": "two components below 65 %, four above 90 %",
+}
+COMMANDS = {
+    "transfer": "flexgait experiment transfer --library {library}",
+    "generalization": "flexgait experiment generalization --grid {grid} --library {library}",
+    "transitions": "flexgait experiment transitions --library {library}",
+    "random-transitions": "flexgait experiment random-transitions --library {library}",
+    "pca": "flexgait experiment pca --library {library}",
+}
+
+
+class ReportInputError(ValueError):
+    """A refused argument; the message names what was wrong and what is allowed."""
+
+
+def _kind(folder: str) -> str | None:
+    for k in sorted(PAPER, key=len, reverse=True):          # random-transitions before transitions
+        if folder.startswith(k + "-"):
+            return k
+    return None
+
+
+def collect(root: pathlib.Path) -> list[dict]:
+    """One entry per experiment folder under ``root`` with a readable summary.json, by kind and name."""
+    if not root.is_dir():
+        raise ReportInputError(f"--from {root}: no such folder; run an experiment first (they write under "
+                               f"out/experiments/ by default)")
+    out = []
+    for d in sorted(p for p in root.iterdir() if p.is_dir()):
+        kind = _kind(d.name)
+        f = d / "summary.json"
+        if kind is None or not f.is_file():
+            continue
+        try:
+            s = json.loads(f.read_text())
+        except (OSError, ValueError) as e:
+            out.append({"kind": kind, "folder": d.name, "line": f"unreadable summary.json: {e}", "summary": {}})
+            continue
+        line = s.get("line") or s.get("summary_line") or ""
+        out.append({"kind": kind, "folder": d.name, "line": line, "summary": s,
+                    "figure": next((str(p.name) for p in sorted(d.glob("*.png"))), None)})
+    return out
+
+
+def write(entries: list[dict], path: pathlib.Path, version: str) -> pathlib.Path:
+    lines = ["# flexgait experiments against the paper", "",
+             f"Code version `{version}`. Ramadan, Meischein & Reimann (2022), doi:10.3389/fbioe.2022.959357.", "",
+             "| experiment | run | result here | the paper | figure | to reproduce |", "|---|---|---|---|---|---|"]
+    for e in entries:
+        s = e["summary"]
+        lib = s.get("library", "original")
+        cmd = COMMANDS[e["kind"]].format(library=lib, grid=s.get("grid", "coarse"))
+        fig = f"![]({e['folder']}/{e['figure']})" if e.get("figure") else ""
+        lines.append(f"| {e['kind']} | {e['folder']} | {e['line'].replace('|', '/')} | {PAPER[e['kind']]} | {fig} | "
+                     f"`{cmd}` |")
+    if not entries:
+        lines.append("| (no experiment results found) | | | | | |")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def run(source: str, out: str | None) -> dict:
+    root = pathlib.Path(source)
+    entries = collect(root)
+    path = pathlib.Path(out) if out else root / "report.md"
+    try:
+        version = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True,
+                                 timeout=10).stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        version = "unknown"
+    write(entries, path, version)
+    return {"out": str(path.parent), "line": f"report: {len(entries)} experiment runs in {path}", "entries": len(entries)}
+
+
+def add_arguments(p) -> None:
+    p.add_argument("--from", dest="source", default="out/experiments", help="where the experiments wrote their runs")
+    p.add_argument("--out", default=None, help="the report's path (default <from>/report.md)")
+
+
+def main(args) -> int:
+    return _report("report", lambda: run(args.source, args.out), ReportInputError, ("report.md",))
