@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import concurrent.futures as cf
+import csv
+import pathlib
 import sys
 
 
@@ -26,3 +28,28 @@ def report(name: str, run, refused: type, files: tuple[str, ...]) -> int:
     print(f"wrote {s['out']}/" + ", ".join(files))
     print(s["line"])
     return 0
+
+
+def run_jobs(fn, jobs, workers: int | None) -> list:
+    """:func:`map_jobs` on at most ``workers`` processes (default: the usable CPUs), never more than jobs."""
+    from ..inprocess import usable_cpus
+
+    jobs = list(jobs)
+    return map_jobs(fn, jobs, max(1, min(workers or usable_cpus(), len(jobs))))
+
+
+def output_folder(out: str | None, default: str) -> pathlib.Path:
+    """``out``, or out/experiments/<default> under the current directory; made if missing."""
+    folder = pathlib.Path(out) if out else pathlib.Path("out") / "experiments" / default
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+def write_table(path: pathlib.Path, columns, rows) -> pathlib.Path:
+    """Rows (dicts) as CSV in ``columns`` order, an empty cell for None."""
+    with path.open("w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(columns)
+        for r in rows:
+            w.writerow(["" if r[c] is None else r[c] for c in columns])
+    return path

@@ -16,7 +16,6 @@ minus target gait over the last 10 s, for the walks that succeed.
 """
 from __future__ import annotations
 
-import csv
 import json
 import math
 import pathlib
@@ -25,7 +24,7 @@ import time
 
 import numpy as np
 
-from . import map_jobs, report
+from . import output_folder, report, run_jobs, write_table
 
 GRIDS = {"coarse": 5, "fine": 20}
 MARGIN = 0.10
@@ -96,7 +95,6 @@ def summarize(results: list[dict]) -> dict:
 
 
 def run(library: str, grid: str, duration_s: float, out: str | None, workers: int | None) -> dict:
-    from ..inprocess import usable_cpus
     from .transfer import TransferInputError, check_duration, load
 
     try:
@@ -107,15 +105,10 @@ def run(library: str, grid: str, duration_s: float, out: str | None, workers: in
     pts = targets(grid)
     t0 = time.monotonic()
     jobs = [(k + 1, p, lib, duration_s) for k, p in enumerate(pts)]
-    results = map_jobs(_walk, jobs, max(1, min(workers or usable_cpus(), len(jobs))))
+    results = run_jobs(_walk, jobs, workers)
     s = summarize(results)
-    folder = pathlib.Path(out) if out else pathlib.Path("out") / "experiments" / f"generalization-{grid}-{name}"
-    folder.mkdir(parents=True, exist_ok=True)
-    with (folder / "generalization.csv").open("w", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(COLUMNS)
-        for r in results:
-            w.writerow(["" if r[c] is None else r[c] for c in COLUMNS])
+    folder = output_folder(out, f"generalization-{grid}-{name}")
+    write_table(folder / "generalization.csv", COLUMNS, results)
     _plot(results, folder / "generalization.png", f"{name}, {grid} grid: {s['stable']} of {s['targets']} stable")
     ec, es = s["abs_error_cadence_mean_sd"], s["abs_error_step_length_m_mean_sd"]
     err = (f"; errors {es[0]:.4f} +- {es[1]:.4f} m and {ec[0]:.2f} +- {ec[1]:.2f} steps/min" if ec[0] is not None

@@ -14,15 +14,13 @@ walk is reproducible alone.
 """
 from __future__ import annotations
 
-import csv
 import json
 import math
-import pathlib
 import time
 
 import numpy as np
 
-from . import map_jobs, report
+from . import output_folder, report, run_jobs, write_table
 
 INTERVALS = (1.0, 3.0, 5.0, 7.5, 10.0)      # steps/min and cm
 SEGMENT_S = 20.0
@@ -86,7 +84,6 @@ def summarize(rows: list[dict]) -> dict:
 
 
 def run(library: str, walks: int, duration_s: float, seed: int, out: str | None, workers: int | None) -> dict:
-    from ..inprocess import usable_cpus
     from .transfer import TransferInputError, check_duration, load
 
     if isinstance(walks, bool) or not isinstance(walks, int) or walks < 1:
@@ -101,15 +98,10 @@ def run(library: str, walks: int, duration_s: float, seed: int, out: str | None,
     jobs = [(iv, st, k, int(np.random.SeedSequence([seed, int(iv * 10), st, k]).generate_state(1)[0]), lib,
              duration_s) for iv in INTERVALS for st in starts for k in range(walks)]
     t0 = time.monotonic()
-    rows = map_jobs(_walk, jobs, max(1, min(workers or usable_cpus(), len(jobs))))
+    rows = run_jobs(_walk, jobs, workers)
     s = summarize(rows)
-    folder = pathlib.Path(out) if out else pathlib.Path("out") / "experiments" / f"random-transitions-{name}"
-    folder.mkdir(parents=True, exist_ok=True)
-    with (folder / "random_transitions.csv").open("w", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(COLUMNS)
-        for r in rows:
-            w.writerow(["" if r[c] is None else r[c] for c in COLUMNS])
+    folder = output_folder(out, f"random-transitions-{name}")
+    write_table(folder / "random_transitions.csv", COLUMNS, rows)
     rates = ", ".join(f"+-{i}: {s['successes'][i]}/{len(starts) * walks}" for i in s["success_rate"])
     s["line"] = (f"random transitions {name}: walks lasting {duration_s:g} s per interval {rates}; paper: success "
                  f"falls as the interval grows (fig. 7); wall {time.monotonic() - t0:.0f} s")

@@ -17,15 +17,13 @@ same bits on the same schedule: tests/test_graph_delays_determinism.py).
 """
 from __future__ import annotations
 
-import csv
 import json
 import math
-import pathlib
 import time
 
 import numpy as np
 
-from . import map_jobs, report
+from . import output_folder, report, run_jobs, write_table
 
 N_PATHS, N_GAITS = 6, 7
 COLUMNS = ("path", "kind", "segment", "t_start_s", "cadence_target", "step_length_target", "fell", "fall_time_s",
@@ -120,7 +118,6 @@ def summarize(rows: list[dict]) -> dict:
 
 
 def run(library: str, segment_s: float, out: str | None, workers: int | None) -> dict:
-    from ..inprocess import usable_cpus
     from .transfer import TransferInputError, load
 
     if not (isinstance(segment_s, (int, float)) and math.isfinite(segment_s) and segment_s > 0):
@@ -133,16 +130,10 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None) ->
     ps_ = paths(lib)
     t0 = time.monotonic()
     jobs = [(k + 1, p, lib, segment_s) for k, p in enumerate(ps_)]
-    rows = [r for path_rows in map_jobs(_walk, jobs, max(1, min(workers or usable_cpus(), len(jobs))))
-            for r in path_rows]
+    rows = [r for path_rows in run_jobs(_walk, jobs, workers) for r in path_rows]
     s = summarize(rows)
-    folder = pathlib.Path(out) if out else pathlib.Path("out") / "experiments" / f"transitions-{name}"
-    folder.mkdir(parents=True, exist_ok=True)
-    with (folder / "transitions.csv").open("w", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(COLUMNS)
-        for r in rows:
-            w.writerow(["" if r[c] is None else r[c] for c in COLUMNS])
+    folder = output_folder(out, f"transitions-{name}")
+    write_table(folder / "transitions.csv", COLUMNS, rows)
     ec, es = s["abs_error_cadence_mean_max"], s["abs_error_step_length_m_mean_max"]
     err = (f"; mean (max) error {es[0] * 100:.2f} ({es[1] * 100:.2f}) cm and {ec[0]:.2f} ({ec[1]:.2f}) steps/min "
            f"over {s['segments_measured']} segments" if ec[0] is not None else "")
