@@ -53,3 +53,14 @@ def write_table(path: pathlib.Path, columns, rows) -> pathlib.Path:
         for r in rows:
             w.writerow(["" if r[c] is None else r[c] for c in columns])
     return path
+
+
+def library_and_duration(library: str, duration_s: float, refused: type):
+    """(name, GaitLibrary, duration [s]) for an experiment, its refusal re-raised as ``refused``."""
+    from .transfer import TransferInputError, check_duration, load
+
+    try:
+        name, lib = load(library)
+        return name, lib, check_duration(duration_s)
+    except TransferInputError as e:
+        raise refused(str(e)) from None

@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from . import output_folder, report, run_jobs, write_table
+from . import library_and_duration, output_folder, report, run_jobs, write_table
 
 GRIDS = {"coarse": 5, "fine": 20}
 MARGIN = 0.10
@@ -95,13 +95,7 @@ def summarize(results: list[dict]) -> dict:
 
 
 def run(library: str, grid: str, duration_s: float, out: str | None, workers: int | None) -> dict:
-    from .transfer import TransferInputError, check_duration, load
-
-    try:
-        name, lib = load(library)
-        duration_s = check_duration(duration_s)
-    except TransferInputError as e:
-        raise GeneralizationInputError(str(e)) from None
+    name, lib, duration_s = library_and_duration(library, duration_s, GeneralizationInputError)
     pts = targets(grid)
     t0 = time.monotonic()
     jobs = [(k + 1, p, lib, duration_s) for k, p in enumerate(pts)]

@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from . import output_folder, report, run_jobs, write_table
+from . import library_and_duration, output_folder, report, run_jobs, write_table
 
 INTERVALS = (1.0, 3.0, 5.0, 7.5, 10.0)      # steps/min and cm
 SEGMENT_S = 20.0
@@ -84,16 +84,10 @@ def summarize(rows: list[dict]) -> dict:
 
 
 def run(library: str, walks: int, duration_s: float, seed: int, out: str | None, workers: int | None) -> dict:
-    from .transfer import TransferInputError, check_duration, load
-
     if isinstance(walks, bool) or not isinstance(walks, int) or walks < 1:
         raise RandomTransitionsInputError(f"--walks {walks}: not allowed; expected a whole number >= 1 per start "
                                           f"and interval (the paper: 12)")
-    try:
-        name, lib = load(library)
-        duration_s = check_duration(duration_s)
-    except TransferInputError as e:
-        raise RandomTransitionsInputError(str(e)) from None
+    name, lib, duration_s = library_and_duration(library, duration_s, RandomTransitionsInputError)
     starts = start_rows(lib)
     jobs = [(iv, st, k, int(np.random.SeedSequence([seed, int(iv * 10), st, k]).generate_state(1)[0]), lib,
              duration_s) for iv in INTERVALS for st in starts for k in range(walks)]
