@@ -156,5 +156,9 @@ class GaitSchedule:
         out, self._items = self._items[:n], self._items[n:]
         return out
 
+    def pending(self) -> tuple[ScheduledSwitch, ...]:
+        """The switches still waiting, in the order they will be applied."""
+        return tuple(self._items)
+
     def __len__(self) -> int:
         return len(self._items)

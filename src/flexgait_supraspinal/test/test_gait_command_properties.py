@@ -163,9 +163,11 @@ def test_every_generated_command_is_refused_naming_its_field_or_applied(path):
           f"{path.refused} refused: {path.refused_fields}")
 
 
-def test_a_burst_of_commands_in_one_tick_applies_the_last_in_arrival_order(path):
+def test_a_burst_of_commands_in_one_tick_applies_the_last_in_arrival_order():
     # several commands due at the same tick: all are applied, in the order they arrived, and
-    # the last is the set in force
+    # the last is the set in force. A path of its own: the generated commands above may leave
+    # switches pending (a later apply_at_s) that fall due at the same tick.
+    path = CommandPath()
     msgs = []
     for i, (c, s) in enumerate(path.library.gait[:3]):      # basis points: inside the region
         m = GaitCommand()
@@ -174,7 +176,7 @@ def test_a_burst_of_commands_in_one_tick_applies_the_last_in_arrival_order(path)
     before = path.applied
     for m in msgs:
         path.command(m)
-    due = [x.request.command_id for x in path.schedule._items if x.tick <= path.next_tick]
+    due = [x.request.command_id for x in path.schedule.pending() if x.tick <= path.next_tick]
     assert due == [900, 901, 902]
     path.pump(TICKS_PER_COMMAND + 2)
     assert path.applied - before >= 3
