@@ -4,6 +4,7 @@
                                [--method original|paper|nearest] [--allow-extrapolation] [--json]
   flexgait library show [--library FILE] [--json]
   flexgait library build SET [SET ...] --out FILE [--duration 20]
+  flexgait library build --out DIR [--margin 0.10] [--spacing 5,0.03] [--workers N | --ray] [--resume] ...
 
 A refused target (not a finite positive number, or outside the library's covered region
 without --allow-extrapolation) or an unreadable library exits with code 2 and the reason on
@@ -35,21 +36,50 @@ def add_arguments(p) -> None:
     sp = sub.add_parser("show", help="summary of a library: points, ranges, how many in the human region")
     sp.add_argument("--library", default=None, metavar="FILE", help="library CSV (default: the shipped one)")
     sp.add_argument("--json", action="store_true", help="print the summary as one JSON object")
-    bp = sub.add_parser("build", help="a library of walking parameter sets of one body, each measured in a walk",
-                        description="Walk each parameter set in-process, measure its gait (the original measures "
-                                    "at the end of the walk) and write one library row per set. All sets must "
-                                    "share spinal parameters and gains: a library belongs to one body.")
-    bp.add_argument("sets", nargs="+", metavar="SET", help="parameter sets (shipped names or .yaml paths)")
-    bp.add_argument("--out", required=True, metavar="FILE", help="library CSV to write")
-    bp.add_argument("--duration", type=float, default=20.0, help="simulated seconds per walk (default 20, "
-                    "the optimization's; the gait is measured over its last 10 s)")
+    bp = sub.add_parser("build", help="a library of one body: measure given sets, or (no SET) optimize one per "
+                                      "target over the normal walking region",
+                        description="With SETs: walk each parameter set in-process, measure its gait (the original "
+                                    "measures at the end of the walk) and write one library row per set. All sets "
+                                    "must share spinal parameters and gains: a library belongs to one body. "
+                                    "Without SETs: a resumable campaign in the folder --out that fills the normal "
+                                    "walking region plus a margin with basis points of the --from body, eq. 15 per "
+                                    "lattice target, warm-started from the five nearest known points, each accepted "
+                                    "only if it walks 100 s (docs/GAIT_LIBRARY.md).")
+    bp.add_argument("sets", nargs="*", metavar="SET", help="parameter sets (shipped names or .yaml paths)")
+    bp.add_argument("--out", required=True, metavar="FILE|DIR",
+                    help="with SETs: the library CSV to write; without: the campaign folder")
+    bp.add_argument("--duration", type=float, default=None, help="with SETs: simulated seconds per walk (default "
+                    "20, the optimization's; the gait is measured over its last 10 s)")
+    from ..experiments import library_build
+
+    library_build.add_arguments(bp)
+    _CAMPAIGN_DEFAULTS.update({a.dest: (a.default, a.option_strings[0]) for a in bp._actions
+                               if a.dest not in ("help", "sets", "out", "duration")})
+
+
+_CAMPAIGN_DEFAULTS: dict = {}
 
 
 def main(args) -> int:
     from flexgait_supraspinal.control_parameters import FIELDS, GaitRequestError
     from flexgait_supraspinal.library import LibraryFileError, load_library
 
+    if args.action == "build" and not args.sets:
+        if args.duration is not None:
+            print("flexgait library build: --duration is for SETs; a campaign walks 20 s per evaluation and 100 s "
+                  "per check", file=sys.stderr)
+            return EXIT_REFUSED
+        from ..experiments import library_build
+
+        return library_build.main(args)
     if args.action == "build":
+        given = [opt for k, (v, opt) in _CAMPAIGN_DEFAULTS.items() if getattr(args, k, v) != v]
+        if given:
+            print(f"flexgait library build: {', '.join(given)}: campaign "
+                  f"options, not allowed with SETs", file=sys.stderr)
+            return EXIT_REFUSED
+        if args.duration is None:
+            args.duration = 20.0
         return _build(args)
     try:
         lib = load_library(args.library)
