@@ -154,7 +154,7 @@ def test_resume_after_one_point_gives_the_continuous_campaign(tmp_path):
     assert all(r["status"] == "accepted" for r in full.records)
     # each accepted point is within eq. 15's margins of its target (the stop rule, cost <= 127)
     for r in full.records:
-        assert r["cost"] == pytest.approx(125.1) and abs(r["gait"][0] - r["target"][0]) <= 2.0
+        assert r["cost"] == pytest.approx(125.1) and abs(r["gait"][0] - r["target"][0]) <= 2.0 and r["within_margins"]
     from flexgait_supraspinal.library import load_library
 
     a, b = load_library(tmp_path / "a" / "camp" / lb.LIBRARY), load_library(tmp_path / "b" / "camp" / lb.LIBRARY)
@@ -195,7 +195,8 @@ def test_a_target_whose_candidates_fail_the_check_is_recorded_and_left_out(tmp_p
     r = camp.records[0]
     assert r["status"] == "failed" and r["target"][1] < 0.8 and r["gait"] is None and r["evaluations"] == 8
     assert not (tmp_path / "camp" / lb.LIBRARY).exists()
-    assert lb.summary_lines(camp)[0].endswith("1 of 19 targets done, 0 accepted, region covered 0.0 %")
+    assert lb.summary_lines(camp)[0].endswith("1 of 19 targets done, 0 accepted (0 within eq. 15's speed and "
+                                              "cadence margins of their targets), region covered 0.0 %")
 
 
 # ---------------------------------------------------------------------------------- refusals

@@ -504,6 +504,8 @@ def run_target(camp: Campaign, k: int, evaluators, *, log=print, verbose: bool =
         cores = backend.workers
     else:
         cores = getattr(evaluators.shared, "workers", None) or evaluators.workers or 1
+    from ..optimize.costs import C2
+
     rec = {"index": k, "target": [c, s], "cma_seed": seed, "warm_start": warm, "evaluations": st.evaluations,
            "generations": len(st.history), "checks": t_checks[1], "rejected_by_check": st.rejected,
            "code_version": _code_version(), "date": datetime.date.today().isoformat(),
@@ -514,10 +516,10 @@ def run_target(camp: Campaign, k: int, evaluators, *, log=print, verbose: bool =
             v = camp.body.check(objective, st.best_z)
         r = st.best_result
         ps = objective.parameter_set(st.best_z)
-        rec.update(status="accepted", cost=float(r.cost), gait=[float(r.cadence_steps_per_min), float(r.step_length_m)],
+        rec.update(status="accepted", cost=float(r.cost), within_margins=bool(r.cost < C2), gait=[float(r.cadence_steps_per_min), float(r.step_length_m)],
                    speed_m_s=float(r.speed_m_s), control=[float(x) for x in ps.control.to_library_vector()], check=v)
     else:
-        rec.update(status="failed", cost=None, gait=None, control=None, check=None)
+        rec.update(status="failed", cost=None, within_margins=False, gait=None, control=None, check=None)
     rec["wall_s"] = st.wall_s + t_checks[0]
     rec["core_hours"] = rec["wall_s"] * cores / 3600.0
     return rec
@@ -541,14 +543,15 @@ def progress_line(camp: Campaign, rec: dict) -> str:
 def summary_lines(camp: Campaign) -> list[str]:
     comp = camp.compute()
     w = max((r["cores"] for r in camp.records), default=1)
+    near = sum(r["within_margins"] for r in camp.records)
     lines = [f"library build {camp.folder}: {comp['done']} of {comp['targets']} targets done, {comp['accepted']} "
-             f"accepted, region covered {100 * comp['covered_fraction']:.1f} %"
+             f"accepted ({near} within eq. 15's speed and cadence margins of their targets), region covered {100 * comp['covered_fraction']:.1f} %"
              + (" (SMOKE: short walks, not a basis library)" if camp.settings.smoke else "")]
     if comp["done"]:
         lines.append(f"compute: {comp['core_hours']:.3f} core-h in all, {comp['core_hours_per_target']:.4f} per target, "
                      f"{comp['core_hours_per_accepted_point']:.4f} per accepted point; projected "
                      f"{comp['projected_core_hours_all_targets']:.2f} core-h for all {comp['targets']} targets "
-                     f"(~{_fmt_h(comp['projected_core_hours_all_targets'] * 3600 / w)} on {w} cores)")
+                     f"(~{_fmt_h(comp['projected_core_hours_all_targets'] * 3600 / w)} on {w} core{'s' if w != 1 else ''})")
     return lines
 
 
