@@ -254,6 +254,14 @@ def test_a_smoke_campaign_of_the_real_body_runs_end_to_end(tmp_path):
     r = st["records"][0]
     assert r["evaluations"] == 2 and r["warm_start"]["method"] == "original"
     assert "[  1/113] target" in p.stdout and "core-h" in p.stdout
+    # the same command again is refused; with --resume it takes the next target
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2 and "--resume continues it" in p.stderr
+    p = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    st = json.loads((out / lb.STATE).read_text())
+    assert [x["index"] for x in st["records"]][:1] == [r["index"]] and len(st["records"]) == 2
+    assert "[  2/113] target" in p.stdout and len(st["sessions"]) == 2  # the refused run is none
     if r["status"] == "accepted":
         from flexgait_supraspinal.library import load_library
 

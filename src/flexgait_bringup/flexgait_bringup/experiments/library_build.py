@@ -228,7 +228,7 @@ class WalkBody:
         verdict = (f"falls at {r.fall_time_s:.1f} s" if r.fell else f"turns {r.max_turn_deg:.0f} deg" if turned
                    else f"walks {self.check_s:g} s, at most {r.max_turn_deg:.0f} deg off +x")
         return {"passed": not r.fell and not turned, "verdict": verdict, "duration_s": self.check_s,
-                "distance_m": r.x_fall_m, "max_turn_deg": r.max_turn_deg, "wall_s": r.wall_s}
+                "distance_m": r.x_fall_m, "max_turn_deg": r.max_turn_deg}
 
     def describe(self) -> str:
         return (f"flexgait in-process: eq. 15 on a {self.eval_s:g} s walk (original measures, last 10 s); "
