@@ -266,4 +266,5 @@ def test_a_smoke_campaign_of_the_real_body_runs_end_to_end(tmp_path):
         from flexgait_supraspinal.library import load_library
 
         lib = load_library(out / lb.LIBRARY)
-        assert len(lib) == 1 and lib.gait[0] == pytest.approx(r["gait"]) and math.isfinite(r["cost"])
+        acc = [x for x in st["records"] if x["status"] == "accepted"]
+        assert len(lib) == len(acc) and lib.gait[0] == pytest.approx(r["gait"]) and math.isfinite(r["cost"])
