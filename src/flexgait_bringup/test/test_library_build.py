@@ -268,3 +268,21 @@ def test_a_smoke_campaign_of_the_real_body_runs_end_to_end(tmp_path):
         lib = load_library(out / lb.LIBRARY)
         acc = [x for x in st["records"] if x["status"] == "accepted"]
         assert len(lib) == len(acc) and lib.gait[0] == pytest.approx(r["gait"]) and math.isfinite(r["cost"])
+
+
+def test_the_local_pool_gives_the_serial_records(tmp_path):
+    # two spawned workers on the stand-in body (no walks): each target's objective travels with its jobs
+    for d in ("a", "b"):
+        (tmp_path / d).mkdir()
+        _setup(tmp_path / d)
+    serial = _continuous(tmp_path, 2, "--target-cost", "0")
+    pooled = _campaign(tmp_path / "b", "--target-cost", "0")
+    ev = lb.Evaluators(workers=2)
+    try:
+        lb.run(pooled, ev, max_targets=2, log=lambda *_: None)
+    finally:
+        ev.close()
+    assert [r["cores"] for r in pooled.records] == [2, 2]
+    skip = {"cores"}
+    assert [{k: v for k, v in r.items() if k not in skip} for r in _outcome(pooled)] == \
+        [{k: v for k, v in r.items() if k not in skip} for r in _outcome(serial)]
