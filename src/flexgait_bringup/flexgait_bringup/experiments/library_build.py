@@ -1,34 +1,15 @@
 """A basis library of this body: eq. 15 per target over the normal walking region (paper 3.2, fig. 2).
 
-    flexgait library build --out DIR [--region normal] [--margin 0.10] [--spacing 5,0.03]
-                           [--from SET] [--start-library FILE] [--workers N | --ray [ADDRESS]]
+    flexgait library build --out DIR [--margin 0.10] [--spacing 5,0.03] [--from SET]
+                           [--start-library FILE] [--workers N | --ray [ADDRESS]]
                            [--budget-evals 400] [--seed S] [--resume] [--max-targets N]
 
-Targets: the lattice cadence 91 + i dc, step length 0.625 + j ds inside the region, the polygon of
-MODEL_REFERENCE 7.3 with every edge moved outward by ``margin`` in range-normalized coordinates
-(1 = the width of the human cadence or step-length interval; the paper's 10 %). Targets are taken
-one at a time, always the pending one nearest (normalized distance) to a point already known (the
-start library's and the accepted ones; ties in lattice order), so the campaign grows outward from
-what walks. Per target: CMA-ES on eq. 15 (the optimizer of ``flexgait optimize``, stage target: the
-eight control parameters and the initial speed of ``--from``), started from the linear
-recombination of the five nearest known points (library method ``original``, extrapolating where
-needed; the nearest point alone while fewer than three are known; the warm start is the first
-candidate evaluated), at most ``--budget-evals`` evaluations (whole generations), stopped early at ``--target-cost``. A candidate becomes the target's result only if it
-walks 100 s without falling and without turning more than 45 degrees off +x; a target whose run
-finds none is recorded as failed. An accepted point enters the library at the gait its 20 s
-evaluation measured (the library convention), not at its target.
-
-Files in DIR: ``campaign.json`` (settings, targets, one record per finished target; written
-atomically after each), ``target.ckpt`` (the running target's CMA checkpoint, per generation),
-``library.csv`` (the accepted points, :func:`load_library` format, rewritten atomically after each
-accepted point) and ``library.provenance.json`` (command, code versions, seed, dates, compute).
-
-Resume: the settings must match; the target order, CMA seeds (``1000 seed + target index + 1``)
-and warm starts are functions of the records, and a target interrupted mid-run resumes from its
-checkpoint of the last finished generation, so with the same code an interrupted and resumed
-campaign produces the same records and library as an uninterrupted one (wall times and dates
-aside). Compute: core-hours = wall time x worker processes (the cores the campaign holds; the
-100 s checks run in the main process while the workers wait).
+Targets: lattice points (91 + i dc, 0.625 + j ds) inside the MODEL_REFERENCE 7.3 polygon with
+its edges moved outward by ``margin`` (range-normalized units), taken one at a time, the pending
+one nearest to a known point first. Per target: the optimizer of ``flexgait optimize`` (stage
+target, eq. 15), warm-started from the five-nearest recombination of the known points; its result
+must walk 100 s (no fall, at most 45 degrees off +x) or the target counts as failed. Files, resume
+and compute: docs/GAIT_LIBRARY.md, "Building a library".
 """
 from __future__ import annotations
 
@@ -443,7 +424,9 @@ def _code_version() -> str:
 def _fmt_h(seconds: float) -> str:
     if not math.isfinite(seconds):
         return "?"
-    return f"{seconds / 3600:.1f} h" if seconds >= 5400 else f"{seconds / 60:.0f} min" if seconds >= 90 else f"{seconds:.0f} s"
+    if seconds >= 5400:
+        return f"{seconds / 3600:.1f} h"
+    return f"{seconds / 60:.0f} min" if seconds >= 90 else f"{seconds:.0f} s"
 
 
 def run_target(camp: Campaign, k: int, evaluators, *, log=print, verbose: bool = False) -> dict:
@@ -516,7 +499,8 @@ def run_target(camp: Campaign, k: int, evaluators, *, log=print, verbose: bool =
             v = camp.body.check(objective, st.best_z)
         r = st.best_result
         ps = objective.parameter_set(st.best_z)
-        rec.update(status="accepted", cost=float(r.cost), within_margins=bool(r.cost < C2), gait=[float(r.cadence_steps_per_min), float(r.step_length_m)],
+        rec.update(status="accepted", cost=float(r.cost), within_margins=bool(r.cost < C2),
+                   gait=[float(r.cadence_steps_per_min), float(r.step_length_m)],
                    speed_m_s=float(r.speed_m_s), control=[float(x) for x in ps.control.to_library_vector()], check=v)
     else:
         rec.update(status="failed", cost=None, within_margins=False, gait=None, control=None, check=None)
@@ -545,13 +529,16 @@ def summary_lines(camp: Campaign) -> list[str]:
     w = max((r["cores"] for r in camp.records), default=1)
     near = sum(r["within_margins"] for r in camp.records)
     lines = [f"library build {camp.folder}: {comp['done']} of {comp['targets']} targets done, {comp['accepted']} "
-             f"accepted ({near} within eq. 15's speed and cadence margins of their targets), region covered {100 * comp['covered_fraction']:.1f} %"
+             f"accepted ({near} within eq. 15's speed and cadence margins of their targets), region covered "
+             f"{100 * comp['covered_fraction']:.1f} %"
              + (" (SMOKE: short walks, not a basis library)" if camp.settings.smoke else "")]
     if comp["done"]:
-        lines.append(f"compute: {comp['core_hours']:.3f} core-h in all, {comp['core_hours_per_target']:.4f} per target, "
+        lines.append(f"compute: {comp['core_hours']:.3f} core-h in all, {comp['core_hours_per_target']:.4f} per "
+                     f"target, "
                      f"{comp['core_hours_per_accepted_point']:.4f} per accepted point; projected "
                      f"{comp['projected_core_hours_all_targets']:.2f} core-h for all {comp['targets']} targets "
-                     f"(~{_fmt_h(comp['projected_core_hours_all_targets'] * 3600 / w)} on {w} core{'s' if w != 1 else ''})")
+                     f"(~{_fmt_h(comp['projected_core_hours_all_targets'] * 3600 / w)} on {w} "
+                     f"core{'s' if w != 1 else ''})")
     return lines
 
 
@@ -594,7 +581,8 @@ def add_arguments(bp) -> None:
     bp.add_argument("--workers", type=int, default=None, help="campaign: evaluation processes (default: usable CPUs)")
     bp.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
                     help="campaign: evaluate on Ray ('local' or a cluster address) instead of the local pool")
-    bp.add_argument("--budget-evals", type=int, default=400, help="campaign: eq. 15 evaluations per target (default 400)")
+    bp.add_argument("--budget-evals", type=int, default=400,
+                    help="campaign: eq. 15 evaluations per target, whole generations (default 400)")
     bp.add_argument("--popsize", type=int, default=10, help="campaign: CMA population (default 10, pycma's for 9)")
     bp.add_argument("--sigma", type=float, default=0.05, help="campaign: initial CMA step, in units of each box")
     bp.add_argument("--target-cost", type=float, default=127.0,
@@ -630,7 +618,8 @@ def prepare(args, command: str, body_factory=WalkBody) -> Campaign:
     if args.region not in REGIONS:
         raise CampaignInputError(f"--region {args.region!r}: allowed {', '.join(REGIONS)}")
     for name, v, lo in (("--budget-evals", args.budget_evals, 1), ("--popsize", args.popsize, 2),
-                        ("--seed", args.seed, 0), ("--workers", args.workers, 1), ("--max-targets", args.max_targets, 1)):
+                        ("--seed", args.seed, 0), ("--workers", args.workers, 1),
+                        ("--max-targets", args.max_targets, 1)):
         if v is not None and not lo <= v <= 1_000_000:
             raise CampaignInputError(f"{name} {v}: allowed a whole number in [{lo}, 1000000]")
     if not (math.isfinite(args.sigma) and 0 < args.sigma <= 1):
@@ -650,7 +639,8 @@ def prepare(args, command: str, body_factory=WalkBody) -> Campaign:
         raise CampaignInputError(f"--start-library: {e}") from None
     eval_s, check_s = (SMOKE_S, SMOKE_S) if args.smoke else (EVAL_S, CHECK_S)
     settings = Settings(region=args.region, margin=float(args.margin), spacing=spacing, base_set=base.name,
-                        base_digest=_digest(base.to_vector().tobytes()), start_library=str(pathlib.Path(lib_path).resolve()),
+                        base_digest=_digest(base.to_vector().tobytes()),
+                        start_library=str(pathlib.Path(lib_path).resolve()),
                         start_library_digest=_digest(pathlib.Path(lib_path).read_bytes()),
                         budget_evals=args.budget_evals, popsize=args.popsize, sigma=float(args.sigma), seed=args.seed,
                         target_cost=float(args.target_cost), eval_s=eval_s, check_s=check_s, smoke=bool(args.smoke))

@@ -50,7 +50,8 @@ class AffineGaitBody:
         from flexgait_supraspinal.control_parameters import FIELD_NAMES
 
         self.base, self.eval_s, self.check_s, self.max_turn_deg = base, eval_s, check_s, max_turn_deg
-        self.reference_gait, self.min_step_length_m, self.interrupt_after = reference_gait, min_step_length_m, interrupt_after
+        self.reference_gait, self.min_step_length_m = reference_gait, min_step_length_m
+        self.interrupt_after = interrupt_after
         if interrupt_after is not None:
             _AFFINE_CALLS[0] = 0
         self.m_ref = np.array([getattr(base.control, n) for n in FIELD_NAMES])
