@@ -286,3 +286,16 @@ def test_the_local_pool_gives_the_serial_records(tmp_path):
     skip = {"cores"}
     assert [{k: v for k, v in r.items() if k not in skip} for r in _outcome(pooled)] == \
         [{k: v for k, v in r.items() if k not in skip} for r in _outcome(serial)]
+
+
+def test_ray_gives_the_serial_records(tmp_path):
+    pytest.importorskip("ray")
+    for d in ("a", "b"):
+        (tmp_path / d).mkdir()
+        _setup(tmp_path / d)
+    serial = _continuous(tmp_path, 1, "--target-cost", "0")
+    on_ray = _campaign(tmp_path / "b", "--target-cost", "0")
+    ev = lb.Evaluators(workers=1, ray_address="local")   # actors per target, Ray's own local instance
+    lb.run(on_ray, ev, max_targets=1, log=lambda *_: None)
+    ev.close()
+    assert _outcome(on_ray) == _outcome(serial)
