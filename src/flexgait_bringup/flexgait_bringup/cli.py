@@ -16,7 +16,7 @@ VERBS = {
     "graph": ("graph", "start the node set and keep it running for an operator"),
     "gait": ("gait", "send a gait command to a running graph and report the planner's answer"),
     "bag": ("bag", "inspect, replay or export a recorded run (info, play, export)"),
-    "library": ("library", "the gait library: interpolate control parameters for a target gait"),
+    "library": ("library", "the gait library: interpolate control parameters for a target gait, show, build"),
     "experiment": ("experiment", "scripted studies on the in-process runner (transfer: walk a gait library)"),
     "optimize": ("optimize", "CMA-ES optimization of a walking parameter set"),
     "render": ("render", "render a recorded run to a video"),

@@ -219,6 +219,15 @@ def test_bad_input_is_refused_with_the_reason(tmp_path, extra, words):
     assert words in str(e.value)
 
 
+def test_an_out_file_name_is_refused_for_a_campaign(tmp_path):
+    _setup(tmp_path)
+    args = _args(tmp_path)
+    args.out = str(tmp_path / "lib.csv")
+    with pytest.raises(lb.CampaignInputError, match="a campaign writes a folder"):
+        lb.prepare(args, "test", AffineGaitBody)
+    assert not (tmp_path / "lib.csv").exists()
+
+
 def test_missing_start_library_and_a_campaign_in_the_way_are_refused(tmp_path):
     with pytest.raises(lb.CampaignInputError, match="not found"):
         _campaign(tmp_path)      # no start.csv written

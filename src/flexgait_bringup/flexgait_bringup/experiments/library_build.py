@@ -645,6 +645,9 @@ def prepare(args, command: str, body_factory=WalkBody) -> Campaign:
                         budget_evals=args.budget_evals, popsize=args.popsize, sigma=float(args.sigma), seed=args.seed,
                         target_cost=float(args.target_cost), eval_s=eval_s, check_s=check_s, smoke=bool(args.smoke))
     folder = pathlib.Path(args.out)
+    if folder.suffix.lower() in (".csv", ".yaml", ".yml"):
+        raise CampaignInputError(f"--out {folder}: a campaign writes a folder (its library is DIR/{LIBRARY}); "
+                                 f"to measure given sets, name them: library build SET ... --out FILE")
     if folder.exists() and not folder.is_dir():
         raise CampaignInputError(f"--out {folder}: exists and is not a folder")
     folder.mkdir(parents=True, exist_ok=True)
