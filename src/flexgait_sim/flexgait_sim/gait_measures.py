@@ -69,6 +69,10 @@ class GaitMeasures:
     tick_s: float = 0.001
     prefill: bool = True
     steps: list = field(default_factory=list)
+    # seconds of the 10 ms trunk trajectory kept for windows and the travel direction; None keeps
+    # the whole run (runs of bounded length). A node that runs for hours keeps a bounded history:
+    # 100 samples a second would otherwise grow its memory by about 50 MB per simulated hour.
+    history_s: float | None = None
 
     def __post_init__(self):
         fill_s = PREFILL_STEP_LENGTH_M if self.prefill else float("nan")
@@ -96,7 +100,11 @@ class GaitMeasures:
         self.t = 0.0
         self._xy: list[tuple[float, float]] = []     # trunk (x, y) every SAMPLE_PERIOD_S
         self._vh: list[float] = []                   # trunk velocity . heading, every SAMPLE_PERIOD_S
-        self._t_first_sample = None                  # the time of _xy[0] and _vh[0]
+        self._t_first_sample = None                  # the time of the first sample ever taken
+        self._dropped = 0                            # samples dropped from the front of _xy and _vh
+        if self.history_s is not None and not (math.isfinite(self.history_s) and self.history_s > 0):
+            raise ValueError(f"GaitMeasures: history_s must be a positive number of seconds or None, got {self.history_s!r}")
+        self._keep = None if self.history_s is None else max(1, int(round(self.history_s / SAMPLE_PERIOD_S)))
         self.recontacts: list[tuple[float, int]] = []  # (t, leg): a strike of the foot that struck last
 
     @property
@@ -162,6 +170,15 @@ class GaitMeasures:
         self._v.append(vh)
         self._vh.append(vh)
         self._xy.append((float(trunk[0]), float(trunk[1])))
+        if self._keep is not None and len(self._vh) >= 2 * self._keep:
+            self._drop_old()
+
+    def _drop_old(self) -> None:
+        # in place (quiet_samples holds references) and in halves, so a sample costs O(1)
+        n = len(self._vh) - self._keep
+        del self._vh[:n]
+        del self._xy[:n]
+        self._dropped += n
 
     def quiet_samples(self, rows) -> None:
         """The 10 ms samples of ticks on which nothing else happened (no contact change, strike or
@@ -184,6 +201,8 @@ class GaitMeasures:
             vhs.append(vh)
             xy.append((x, y))
         self.x = x
+        if self._keep is not None and len(self._vh) >= 2 * self._keep:
+            self._drop_old()
 
     def _heel_strike(self, t_s, leg, points, fwd) -> None:
         # the original's asymmetric alternating step counter (MODEL_REFERENCE 6.1)
@@ -253,8 +272,8 @@ class GaitMeasures:
 
     def travel_directions_rad(self, window_s: float = 10.0) -> np.ndarray:
         """Direction of travel atan2(dy, dx) of the trunk over each window of ``window_s`` (every
-        SAMPLE_PERIOD_S; 0 = straight along +x, the direction the model starts in). Empty if the
-        run is shorter than one window. Not an original measure: the original's speed is taken
+        SAMPLE_PERIOD_S; 0 = straight along +x, the direction the model starts in), over the kept
+        history (``history_s``). Empty if the run is shorter than one window. Not an original measure: the original's speed is taken
         along the body's own heading, so a model that turns keeps its speed; this one shows it."""
         w = int(round(window_s / SAMPLE_PERIOD_S))
         xy = np.asarray(self._xy, float).reshape(-1, 2)
@@ -308,8 +327,8 @@ class GaitMeasures:
         if self._t_first_sample is None or not self._vh:
             return float("nan"), float("nan")
         # sample i was taken at t_first + i * SAMPLE_PERIOD_S; 1e-9 keeps the window's ends on the grid
-        i0 = max(0, math.ceil((t_from - self._t_first_sample) / SAMPLE_PERIOD_S - 1e-9))
-        i1 = min(len(self._vh) - 1, math.floor((t_to - self._t_first_sample) / SAMPLE_PERIOD_S + 1e-9))
+        i0 = max(0, math.ceil((t_from - self._t_first_sample) / SAMPLE_PERIOD_S - 1e-9) - self._dropped)
+        i1 = min(len(self._vh) - 1, math.floor((t_to - self._t_first_sample) / SAMPLE_PERIOD_S + 1e-9) - self._dropped)
         if i1 <= i0:
             return float("nan"), float("nan")
         vh = float(np.mean(self._vh[i0:i1 + 1]))

@@ -34,6 +34,10 @@ from .qos import DATA_QOS, LATCHED_QOS
 from .ros_io import TOPICS, AfferentCodec, StimulationCodec, tick_ns
 
 
+# seconds of the 10 ms trunk trajectory the node's gait measures keep (gait_measures.GaitMeasures)
+MEASURE_HISTORY_S = 120.0
+
+
 class PlantNode(ModelNode):
     def __init__(self):
         super().__init__("plant")
@@ -92,7 +96,8 @@ class PlantNode(ModelNode):
         self.stim_codec = StimulationCodec(lay, self.tick_s)
         self.efferent = DelayLine(lay.n_muscles, self.pathways.efferent_ticks,
                                   initial=self.plant.muscles.initial_activation, capacity=4096)
-        self.measures = GaitMeasures(tick_s=self.tick_s)
+        # a node runs for hours: keep a bounded trunk trajectory (the summary's windows are 10 s)
+        self.measures = GaitMeasures(tick_s=self.tick_s, history_s=MEASURE_HISTORY_S)
         self.out = PlantMessages(self.plant, self.measures, self.tick_s, body_every=self.every_body,
                                  viz_every=self.every_viz, markers_every=self.every_markers)
         self.next_tick = 0

@@ -69,8 +69,8 @@ class Walker:
         return self.v * self.fwd
 
 
-def walk(w: Walker, duration_s=20.0) -> GaitMeasures:
-    m = GaitMeasures(tick_s=TICK)
+def walk(w: Walker, duration_s=20.0, history_s=None) -> GaitMeasures:
+    m = GaitMeasures(tick_s=TICK, history_s=history_s)
     # start just after the first left strike, in double support
     for k in range(1, int(round(duration_s / TICK)) + 1):
         w.t = k * TICK
@@ -203,3 +203,28 @@ def test_quiet_samples_equal_the_one_by_one_samples_bit_for_bit():
     assert bits(batch._v) == bits(single._v) and bits(batch._vh) == bits(single._vh)
     assert bits(batch._xy) == bits(single._xy) and bits(batch._sl) == bits(single._sl) and batch.x == single.x
     assert all(type(v) is float for v in batch._vh[-5:])
+
+
+def test_a_bounded_history_keeps_memory_flat_and_recent_windows_exact():
+    # 60 s of walking with 5 s of trajectory kept: at most 2 x 500 samples stay (halves are dropped
+    # at once), against 6000 for the whole run, and every measure over the last 5 s is the same
+    # number as with the whole run kept, because the same samples are averaged
+    w_all, w_kept = Walker(s=0.7, c=110.0, theta=0.3), Walker(s=0.7, c=110.0, theta=0.3)
+    full, kept = walk(w_all, 60.0), walk(w_kept, 60.0, history_s=5.0)
+    assert len(full._vh) == 6000 and len(kept._vh) < 1000 and len(kept._xy) == len(kept._vh)
+    for window in ((55.0, 60.0), (57.5, 59.0)):
+        assert kept.window_stats(*window) == full.window_stats(*window)
+    # the summary's heading drift looks at 10 s windows: none fits in 5 s of history
+    s_kept, s_full = kept.summary(60.0, 5.0), full.summary(60.0, 5.0)
+    assert s_kept.pop("max_turn_deg") is None and s_full.pop("max_turn_deg") is not None
+    assert s_kept == s_full
+    # the travel direction is measured over the kept history only: theta, as over the whole run
+    assert math.degrees(kept.max_travel_deviation_rad(2.0)) == pytest.approx(math.degrees(0.3), abs=1e-6)
+    # a window reaching back beyond the kept history averages what is left of it
+    assert kept.window_stats(0.0, 60.0)["heading_speed_m_s"] == pytest.approx(w_kept.v, abs=1e-12)
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, float("nan"), float("inf")])
+def test_a_history_that_is_not_a_positive_number_of_seconds_is_refused(bad):
+    with pytest.raises(ValueError, match="history_s"):
+        GaitMeasures(tick_s=TICK, history_s=bad)
