@@ -14,7 +14,7 @@ import pytest
 from hypothesis import given, settings
 
 from flexgait_supraspinal.control_parameters import GaitRequestError
-from flexgait_supraspinal.gait_commands import request_from_msg, resolve
+from flexgait_supraspinal.gait_commands import GaitRequest, resolve
 
 from conftest import wait_for
 
@@ -49,7 +49,8 @@ def test_generated_hostile_commands_are_all_answered_and_the_walker_walks_on(gra
     for i, m in enumerate(msgs):
         m.command_id = 5000 + i
         try:
-            resolve(request_from_msg(m), library, keep_initial_speed=r.launcher.parameters.control.initial_speed_m_s)
+            resolve(GaitRequest.from_msg(m), library,
+                    keep_initial_speed=r.launcher.parameters.control.initial_speed_m_s)
             # accepted: keep it pending past the run's end, so that a generated explicit set (valid,
             # but no gait) cannot make the walker fall; the planner still schedules it
             m.apply_at_s = DURATION_S + 100.0 + i

@@ -10,7 +10,7 @@ import pytest
 
 from flexgait_bringup.recording import BagReader
 from flexgait_supraspinal.control_parameters import ControlParameters
-from flexgait_supraspinal.gait_commands import GaitRequest, resolve
+from flexgait_supraspinal.gait_commands import GaitRequest, ScheduledCommand
 
 pytestmark = pytest.mark.ros
 
@@ -22,9 +22,10 @@ def test_every_accepted_switch_of_a_burst_is_in_the_bag(graph):
     ps = r.launcher.parameters
     lib = ps.gait_library()
     points = [tuple(map(float, g)) for g in lib.gait]
+    keep_v = ps.control.initial_speed_m_s
     # 50 commands sent at once: two by two at the same simulated time, 20 ms apart, all learned gaits
-    schedule = [{"t_s": 0.5 + 0.02 * (i // 2), "cadence": points[i % len(points)][0],
-                 "step_length": points[i % len(points)][1]} for i in range(N)]
+    schedule = [ScheduledCommand.build(GaitRequest.target(*points[i % len(points)], apply_at_s=0.5 + 0.02 * (i // 2)),
+                                       lib, keep_initial_speed=keep_v) for i in range(N)]
     r.start()
     r.launcher.send_schedule(schedule)
     res = r.wait(timeout_s=180)
@@ -45,15 +46,13 @@ def test_every_accepted_switch_of_a_burst_is_in_the_bag(graph):
     # in the order applied, each once, with what the command said and what the planner made of it
     assert [s.sequence for s in switches] == list(range(1, N + 1))
     assert [s.command_id for s in switches] == list(range(1, N + 1))
-    keep_v = ps.control.initial_speed_m_s
     for s, c in zip(switches, schedule):
         assert s.command_source == "schedule" and s.source.startswith("library:")
-        assert abs(s.applied_at_s - c["t_s"]) < 1e-9 and s.accepted_at_s <= s.applied_at_s
+        assert abs(s.applied_at_s - c.t_s) < 1e-9 and s.accepted_at_s <= s.applied_at_s
         assert abs(s.header.stamp.sec + s.header.stamp.nanosec * 1e-9 - s.applied_at_s) < 1e-9
-        assert (s.target_cadence_steps_per_min, s.target_step_length_m) == (c["cadence"], c["step_length"])
-        want = resolve(GaitRequest(cadence_steps_per_min=c["cadence"], step_length_m=c["step_length"]), lib,
-                       keep_initial_speed=keep_v).control
-        assert ControlParameters.from_msg(s.parameters) == want
+        assert (s.target_cadence_steps_per_min, s.target_step_length_m) == (c.request.cadence_steps_per_min,
+                                                                            c.request.step_length_m)
+        assert ControlParameters.from_msg(s.parameters) == c.control
     # what the latched topic kept, for comparison (it cannot hold them all)
     active = [a.command_id for _, _, a in bag.messages(topics=["/gait/active"]) if a.command_id]
     print(f"{len(switches)} switches recorded on /gait/switches, {len(active)} of them on /gait/active")

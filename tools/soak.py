@@ -39,8 +39,11 @@ def rss_kib(pid: int) -> int | None:
     return None
 
 
-def random_schedule(library, duration_s: float, every_s: float, seed: int) -> list[dict]:
-    """Targets inside the library's covered region (rejection sampling in its bounding box)."""
+def random_schedule(library, duration_s: float, every_s: float, seed: int, initial_speed_m_s: float) -> list:
+    """Targets inside the library's covered region (rejection sampling in its bounding box), one
+    every ``every_s``, resolved as the planner will (gait_commands.ScheduledCommand)."""
+    from flexgait_supraspinal.gait_commands import GaitRequest, ScheduledCommand
+
     rng = random.Random(seed)
     g = library.gait
     c0, c1, s0, s1 = g[:, 0].min(), g[:, 0].max(), g[:, 1].min(), g[:, 1].max()
@@ -50,7 +53,8 @@ def random_schedule(library, duration_s: float, every_s: float, seed: int) -> li
             c, s = round(rng.uniform(c0, c1), 2), round(rng.uniform(s0, s1), 3)
             if library.covers(c, s):
                 break
-        out.append({"t_s": t, "cadence": c, "step_length": s})
+        out.append(ScheduledCommand.build(GaitRequest.target(c, s, apply_at_s=t), library,
+                                          keep_initial_speed=initial_speed_m_s))
         t += every_s
     return out
 
@@ -111,7 +115,8 @@ def main() -> int:
     out = pathlib.Path(args.out) if args.out else pathlib.Path(tempfile.mkdtemp(prefix="flexgait-soak-"))
     out.mkdir(parents=True, exist_ok=True)
     ps = ParameterSet.load(args.params or default_parameter_set())
-    schedule = random_schedule(ps.gait_library(), args.duration, args.switch_every, args.seed)
+    schedule = random_schedule(ps.gait_library(), args.duration, args.switch_every, args.seed,
+                               ps.control.initial_speed_m_s)
     run_id = f"soak-{time.strftime('%Y%m%dT%H%M%S')}"
     if not (0.0 < args.rate <= 10.0):
         print(f"soak: --rate {args.rate} is not allowed (0 < rate <= 10 simulated s per wall s)", file=sys.stderr)

@@ -285,8 +285,9 @@ class GraphLauncher:
         return {n: p.pid for n, p in self.procs.items()}
 
     def send_schedule(self, commands: list) -> None:
-        """Publish GaitCommand messages (transient-local: a planner or recorder that starts later
-        still receives them)."""
+        """Publish a schedule (gait_commands.ScheduledCommand) as GaitCommand messages, each as it
+        was asked (gait_commands.schedule_messages; transient-local: a planner or recorder that
+        starts later still receives them)."""
         if not commands:
             return
         import rclpy
@@ -294,24 +295,13 @@ class GraphLauncher:
         from flexgait_msgs.msg import GaitCommand
         from flexgait_sim.qos import COMMAND_QOS
         from flexgait_sim.ros_io import TOPICS
+        from flexgait_supraspinal.gait_commands import schedule_messages
 
         if not rclpy.ok():
             rclpy.init()
         self._node = rclpy.create_node("flexgait_walk")
         pub = self._node.create_publisher(GaitCommand, TOPICS["gait_command"], COMMAND_QOS)
-        for i, c in enumerate(commands, 1):
-            m = GaitCommand()
-            m.command_id = i
-            m.source = "schedule"
-            m.apply_at_s = float(c["t_s"])
-            if "parameters" in c:
-                m.mode = GaitCommand.MODE_PARAMETERS
-                c["parameters"].fill_msg(m.parameters)
-            else:
-                m.mode = GaitCommand.MODE_TARGET
-                m.cadence_steps_per_min = float(c["cadence"])
-                m.step_length_m = float(c["step_length"])
-                m.allow_extrapolation = bool(c.get("allow_extrapolation", False))
+        for m in schedule_messages(commands):
             pub.publish(m)
         self._pub = pub
 

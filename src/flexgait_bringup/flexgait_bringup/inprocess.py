@@ -10,7 +10,6 @@ least one tick, so the order inside a tick does not change any result:
 """
 from __future__ import annotations
 
-import math
 import os
 import time
 from dataclasses import dataclass, field
@@ -24,29 +23,12 @@ from flexgait_sim.params import ModelParams, load_model
 from flexgait_sim.signals import AfferentLayout
 from flexgait_sim.plant import Plant
 from flexgait_spinal.cord import SpinalCord
-from flexgait_supraspinal.control_parameters import ControlParameters
+from flexgait_supraspinal.gait_commands import GaitSchedule, ScheduledCommand, apply_tick
 from flexgait_supraspinal.planner import Supraspinal
 
 from . import state_snapshot
 from .fused_loop import STOP_FALL, STOP_MEASURES, STOP_SPINAL, FusedLoop
 from .parameter_set import ParameterSet
-
-
-def _first_tick_at(t_s: float, k: int, tick_s: float) -> int:
-    """The first tick j >= k at which a command for ``t_s`` applies (t_s <= j tick_s + 1e-9)."""
-    j = max(k, int(math.floor((t_s - 1e-9) / tick_s)) - 1)
-    while not (t_s <= j * tick_s + 1e-9):
-        j += 1
-    return j
-
-
-@dataclass
-class ScheduledCommand:
-    """A control-parameter set to apply at simulated time ``t_s`` (applied at the first tick >= t_s)."""
-
-    t_s: float
-    control: ControlParameters
-    label: str = ""
 
 
 @dataclass(frozen=True)
@@ -191,6 +173,8 @@ class InProcessRunner:
             on_tick=None, recorder=None, on_switch=None, resume: RunnerSnapshot | None = None) -> RunResult:
         """Simulate from the reset state (or from ``resume``, a snapshot) until ``duration_s``.
 
+        ``schedule``: gait switches (gait_commands.ScheduledCommand), each applied at its tick
+        (gait_commands.apply_tick; equal ticks in the order of their times, then as given).
         ``on_tick(runner, sample)`` sees every tick; ``recorder`` (InProcessRecorder) records the
         run's topics; ``on_switch(tick, command)`` is told when a scheduled command takes effect.
         With ``resume`` the simulated time goes on from the snapshot's (``duration_s`` is the end
@@ -205,7 +189,7 @@ class InProcessRunner:
                 raise ValueError("resume: the snapshot was taken from another runner")
             if recorder is not None:
                 raise ValueError("resume: a resumed run cannot be recorded (the bag would miss its start)")
-            early = [c for c in (schedule or []) if c.t_s < resume.t_s - 1e-9]
+            early = [c for c in (schedule or []) if apply_tick(c.t_s, 0, self.tick_s) < resume.tick]
             if early:
                 raise ValueError(f"resume: scheduled command at {early[0].t_s} s lies before the snapshot's "
                                  f"{resume.t_s} s; only later commands can be applied")
@@ -217,7 +201,9 @@ class InProcessRunner:
         al = plant.afferent_layout
         ci = al.contact.start
         n = int(round(duration_s / self.tick_s))
-        pending = sorted(schedule or [], key=lambda c: c.t_s)
+        pending = GaitSchedule()
+        for c in sorted(schedule or [], key=lambda c: c.t_s):
+            pending.add(c, k0, self.tick_s)
         applied = []
         fall_t = float("nan")
         fused = None
@@ -228,8 +214,8 @@ class InProcessRunner:
         k = k0
         try:
             while k < n:
-                while pending and pending[0].t_s <= k * tick_s + 1e-9:
-                    c = pending.pop(0)
+                for item in pending.due(k):
+                    c = item.command
                     planner.set_control(c.control)
                     applied.append((k, c.label))
                     if on_switch is not None:
@@ -237,7 +223,7 @@ class InProcessRunner:
                 if fused is not None and fused.usable():
                     # compiled ticks up to the next scheduled command (fused_loop.py); the tick it
                     # stops at is finished here as the Python loop below would finish it
-                    k_end = n if not pending else min(n, _first_tick_at(pending[0].t_s, k, tick_s))
+                    k_end = n if not pending else min(n, pending.next_tick())
                     stop = fused.run(k, k_end, stop_on_fall=stop_on_fall)
                     last = fused.stopped_at
                     if stop >= STOP_SPINAL:

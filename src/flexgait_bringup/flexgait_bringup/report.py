@@ -57,8 +57,9 @@ def run_manifest(ps, model, args, run_id: str, schedule: list) -> dict:
                           "gains": dict(zip(ps.planner.names, map(float, ps.planner.to_vector()))),
                           "planner_constants": ps.planner.constants,
                           "control": ps.control.to_dict()},
-        "schedule": [{"t_s": c["t_s"], "cadence": c.get("cadence"), "step_length": c.get("step_length"),
-                      "control": c["control"].to_dict()} for c in schedule],
+        "schedule": [{"t_s": c.t_s, "cadence": c.resolved.target_cadence,
+                      "step_length": c.resolved.target_step_length, "control": c.control.to_dict()}
+                     for c in schedule],
     }
 
 

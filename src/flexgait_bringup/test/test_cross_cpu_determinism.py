@@ -25,12 +25,13 @@ import pytest
 _SCRIPT = r"""
 import hashlib, json
 import numpy as np
-from flexgait_bringup.inprocess import InProcessRunner, ScheduledCommand
+from flexgait_bringup.inprocess import InProcessRunner
+from flexgait_supraspinal.gait_commands import ScheduledCommand
 from flexgait_bringup.parameter_set import ParameterSet
 ps = ParameterSet.load("self_selected")
 to = ParameterSet.load("target_100_0.70")
 r = InProcessRunner(ps)
-res = r.run(4.0, [ScheduledCommand(2.0, to.control, "switch")])
+res = r.run(4.0, [ScheduledCommand.explicit(2.0, to.control, "switch")])
 h = hashlib.sha256()
 for a in (r.plant.data.qpos, r.plant.data.qvel, r.plant.sample, r.planner.command):
     h.update(np.ascontiguousarray(a).tobytes())

@@ -11,8 +11,9 @@ import pytest
 from flexgait_bringup import state_snapshot
 from flexgait_bringup.fused_loop import FusedLoop
 from flexgait_sim.delays import Pathways
-from flexgait_bringup.inprocess import InProcessRunner, RunnerSnapshot, ScheduledCommand, usable_cpus
+from flexgait_bringup.inprocess import InProcessRunner, RunnerSnapshot, usable_cpus
 from flexgait_bringup.parameter_set import ParameterSet
+from flexgait_supraspinal.gait_commands import ScheduledCommand
 
 
 TICK_S = Pathways.load().tick_s
@@ -46,7 +47,7 @@ def test_a_walk_with_a_gait_switch_is_the_same_in_both_loops():
     # 12 s: the measures' 10 s window fills, and the switch at 5 s runs its 2 s transition (in
     # Python) between fused stretches
     ps, to = ParameterSet.load("self_selected"), ParameterSet.load("target_100_0.70")
-    sched = [ScheduledCommand(5.0, to.control, "to 100/0.70")]
+    sched = [ScheduledCommand.explicit(5.0, to.control, "to 100/0.70")]
     a, b = _walk(False, ps, 12.0, sched), _walk(True, ps, 12.0, sched)
     assert not a["fell"] and a["applied"] == [(round(5.0 / TICK_S), "to 100/0.70")]
     assert repr(a) == repr(b)      # repr: nan (the first step's step time) equals nan there
@@ -74,7 +75,7 @@ two_cpus = pytest.mark.skipif(usable_cpus() < 2, reason="threads=2 needs two pro
 @two_cpus
 def test_two_threads_give_the_bits_of_one_in_a_walk_with_a_gait_switch():
     ps, to = ParameterSet.load("self_selected"), ParameterSet.load("target_100_0.70")
-    sched = [ScheduledCommand(5.0, to.control, "to 100/0.70")]
+    sched = [ScheduledCommand.explicit(5.0, to.control, "to 100/0.70")]
     pw = Pathways.load(overrides=PIPELINED)
     a, b = _walk(True, ps, 12.0, sched, pathways=pw), _walk(True, ps, 12.0, sched, threads=2, pathways=pw)
     assert not a["fell"] and a["applied"] == [(round(5.0 / TICK_S), "to 100/0.70")]

@@ -8,8 +8,9 @@ import hashlib
 import numpy as np
 import pytest
 
-from flexgait_bringup.inprocess import InProcessRunner, ScheduledCommand
+from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
+from flexgait_supraspinal.gait_commands import ScheduledCommand
 
 
 def _other_control(ps: ParameterSet):
@@ -35,7 +36,7 @@ def test_a_run_resumed_from_a_snapshot_equals_the_uninterrupted_run():
     whole = InProcessRunner(ps)
     tick = whole.tick_s
     k_switch = int(round(t_switch / tick))
-    cmd = [ScheduledCommand(t_switch, _other_control(ps), "other")]
+    cmd = [ScheduledCommand.explicit(t_switch, _other_control(ps), "other")]
 
     ref = _Trace(k_switch)
     r_ref = whole.run(t_end, cmd, on_tick=ref)
@@ -69,7 +70,7 @@ def test_resume_refuses_a_command_before_the_snapshot_and_a_foreign_snapshot():
     r.run(0.2)
     snap = r.snapshot()
     with pytest.raises(ValueError, match="before the snapshot"):
-        r.run(0.5, [ScheduledCommand(0.1, ps.control)], resume=snap)
+        r.run(0.5, [ScheduledCommand.explicit(0.1, ps.control)], resume=snap)
     with pytest.raises(ValueError, match="another runner"):
         InProcessRunner(ps).run(0.5, resume=snap)
 
@@ -99,3 +100,21 @@ def test_state_snapshot_restores_in_place_and_forgets_later_attributes():
         assert root.leaf is leaf and root.bound[0] is leaf.x
         np.testing.assert_array_equal(root.bound[0], [0.0, 1.0, 2.0])
         assert root.n == 1 and root.hist == [1, 2] and not hasattr(root, "late") and root.const is const
+
+
+@pytest.mark.parametrize("fused", [False, True])
+def test_the_runner_applies_each_switch_at_the_tick_the_planner_node_would(fused):
+    # one first-tick rule (gait_commands.apply_tick) for the in-process runner and the node's
+    # GaitSchedule, also for times between ticks and on a resume at the tick a switch falls on
+    from flexgait_supraspinal.gait_commands import apply_tick
+
+    ps = ParameterSet.load("self_selected")
+    r = InProcessRunner(ps, fused_loop=fused)
+    tick = r.tick_s
+    times = [0.1 * tick, 3 * tick, 7.5 * tick, 0.1 + 0.2]
+    cmds = [ScheduledCommand.explicit(t, _other_control(ps), f"at {t}") for t in times]
+    res = r.run(0.4, cmds)
+    assert res.applied == [(apply_tick(t, 0, tick), f"at {t}") for t in times]
+    snap = r.snapshots_at([0.2])[0.2]
+    late = ScheduledCommand.explicit(0.2 - 0.5 * tick, _other_control(ps), "half a tick before")
+    assert r.run(0.3, [late], resume=snap).applied == [(snap.tick, "half a tick before")]

@@ -31,7 +31,7 @@ from flexgait_sim.ros_io import TOPICS, AfferentCodec, DescendingCodec, stamp_of
 from flexgait_spinal.parameters import SpinalParameters
 
 from .control_parameters import ControlParameters, GaitRequestError
-from .gait_commands import GaitSchedule, request_from_msg, resolve
+from .gait_commands import GaitRequest, GaitSchedule, ScheduledCommand
 from .library import GaitLibrary
 from .planner import Supraspinal
 from .planner_parameters import PlannerParameters
@@ -128,12 +128,13 @@ class SupraspinalNode(ModelNode):
             self._pending_aff.append((k0, x))
 
     def _on_command(self, msg) -> None:
-        req = request_from_msg(msg)
+        req = GaitRequest.from_msg(msg)
         status = GaitCommandStatus()
         status.command_id = req.command_id
         status.header.stamp = stamp_of_tick(self.next_tick, self.aff.tns)
         try:
-            resolved = resolve(req, self.library, keep_initial_speed=self.planner.control.initial_speed_m_s)
+            command = ScheduledCommand.build(req, self.library,
+                                             keep_initial_speed=self.planner.control.initial_speed_m_s)
         except GaitRequestError as exc:
             status.accepted = False
             status.field = exc.field
@@ -144,11 +145,11 @@ class SupraspinalNode(ModelNode):
             self.pub_status.publish(status)
             return
         self.n_accepted += 1
-        item = self.schedule.add(resolved, req, self.next_tick, self.tick_s)
+        item = self.schedule.add(command, self.next_tick, self.tick_s)
         status.accepted = True
         status.applied_at_s = item.tick * self.tick_s
-        self.get_logger().info(f"gait command {req.command_id} from {req.source!r} accepted: {resolved.source}, "
-                               f"applies at t = {item.tick * self.tick_s:.3f} s")
+        self.get_logger().info(f"gait command {req.command_id} from {req.source!r} accepted: "
+                               f"{command.resolved.source}, applies at t = {item.tick * self.tick_s:.3f} s")
         self.pub_status.publish(status)
 
     def _publish_active(self, tick: int) -> None:
@@ -180,10 +181,10 @@ class SupraspinalNode(ModelNode):
             applied = False
             due = self.schedule.due(k)
             for item in due:
-                resolved = item.resolved
+                resolved = item.command.resolved
                 self.planner.set_control(resolved.control)
                 self._active_source = (resolved.source, resolved.target_cadence, resolved.target_step_length,
-                                       resolved.neighbour_rows, item.request.command_id)
+                                       resolved.neighbour_rows, item.command.request.command_id)
                 applied = True
             out[i] = self.planner.step(k)
             for item in due:       # every switch in the record, also those a later one in the tick overrides

@@ -20,7 +20,7 @@ SWITCH_DEPTH = 1000
 
 def fill_switch(msg, item, sequence: int, stamp, tick_s: float):
     """A GaitSwitch message for ``item`` (a gait_commands.ScheduledSwitch) applied at its tick."""
-    r, req = item.resolved, item.request
+    r, req = item.command.resolved, item.command.request
     msg.header.stamp = stamp
     msg.sequence = int(sequence)
     msg.command_id = int(req.command_id)

@@ -2,7 +2,7 @@
 
 A generated GaitCommand message (every field: any float including subnormals, +-huge, NaN and
 inf; any mode, id and string) goes the way the supraspinal node takes it, in-process:
-request_from_msg -> resolve -> GaitSchedule -> Supraspinal.set_control and step at its tick ->
+GaitRequest.from_msg -> ScheduledCommand.build -> GaitSchedule -> Supraspinal.set_control and step at its tick ->
 the ActiveGait and GaitCommandStatus messages. Each command is either refused, naming fields
 the command has with a reason that holds for the values sent, or accepted and applied without
 an exception.
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from flexgait_msgs.msg import ActiveGait, GaitCommand, GaitCommandStatus
+from flexgait_msgs.msg import ActiveGait, GaitCommandStatus
 from flexgait_sim.params import load_model
 from flexgait_sim.plant import Plant
 from flexgait_supraspinal.control_parameters import FIELD_NAMES, FIELDS, GaitRequestError
@@ -24,8 +24,9 @@ from flexgait_supraspinal.gait_commands import (
     MAX_APPLY_AT_S,
     MODE_PARAMETERS,
     MODE_TARGET,
+    GaitRequest,
     GaitSchedule,
-    request_from_msg,
+    ScheduledCommand,
     resolve,
 )
 from flexgait_supraspinal.library import TARGET_LIMITS, load_library
@@ -98,18 +99,19 @@ class CommandPath:
         self.refused_fields: dict[str, int] = {}
 
     def command(self, msg) -> None:
-        req = request_from_msg(msg)
+        req = GaitRequest.from_msg(msg)
         status = GaitCommandStatus()
         status.command_id = req.command_id
         try:
-            resolved = resolve(req, self.library, keep_initial_speed=self.planner.control.initial_speed_m_s)
+            command = ScheduledCommand.build(req, self.library,
+                                             keep_initial_speed=self.planner.control.initial_speed_m_s)
         except GaitRequestError as exc:
             check_refusal(msg, exc, self.library)
             status.accepted, status.field, status.reason, status.applied_at_s = False, exc.field, exc.reason, math.nan
             self.refused += 1
             self.refused_fields[exc.field] = self.refused_fields.get(exc.field, 0) + 1
             return
-        item = self.schedule.add(resolved, req, self.next_tick, self.planner.tick_s)
+        item = self.schedule.add(command, self.next_tick, self.planner.tick_s)
         assert item.tick >= self.next_tick and isinstance(item.tick, int)
         assert item.tick * self.planner.tick_s >= req.apply_at_s - self.planner.tick_s
         status.accepted, status.applied_at_s = True, item.tick * self.planner.tick_s
@@ -121,15 +123,16 @@ class CommandPath:
         for k in range(self.next_tick, self.next_tick + ticks):
             self.planner.push_afferent(k, self.a0)
             for item in self.schedule.due(k):
-                self.planner.set_control(item.resolved.control)
+                resolved = item.command.resolved
+                self.planner.set_control(resolved.control)
                 self.applied += 1
                 m = ActiveGait()
-                item.resolved.control.fill_msg(m.parameters)
-                m.source = item.resolved.source
-                m.target_cadence_steps_per_min = item.resolved.target_cadence
-                m.target_step_length_m = item.resolved.target_step_length
-                m.neighbour_rows = [int(r) for r in item.resolved.neighbour_rows]
-                m.command_id = item.request.command_id
+                resolved.control.fill_msg(m.parameters)
+                m.source = resolved.source
+                m.target_cadence_steps_per_min = resolved.target_cadence
+                m.target_step_length_m = resolved.target_step_length
+                m.neighbour_rows = [int(r) for r in resolved.neighbour_rows]
+                m.command_id = item.command.request.command_id
             out = self.planner.step(k)
             assert out.shape == (self.planner.dl.size,)
         self.next_tick += ticks
@@ -170,15 +173,14 @@ def test_a_burst_of_commands_in_one_tick_applies_the_last_in_arrival_order():
     path = CommandPath()
     msgs = []
     for i, (c, s) in enumerate(path.library.gait[:3]):      # basis points: inside the region
-        m = GaitCommand()
-        m.command_id, m.mode, m.cadence_steps_per_min, m.step_length_m = 900 + i, MODE_TARGET, float(c), float(s)
-        msgs.append(m)
+        msgs.append(GaitRequest.target(c, s, command_id=900 + i).to_msg())
     before = path.applied
     for m in msgs:
         path.command(m)
-    due = [x.request.command_id for x in path.schedule.pending() if x.tick <= path.next_tick]
+    due = [x.command.request.command_id for x in path.schedule.pending() if x.tick <= path.next_tick]
     assert due == [900, 901, 902]
     path.pump(TICKS_PER_COMMAND + 2)
     assert path.applied - before >= 3
-    last = resolve(request_from_msg(msgs[-1]), path.library, keep_initial_speed=path.planner.control.initial_speed_m_s)
+    last = resolve(GaitRequest.from_msg(msgs[-1]), path.library,
+                   keep_initial_speed=path.planner.control.initial_speed_m_s)
     assert path.planner.control_target == last.control

@@ -1,14 +1,24 @@
 """The gait-command path of the supraspinal node, in-process: the defects of issue 25."""
 import pytest
 
-from flexgait_supraspinal.control_parameters import ControlParameterError, GaitRequestError, check_value, format_value
+from flexgait_supraspinal.control_parameters import (
+    ControlParameterError,
+    ControlParameters,
+    GaitRequestError,
+    check_value,
+    format_value,
+)
 from flexgait_supraspinal.gait_commands import (
     MAX_APPLY_AT_S,
+    MODE_PARAMETERS,
+    MODE_TARGET,
     GaitRequest,
     GaitSchedule,
+    ScheduledCommand,
     apply_tick,
     check_apply_at,
     resolve,
+    schedule_messages,
 )
 from flexgait_supraspinal.library import GaitTargetError, check_target, load_library
 
@@ -35,10 +45,9 @@ def test_an_apply_time_beyond_the_limit_is_refused_naming_apply_at_s(library, at
 
 
 def test_the_latest_allowed_apply_time_schedules_an_exact_tick(library):
-    req = _target(apply_at_s=MAX_APPLY_AT_S)
-    res = resolve(req, library, keep_initial_speed=1.25)
+    command = ScheduledCommand.build(_target(apply_at_s=MAX_APPLY_AT_S), library, keep_initial_speed=1.25)
     sched = GaitSchedule()
-    item = sched.add(res, req, next_tick=0, tick_s=TICK_S)
+    item = sched.add(command, next_tick=0, tick_s=TICK_S)
     assert item.tick == 10 ** 9
     assert sched.due(10 ** 9 - 1) == [] and len(sched) == 1      # pending until its tick
     assert sched.due(10 ** 9) == [item] and len(sched) == 0
@@ -116,3 +125,56 @@ def test_an_all_zero_explicit_set_is_refused_in_the_command_path():
     with pytest.raises(GaitRequestError) as e:
         resolve(GaitRequest(mode=1, parameters={n: 0.0 for n in FIELD_NAMES}), keep_initial_speed=1.25)
     assert e.value.field == "parameters" and "empty" in e.value.reason
+
+
+# ---------------------------------------------------------------- one request type, on the wire
+
+
+@pytest.mark.parametrize("request_", [
+    GaitRequest.target(115.0, 0.75, apply_at_s=12.5, allow_extrapolation=True, source="cli", command_id=7),
+    GaitRequest.target(float("inf"), -0.0, source="fuzz \u00e9", command_id=2 ** 32 - 1),
+    GaitRequest.explicit(ControlParameters.reference_default(), apply_at_s=3.0, source="schedule", command_id=1),
+], ids=["target", "hostile target", "explicit set"])
+def test_a_request_comes_back_from_its_message_as_it_was(request_):
+    back = GaitRequest.from_msg(request_.to_msg())
+    assert repr(back) == repr(request_)       # repr: nan equals nan there, -0.0 stays -0.0
+
+
+def test_an_explicit_set_travels_bit_for_bit():
+    cp = ControlParameters.reference_default().replace(swing_duration_s=0.4 + 1e-15)
+    back = GaitRequest.from_msg(GaitRequest.explicit(cp).to_msg())
+    assert ControlParameters.from_dict(back.parameters) == cp
+
+
+def test_a_request_naming_an_unknown_parameter_is_not_sent():
+    with pytest.raises(GaitRequestError, match="unknown control parameter 'stride'") as e:
+        GaitRequest(MODE_PARAMETERS, parameters={"stride": 1.0}).to_msg()
+    assert e.value.field == "parameters"
+
+
+def test_a_schedule_goes_out_numbered_in_its_order(library):
+    cmds = [ScheduledCommand.build(_target(110.0, 0.69, apply_at_s=2.0), library, keep_initial_speed=1.25),
+            ScheduledCommand.explicit(1.0, ControlParameters.reference_default(), source="set:x")]
+    msgs = schedule_messages(cmds)
+    assert [(m.command_id, m.source, m.mode, m.apply_at_s) for m in msgs] == \
+        [(1, "schedule", MODE_TARGET, 2.0), (2, "schedule", MODE_PARAMETERS, 1.0)]
+    assert [GaitRequest.from_msg(m).apply_at_s for m in msgs] == [c.t_s for c in cmds]
+
+
+# ---------------------------------------------------------------- the one first-tick rule
+
+
+@pytest.mark.parametrize("at", [0.0, 0.0005, 0.00051, 0.0015, 0.1 + 0.2, 2.5004, 15.0, 3599.9995])
+def test_the_schedule_applies_a_command_at_the_first_tick_at_or_after_its_time(at):
+    command = ScheduledCommand.explicit(at, ControlParameters.reference_default())
+    sched = GaitSchedule()
+    item = sched.add(command, next_tick=0, tick_s=0.0005)
+    assert item.tick == apply_tick(at, 0, 0.0005) == sched.next_tick()
+    assert item.tick * 0.0005 >= at - 1e-12 and (item.tick - 1) * 0.0005 < at
+    assert sched.due(item.tick - 1) == [] and sched.due(item.tick) == [item] and sched.next_tick() is None
+
+
+def test_a_switch_at_an_invalid_time_is_refused_when_it_is_made():
+    with pytest.raises(GaitRequestError) as e:
+        ScheduledCommand.explicit(-1.0, ControlParameters.reference_default())
+    assert e.value.field == "apply_at_s"

@@ -59,15 +59,18 @@ def schedule(library, start: int, interval: float, n_switches: int, seed: int) -
 def _walk(job) -> dict:
     import dataclasses
 
-    from ..inprocess import InProcessRunner, ScheduledCommand
+    from flexgait_supraspinal.gait_commands import ScheduledCommand
+
+    from ..inprocess import InProcessRunner
     from ..parameter_set import ParameterSet
 
     interval, start, k, seed, library, duration_s = job
     n = max(0, int(math.ceil(duration_s / SEGMENT_S)) - 1)
     targets = schedule(library, start, interval, n, seed)
     cp0 = library.points[start].parameters
-    sched = [ScheduledCommand((i + 1) * SEGMENT_S, library.interpolate(c, s, method="original").parameters.replace(
-        initial_speed_m_s=cp0.initial_speed_m_s), f"target {i + 1}") for i, (c, s) in enumerate(targets)]
+    sched = [ScheduledCommand.explicit((i + 1) * SEGMENT_S, library.interpolate(c, s, method="original").parameters
+                                       .replace(initial_speed_m_s=cp0.initial_speed_m_s), f"target {i + 1}")
+             for i, (c, s) in enumerate(targets)]
     res = InProcessRunner(dataclasses.replace(ParameterSet.reference(), control=cp0)).run(duration_s, sched)
     return {"interval": interval, "start_row": start + 1, "walk": k, "seed": seed, "fell": bool(res.fell),
             "fall_time_s": float(res.fall_time_s) if res.fell else None, "switches": len(res.applied),

@@ -21,7 +21,9 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from ..inprocess import InProcessRunner, ScheduledCommand
+from flexgait_supraspinal.gait_commands import ScheduledCommand
+
+from ..inprocess import InProcessRunner
 from ..parameter_set import ParameterSet, ParameterSetError
 
 
@@ -42,7 +44,7 @@ def _rows(job):
     snaps = runner.snapshots_at(times, name=start.name)
     rows = []
     for t in times:
-        res = runner.run(duration_s, [ScheduledCommand(t, control, label=target.name)], resume=snaps[t])
+        res = runner.run(duration_s, [ScheduledCommand.explicit(t, control, label=target.name)], resume=snaps[t])
         turn = res.summary()["max_turn_deg"]
         ok = (not res.fell) and (turn is None or turn <= max_turn_deg)
         rows.append({"transition_s": float(tr), "switch_s": float(t), "fell": bool(res.fell),

@@ -77,7 +77,9 @@ def _walk(job) -> list[dict]:
     """One path in one run (in a worker process): the segments' rows."""
     import dataclasses
 
-    from ..inprocess import InProcessRunner, ScheduledCommand
+    from flexgait_supraspinal.gait_commands import ScheduledCommand
+
+    from ..inprocess import InProcessRunner
     from ..parameter_set import ParameterSet
 
     k, path, library, seg_s = job
@@ -85,7 +87,7 @@ def _walk(job) -> list[dict]:
             for c, s in path["targets"]]
     v0 = ctrl[0].initial_speed_m_s
     ps = dataclasses.replace(ParameterSet.reference(), control=ctrl[0])
-    sched = [ScheduledCommand(i * seg_s, cp.replace(initial_speed_m_s=v0), f"gait {i + 1}")
+    sched = [ScheduledCommand.explicit(i * seg_s, cp.replace(initial_speed_m_s=v0), f"gait {i + 1}")
              for i, cp in enumerate(ctrl) if i > 0]
     r = InProcessRunner(ps)
     res = r.run(seg_s * len(ctrl), sched)

@@ -24,7 +24,9 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..inprocess import InProcessRunner, ScheduledCommand
+from flexgait_supraspinal.gait_commands import ScheduledCommand
+
+from ..inprocess import InProcessRunner
 from ..parameter_set import ParameterSet
 from .costs import Measures, cost_self_selected, cost_target
 
@@ -162,8 +164,8 @@ def _evaluate_switch_in(full_vector, cfg: EvalConfig, base: ParameterSet) -> Eva
         turns.append(worst.max_turn_deg)
     snaps = _start_snapshots(r, cfg, start)
     for t_switch in cfg.switch_at_s:
-        res, err = _run(r, float(t_switch) + cfg.duration_s, [ScheduledCommand(float(t_switch), control, "candidate")],
-                        resume=snaps[float(t_switch)])
+        switch = ScheduledCommand.explicit(float(t_switch), control, "candidate")
+        res, err = _run(r, float(t_switch) + cfg.duration_s, [switch], resume=snaps[float(t_switch)])
         if err:
             return _broken(t0, err, sim_s=sim_s, switch_at_s=float(t_switch))
         sim_s += res.duration_s

@@ -41,33 +41,31 @@ def main(args) -> int:
     if args.params is None and (args.cadence is None or args.step_length is None):
         print("flexgait gait set: give --cadence and --step-length, or --params FILE", file=sys.stderr)
         return 2
-    import rclpy
+    from flexgait_supraspinal.control_parameters import GaitRequestError
+    from flexgait_supraspinal.gait_commands import MODE_PARAMETERS, GaitRequest
 
-    from flexgait_msgs.msg import GaitCommand, GaitCommandStatus
-    from flexgait_sim.qos import COMMAND_QOS, STATUS_QOS
-    from flexgait_sim.ros_io import TOPICS
-
-    msg = GaitCommand()
-    msg.command_id = int(time.time() * 1000) % 2_000_000_000
-    msg.source = "cli"
-    msg.apply_at_s = float(args.at)
+    ident = {"command_id": int(time.time() * 1000) % 2_000_000_000, "source": "cli"}
     if args.params:
         try:
             d = _load_params(args.params)
         except (OSError, ValueError) as exc:
             print(f"flexgait gait set: {exc}", file=sys.stderr)
             return 2
-        msg.mode = GaitCommand.MODE_PARAMETERS
-        for k, v in d.items():
-            if not hasattr(msg.parameters, k):
-                print(f"flexgait gait set: unknown control parameter '{k}'", file=sys.stderr)
-                return 2
-            setattr(msg.parameters, k, float(v))
+        request = GaitRequest(MODE_PARAMETERS, parameters=d, apply_at_s=float(args.at), **ident)
     else:
-        msg.mode = GaitCommand.MODE_TARGET
-        msg.cadence_steps_per_min = float(args.cadence)
-        msg.step_length_m = float(args.step_length)
-        msg.allow_extrapolation = bool(args.allow_extrapolation)
+        request = GaitRequest.target(args.cadence, args.step_length, apply_at_s=args.at,
+                                     allow_extrapolation=bool(args.allow_extrapolation), **ident)
+    try:
+        msg = request.to_msg()
+    except GaitRequestError as exc:
+        print(f"flexgait gait set: {exc.reason}", file=sys.stderr)
+        return 2
+    import rclpy
+
+    from flexgait_msgs.msg import GaitCommand, GaitCommandStatus
+    from flexgait_sim.qos import COMMAND_QOS, STATUS_QOS
+    from flexgait_sim.ros_io import TOPICS
+
     rclpy.init()
     node = rclpy.create_node("flexgait_gait_cli")
     answers = []

@@ -44,6 +44,11 @@ def _fail(msg: str) -> int:
     return 2
 
 
+def _label(cadence: float, step_length: float) -> str:
+    """How a switch is named in a run's list of applied switches."""
+    return f"{cadence:g} steps/min, {step_length:g} m"
+
+
 def default_parameter_set() -> str:
     from ..parameter_set import shipped_path
 
@@ -53,7 +58,7 @@ def default_parameter_set() -> str:
 def main(args) -> int:
     from flexgait_sim.params import ModelFileError, load_model
     from flexgait_supraspinal.control_parameters import GaitRequestError
-    from flexgait_supraspinal.gait_commands import GaitRequest, resolve
+    from flexgait_supraspinal.gait_commands import GaitRequest, ScheduledCommand, resolve
     from flexgait_supraspinal.library import LibraryFileError
 
     from .. import report
@@ -85,14 +90,13 @@ def main(args) -> int:
     try:
         library = ps.gait_library() if (args.gait or args.switch) else None
         if args.gait:
-            res = resolve(GaitRequest(cadence_steps_per_min=args.gait[0], step_length_m=args.gait[1]), library)
-            ps.control = res.control
+            ps.control = resolve(GaitRequest.target(*args.gait), library).control
         for t, c, s in sorted(args.switch):
             if not (math.isfinite(t) and 0 <= t < args.duration):
                 return _fail(f"--switch: time {t} is not inside the run (0 to {args.duration} s)")
-            res = resolve(GaitRequest(cadence_steps_per_min=c, step_length_m=s), library,
-                          keep_initial_speed=ps.control.initial_speed_m_s)
-            schedule.append({"t_s": t, "cadence": c, "step_length": s, "control": res.control, "source": res.source})
+            schedule.append(ScheduledCommand.build(GaitRequest.target(c, s, apply_at_s=t), library,
+                                                   label=_label(c, s),
+                                                   keep_initial_speed=ps.control.initial_speed_m_s))
     except GaitRequestError as exc:
         return _fail(f"gait target refused ({exc.field}): {exc.reason}")
     except LibraryFileError as exc:
@@ -115,11 +119,11 @@ def main(args) -> int:
                          f"set {ps.name}; only sets optimized from it (flexgait optimize --stage target --from "
                          f"{ps.name}) can be switched to live")
         tgt = (other.provenance.get("target") or {})
-        schedule.append({"t_s": t, "cadence": float(tgt.get("cadence_steps_per_min") or math.nan),
-                         "step_length": float(tgt.get("step_length_m") or math.nan),
-                         "control": other.control.replace(initial_speed_m_s=ps.control.initial_speed_m_s),
-                         "source": f"set:{other.name}"})
-    schedule.sort(key=lambda c: c["t_s"])
+        target = (float(tgt.get("cadence_steps_per_min") or math.nan), float(tgt.get("step_length_m") or math.nan))
+        schedule.append(ScheduledCommand.explicit(
+            t, other.control.replace(initial_speed_m_s=ps.control.initial_speed_m_s), _label(*target),
+            source=f"set:{other.name}", target=target))
+    schedule.sort(key=lambda c: c.t_s)
     bag_dir = report.bag_folder(args.record)
     run_id = args.run_id or report.new_run_id()
     manifest = report.run_manifest(ps, model, args, run_id, schedule)
@@ -175,11 +179,10 @@ def _run_graph(args, ps, model, bag_dir, run_id, manifest, schedule):
         except FileNotFoundError as exc:
             print(f"flexgait walk: {exc}", file=sys.stderr)
             return None
-        # library targets go out as targets, so the planner resolves them in its library (the same
-        # one, giving the same set) and reports them in /gait/active; sets go out as parameters
-        launcher.send_schedule([{"t_s": c["t_s"], "cadence": c["cadence"], "step_length": c["step_length"]}
-                                if c["source"].startswith("library") else {"t_s": c["t_s"], "parameters": c["control"]}
-                                for c in schedule])
+        # each command goes out as it was asked: a library target as a target, so the planner
+        # resolves it in its library (the same one, giving the same set) and reports it in
+        # /gait/active; a set as its parameters
+        launcher.send_schedule(schedule)
         res = launcher.wait(timeout_s=args.timeout)
     bag = res.bag
     if not res.ok:
@@ -209,45 +212,33 @@ def _run_graph(args, ps, model, bag_dir, run_id, manifest, schedule):
 
 
 def _run_inprocess(args, ps, model, bag_dir, run_id, manifest, schedule):
-    from ..inprocess import InProcessRunner, ScheduledCommand
+    from flexgait_supraspinal.gait_commands import schedule_messages
+
+    from ..inprocess import InProcessRunner
     from ..inprocess_record import InProcessRecorder
     from ..recording import BagWriter
 
     runner = InProcessRunner(ps, model, threads=args.threads)
-    sched = [ScheduledCommand(c["t_s"], c["control"], label=f"{c['cadence']:g} steps/min, {c['step_length']:g} m")
-             for c in schedule]
     writer = None if args.no_record else BagWriter(bag_dir, run_id=run_id, manifest=manifest)
     rec = InProcessRecorder(writer, runner) if writer else None
     start_target = (args.gait[0], args.gait[1]) if args.gait else (float("nan"), float("nan"))
-    targets = {id(c.control): (s["cadence"], s["step_length"]) for c, s in zip(sched, schedule)}
-
-    sources = {id(c.control): s["source"] for c, s in zip(sched, schedule)}
 
     def on_switch(tick, c):
         if rec:
-            rec.active_gait(tick, c.control, sources[id(c.control)], targets[id(c.control)],
-                            command_id=1 + sched.index(c))
+            r = c.resolved
+            rec.active_gait(tick, r.control, r.source, (r.target_cadence, r.target_step_length),
+                            command_id=1 + schedule.index(c))
 
     def start_hook():
         # what the graph records at start-up: the scheduled commands, then the gait in force
-        from flexgait_msgs.msg import GaitCommand
-
-        for i, c in enumerate(schedule, 1):
-            m = GaitCommand()
-            m.command_id, m.source, m.apply_at_s = i, "schedule", float(c["t_s"])
-            if c["source"].startswith("library"):     # as the graph sends it (see _run_graph)
-                m.mode = GaitCommand.MODE_TARGET
-                m.cadence_steps_per_min, m.step_length_m = float(c["cadence"]), float(c["step_length"])
-            else:
-                m.mode = GaitCommand.MODE_PARAMETERS
-                c["control"].fill_msg(m.parameters)
+        for m in schedule_messages(schedule):
             rec.write_message("/gait_command", m, 0)
         rec.active_gait(0, ps.control, "library target" if args.gait else "default", start_target)
 
     try:
         if rec:
             rec.start_hook = start_hook
-        res = runner.run(args.duration, sched, recorder=rec, on_switch=on_switch)
+        res = runner.run(args.duration, schedule, recorder=rec, on_switch=on_switch)
     finally:
         if writer:
             writer.close()
