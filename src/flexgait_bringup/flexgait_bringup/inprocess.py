@@ -107,7 +107,7 @@ class InProcessRunner:
         self.model = model if isinstance(model, ModelParams) else load_model(model or "human_3d", sagittal=sagittal)
         self.pathways = pathways or Pathways.load()
         ps = self.parameters
-        self.plant = Plant(self.model)
+        self.plant = Plant(self.model, pathways=self.pathways)
         self.spinal = SpinalCord(self.model, ps.spinal, self.pathways, form=spinal_form)
         self.planner = Supraspinal(self.model, ps.planner, ps.control, self.pathways, spinal=ps.spinal,
                                    spinal_form=spinal_form)
@@ -126,11 +126,14 @@ class InProcessRunner:
         if abs(self.plant.dt - self.tick_s) > 1e-12:
             raise ValueError(f"the plant's time step {self.plant.dt} s must equal the control tick {self.tick_s} s")
         n = self.plant.layout.n_muscles
-        self.initial_stimulation = float(self.plant.muscles.initial_activation)
-        self.efferent = DelayLine(n, self.pathways.efferent_ticks, initial=self.initial_stimulation)
         # per-tick buffers of the loop: the spinal output and the delayed stimulation the plant gets
         self._stim_buf, self._eff_buf = np.empty(n), np.empty(n)
         self.tick = 0
+
+    @property
+    def efferent(self) -> DelayLine:
+        """The plant's efferent delay line (the fused loop reads it from here)."""
+        return self.plant.efferent
 
     def set_parameters(self, ps: ParameterSet) -> None:
         self.parameters = ps
@@ -146,7 +149,6 @@ class InProcessRunner:
         self.planner.control = ps.control
         cmd0 = self.planner.reset(s0)
         self.spinal.reset(s0, cmd0)
-        self.efferent.reset()
         self.tick = 0
         self.measures = GaitMeasures(tick_s=self.tick_s)
         return s0, cmd0

@@ -7,7 +7,9 @@ arrive one at a time or in batches.
 """
 from __future__ import annotations
 
+import copy
 import pathlib
+from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
 
@@ -122,34 +124,52 @@ class Pathways:
     tick_s: float
 
     @classmethod
-    def load(cls, path: str | pathlib.Path | None = None, overrides: dict | None = None) -> "Pathways":
-        """The table from ``path`` (default: the shipped one) with ``overrides`` of delays [s]:
-        ``{"efferent": 0.001}`` sets a pathway's delay, ``{"afferent.spindle": 0.001}`` one of the
-        afferent pathway's signal kinds (``spindle``, ``joint``, ``trunk``) and
-        ``{"afferent.knee": 0.004}`` one of its muscle groups."""
+    def load(cls, path: str | pathlib.Path | None = None, overrides: Mapping[str, float] | None = None) -> "Pathways":
+        """The table from ``path`` (default: the shipped one) with ``overrides`` of delays [s] by
+        name (:meth:`with_delays`)."""
         p = pathlib.Path(path) if path else pathways_path()
         try:
             raw = yaml.safe_load(p.read_text())
         except (OSError, yaml.YAMLError) as exc:
             raise ValueError(f"cannot read the pathway table {p}: {exc}") from exc
-        for name, delay in (overrides or {}).items():
+        return cls(raw=raw, tick_s=float(raw["tick_s"])).with_delays(overrides or {})
+
+    def delays(self) -> dict[str, float]:
+        """Every delay of the table that :meth:`with_delays` can set [s], by name: a pathway
+        (``efferent``), an afferent muscle group (``afferent.knee``) or an afferent signal kind
+        (``afferent.spindle``, ``afferent.joint``, ``afferent.trunk``)."""
+        out = {}
+        for name, pw in self.raw["pathways"].items():
+            d = pw["delay_s"]
+            if isinstance(d, dict):
+                out.update({f"{name}.{g}": float(v) for g, v in d.items()})
+            else:
+                out[name] = float(d)
+            out.update({f"{name}.{k[:-len('_delay_s')]}": float(v) for k, v in pw.items() if k.endswith("_delay_s")})
+        return out
+
+    def with_delays(self, overrides: Mapping[str, float]) -> "Pathways":
+        """A copy of the table with some delays [s] changed, each by its name in :meth:`delays`
+        (the one way to override a delay; ValueError for an unknown name or a delay that is not a
+        whole number of ticks, or under one tick between nodes)."""
+        raw = copy.deepcopy(self.raw)
+        for name, delay in overrides.items():
             pathway, _, part = name.partition(".")
             if pathway not in raw["pathways"]:
                 raise ValueError(f"delay override {name!r}: no pathway {pathway!r}; the table has "
                                  f"{', '.join(raw['pathways'])}")
             pw = raw["pathways"][pathway]
-            if not part:
+            if not part and not isinstance(pw["delay_s"], dict):
                 pw["delay_s"] = delay
             elif isinstance(pw["delay_s"], dict) and part in pw["delay_s"]:
                 pw["delay_s"][part] = delay
-            elif f"{part}_delay_s" in pw:
+            elif part and f"{part}_delay_s" in pw:
                 pw[f"{part}_delay_s"] = delay
             else:
-                kinds = [k[:-len("_delay_s")] for k in pw if k.endswith("_delay_s")]
-                groups = list(pw["delay_s"]) if isinstance(pw["delay_s"], dict) else []
+                allowed = [k for k in self.delays() if k.partition(".")[0] == pathway]
                 raise ValueError(f"delay override {name!r}: pathway {pathway} has no {part!r}; allowed: "
-                                 f"{', '.join(f'{pathway}.{k}' for k in groups + kinds) or pathway}")
-        obj = cls(raw=raw, tick_s=float(raw["tick_s"]))
+                                 f"{', '.join(allowed)}")
+        obj = type(self)(raw=raw, tick_s=self.tick_s)
         obj._validate()
         return obj
 

@@ -25,6 +25,7 @@ from . import mjcf
 from .angles import AngleMap
 from .compiled import kernel
 from .contact import CP_SIZE, contact_forces, contact_parameters
+from .delays import DelayLine, Pathways
 from .layout import LEFT, RIGHT, Layout
 from .mujoco_native import MJ_STEP1, MJ_STEP2, address, call_model_data, function_table, no_stage_timers
 from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, integrate_muscles_range, joint_torques,
@@ -348,9 +349,15 @@ class Plant:
     """MuJoCo body with Hill-type muscles; one instance per simulation."""
 
     def __init__(self, params: ModelParams | str = "human_3d", *, sagittal: bool | None = None,
-                 muscles: bool = True, soft_limits: bool = True, fixed_trunk: bool = False):
+                 muscles: bool = True, soft_limits: bool = True, fixed_trunk: bool = False,
+                 pathways: Pathways | None = None, efferent_capacity: int | None = None):
         """``muscles=False`` / ``soft_limits=False`` switch those joint torques off (for tests of the
-        bare rigid-body dynamics); ``fixed_trunk=True`` welds the trunk to the world (legs hanging)."""
+        bare rigid-body dynamics); ``fixed_trunk=True`` welds the trunk to the world (legs hanging).
+
+        ``efferent``: the plant's inbound delay line, the stimulation on its way from the spinal
+        cord, with the efferent delay of ``pathways`` (default: the shipped table), read as the
+        initial activation before the run's first stimulation arrives; ``efferent_capacity``: its
+        ring's length in ticks (DelayLine's default where None)."""
         if not isinstance(params, ModelParams):
             params = load_model(params, sagittal=bool(sagittal))
         elif sagittal is not None and sagittal != params.sagittal:
@@ -442,6 +449,8 @@ class Plant:
         self._bodies = np.array([self.trunk_body, *self.foot_bodies], dtype=np.int64)
         self._fall = np.zeros(1, dtype=np.int64)
         self.stimulation = np.zeros(n)
+        self.efferent = DelayLine(n, (pathways or Pathways.load()).efferent_ticks,
+                                  initial=self.muscles.initial_activation, capacity=efferent_capacity)
         # cached views of MuJoCo's arrays (each attribute access creates a new view)
         d = self.data
         self._qpos, self._qvel, self._qacc, self._sd = d.qpos, d.qvel, d.qacc, d.sensordata
@@ -529,6 +538,7 @@ class Plant:
         self.A[:] = self.muscles.initial_activation
         self.l_ce[:] = initial_ce_length(self.muscles, phi)
         self.stimulation[:] = self.muscles.initial_activation
+        self.efferent.reset()
         self.time = 0.0
         self.tick_index = 0
         self._W[:] = 0.0

@@ -24,7 +24,7 @@ from visualization_msgs.msg import MarkerArray
 
 from flexgait_msgs.msg import BodyState, GaitEvent, GaitMetrics
 
-from .delays import DelayLine, Pathways
+from .delays import Pathways
 from .gait_measures import GaitMeasures
 from .node_base import ModelNode, run_node
 from .params import load_model
@@ -58,9 +58,10 @@ class PlantNode(ModelNode):
         dp("afferent_subscribers", -1)       # subscribers /afferent needs before the run starts (-1: 2, or 0 standalone)
         g = lambda n: self.get_parameter(n).value  # noqa: E731
         self.params = load_model(g("model"), sagittal=bool(g("sagittal")))
-        self.plant = Plant(self.params)
         over = {} if g("efferent_delay_s") < 0 else {"efferent": float(g("efferent_delay_s"))}
         self.pathways = Pathways.load(overrides=over)
+        # the plant's efferent delay line holds the batches of messages in flight
+        self.plant = Plant(self.params, pathways=self.pathways, efferent_capacity=4096)
         self.tick_s = self.pathways.tick_s
         self.tns = tick_ns(self.tick_s)
         self.pace = str(g("pace"))
@@ -90,8 +91,6 @@ class PlantNode(ModelNode):
         self._batch_wait_since = None
         self.aff_codec = AfferentCodec(self.plant.afferent_layout, self.tick_s)
         self.stim_codec = StimulationCodec(lay, self.tick_s)
-        self.efferent = DelayLine(lay.n_muscles, self.pathways.efferent_ticks,
-                                  initial=self.plant.muscles.initial_activation, capacity=4096)
         self.measures = GaitMeasures(tick_s=self.tick_s)
         self.out = PlantMessages(self.plant, self.measures, self.tick_s, body_every=self.every_body,
                                  viz_every=self.every_viz, markers_every=self.every_markers)
@@ -126,7 +125,7 @@ class PlantNode(ModelNode):
     # ------------------------------------------------------------------ inputs
     def _on_efferent(self, msg) -> None:
         k0, stim = self.stim_codec.decode(msg)
-        self.efferent.push_batch(k0, stim)
+        self.plant.efferent.push_batch(k0, stim)
 
     # ------------------------------------------------------------------ the pump
     def _ready_to_start(self) -> bool:
@@ -141,7 +140,7 @@ class PlantNode(ModelNode):
             self.started = True
             self.wall0 = time.monotonic()
             self.get_logger().info("all peers up: simulation starts")
-        limit = self.efferent.readable_until() if self.standalone < 0 else self.next_tick + self.max_batch - 1
+        limit = self.plant.efferent.readable_until() if self.standalone < 0 else self.next_tick + self.max_batch - 1
         if self.end_tick is not None:
             limit = min(limit, self.end_tick - 1)
         limit = min(limit, self.next_tick + self.max_batch - 1)
@@ -173,7 +172,7 @@ class PlantNode(ModelNode):
         samples = np.empty((limit - first + 1, al.size))
         for i, k in enumerate(range(first, limit + 1)):
             self.out.before_tick(k)
-            sample = plant.tick(self.efferent.read(k) if self.standalone < 0 else self._standalone_stim)
+            sample = plant.tick(plant.efferent.read(k) if self.standalone < 0 else self._standalone_stim)
             samples[i] = sample
             self.measures.update(k * self.tick_s, sample[ci] > 0.5, sample[ci + 1] > 0.5, plant)
             self.out.after_tick(k, sample)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from flexgait_sim.delays import DelayError, DelayLine, gather_delayed
+from flexgait_sim.delays import DelayError, DelayLine, Pathways, gather_delayed
 
 
 def expected_read(pushed: dict, newest: int, capacity: int, delays, initial, tick: int):
@@ -69,3 +69,43 @@ def test_a_delay_outside_the_ring_reads_like_the_division_would():
         assert ok == all(present)
         want = [ring[k % cap, c] if p else np.nan for c, (k, p) in enumerate(zip(ks, present))]
         np.testing.assert_array_equal(out, want)
+
+
+# ---------------------------------------------------------------- the pathway table's delays by name
+
+
+def test_every_named_delay_can_be_set_by_its_name_and_nothing_else_changes():
+    pw = Pathways.load()
+    table = pw.delays()
+    assert {"efferent", "ascending", "descending", "afferent.hip", "afferent.knee", "afferent.ankle",
+            "afferent.spindle", "afferent.joint", "afferent.trunk"} <= set(table)
+    for name, v in table.items():
+        longer = pw.with_delays({name: v + pw.tick_s})
+        assert longer.delays() == {**table, name: v + pw.tick_s}, name
+        assert Pathways.load(overrides={name: v + pw.tick_s}).delays() == longer.delays()
+    assert pw.delays() == table          # the table overridden is left as it was
+
+
+def test_a_group_delay_reaches_the_afferent_channels_of_that_group_only():
+    from flexgait_sim.layout import Layout
+    from flexgait_sim.params import load_model
+    from flexgait_sim.signals import AfferentLayout
+
+    al = AfferentLayout(Layout.from_params(load_model("human_3d")))
+    pw = Pathways.load()
+    base, knee = pw.afferent_ticks(al), pw.with_delays({"afferent.knee": 0.01}).afferent_ticks(al)
+    changed = np.flatnonzero(base != knee)
+    assert changed.size and (knee[changed] == 20).all()
+
+
+@pytest.mark.parametrize("name,delay,match", [
+    ("efferent.hip", 0.001, "pathway efferent has no 'hip'; allowed: efferent"),
+    ("afferent", 0.001, "allowed: afferent.hip, afferent.knee"),
+    ("afferent.elbow", 0.001, "pathway afferent has no 'elbow'"),
+    ("spinal", 0.001, "no pathway 'spinal'"),
+    ("efferent", 0.00075, "not a whole number of"),
+    ("descending", 0.0, "at least one tick"),
+])
+def test_a_delay_override_that_cannot_hold_is_refused(name, delay, match):
+    with pytest.raises(ValueError, match=match):
+        Pathways.load().with_delays({name: delay})

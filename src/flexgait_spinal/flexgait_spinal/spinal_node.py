@@ -32,18 +32,16 @@ class SpinalNode(ModelNode):
         dp("form", "original")
         dp("max_batch_ticks", 50)
         pw = Pathways.load()
-        # the delays of this node's input pathways, as parameters (defaults: the pathway table)
-        for g, v in pw.delay_s("afferent").items():
-            dp(f"afferent_delay_{g}_s", float(v))
-        dp("afferent_delay_trunk_s", float(pw.raw["pathways"]["afferent"]["trunk_delay_s"]))
-        dp("descending_delay_s", float(pw.delay_s("descending")))
+        # the delays of this node's input pathways, as parameters (defaults: the pathway table):
+        # ROS parameter name -> the table's name of the delay
+        inputs = {f"afferent_delay_{grp}_s": f"afferent.{grp}" for grp in pw.delay_s("afferent")}
+        inputs["afferent_delay_trunk_s"] = "afferent.trunk"
+        inputs["descending_delay_s"] = "descending"
+        table = pw.delays()
+        for param, name in inputs.items():
+            dp(param, table[name])
         g = lambda n: self.get_parameter(n).value  # noqa: E731
-        raw = pw.raw
-        for grp in pw.delay_s("afferent"):
-            raw["pathways"]["afferent"]["delay_s"][grp] = float(g(f"afferent_delay_{grp}_s"))
-        raw["pathways"]["afferent"]["trunk_delay_s"] = float(g("afferent_delay_trunk_s"))
-        raw["pathways"]["descending"]["delay_s"] = float(g("descending_delay_s"))
-        pw._validate()
+        pw = pw.with_delays({name: float(g(param)) for param, name in inputs.items()})
         self.pathways = pw
         self.params = load_model(g("model"), sagittal=bool(g("sagittal")))
         sp = SpinalParameters.load(g("parameters"))

@@ -57,10 +57,9 @@ class SupraspinalNode(ModelNode):
         dp("library", "")
         dp("max_batch_ticks", 50)
         pw = Pathways.load()
-        dp("ascending_delay_s", float(pw.delay_s("ascending")))
+        dp("ascending_delay_s", pw.delays()["ascending"])
         g = lambda n: self.get_parameter(n).value  # noqa: E731
-        pw.raw["pathways"]["ascending"]["delay_s"] = float(g("ascending_delay_s"))
-        pw._validate()
+        pw = pw.with_delays({"ascending": float(g("ascending_delay_s"))})
         self.params = load_model(g("model"), sagittal=bool(g("sagittal")))
         planner = PlannerParameters.load(g("planner"))
         gains = list(g("gains"))
