@@ -5,7 +5,7 @@
 # A sample stamped t (the simulated time its signal was generated) takes effect at the receiver
 # at exactly t + delay. All delays are whole control ticks (tick_s), and none is zero.
 #
-# Sources: the original model's delays (MODEL_REFERENCE.md sections 4.1, 4.2, 4.5: delays.short
+# Sources: the original model's delays (delays.short
 # 2.5 ms, mid 5 ms, long 10 ms, longloop 30 ms, from nms3D_cInit.m and the Simulink model, itself
 # after Song & Geyer 2015). The original applies each transport delay once between sensor and motor
 # neuron, has no efferent delay, and none at all on the stretch reflex's and FMCH's inputs (only
@@ -60,7 +60,7 @@ pathways:
     topic: /afferent
     message: flexgait_msgs/AfferentSignals
     delay_s: 0.0005
-    source: "the original model has no transport delay here (MODEL_REFERENCE 5.2, 13.6: balance, minimal-jerk replanning and inverse models read current signals; its 10 ms filters, kept in the planner, stand in); one tick is the least a link can take"
+    source: "the original model has no transport delay here (its balance, minimal-jerk replanning and inverse models read current signals; its 10 ms filters, kept in the planner, stand in); one tick is the least a link can take"
   descending:
     from: supraspinal
     to: spinal_cord
@@ -79,7 +79,7 @@ pathways:
 # Transport delays the original applies inside the spinal layer to signals that reach the cord by
 # a one-tick afferent link (spindle l_ce, trunk orientation), measured from the signal's generation;
 # the cord delays each by this minus its link. Like the original's transport delays they output 0
-# until the delay has elapsed (MODEL_REFERENCE 13 item 3).
+# until the delay has elapsed.
 cord_delays_s:
   bfsh_length: 0.005        # knee overextension's BFSH fibre length (delays.mid; section 4.2)
   trunk_roll: 0.0175        # lateral balance: roll delayed longloop/2 = 15 ms, then delays.short (4.2, 4.5)
