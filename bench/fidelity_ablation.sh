@@ -8,7 +8,8 @@
 # Sensitivity probes, not model changes (the calibration rule forbids tuning the original's parameters;
 # these locate the gap): probe_propulsion_xF (a_x times F in the stance inverse model), probe_swing_torque_xF
 # (the swing inverse dynamics' torques times F), probe_contact_damping_xF, probe_kv0 (no stretch-velocity
-# term), probe_no_measured_acc (the minimal-jerk plans start from zero acceleration).
+# term), probe_no_measured_acc (the minimal-jerk plans start from zero acceleration), probe_sign_d,
+# probe_sign_pitch, probe_sign_stance, probe_sign_stance_ankle, probe_foot_pitch_neg, probe_foot_pitch_zero.
 set -e
 name=$1; root=$(cd "$(dirname "$0")/.." && pwd); src=$root/src; dst=${TMPDIR:-/tmp}/flexgait-ablation/$name
 rm -rf $dst; mkdir -p $dst; cp -r $src $dst/src
@@ -63,7 +64,13 @@ edits = {
 if not factor:
     kind = name[len("probe_"):]
     edits = {"kv0": (SPI, "K_v_s_per_m: 0.03 ", "K_v_s_per_m: 0.0 "),
-             "no_measured_acc": (PLN, "minjerk_step(a[o_phi + j], a[o_phidot + j], a[o_phiddot + j],", "minjerk_step(a[o_phi + j], a[o_phidot + j], 0.0,")}
+             "no_measured_acc": (PLN, "minjerk_step(a[o_phi + j], a[o_phidot + j], a[o_phiddot + j],", "minjerk_step(a[o_phi + j], a[o_phidot + j], 0.0,"),
+             "sign_d": (PLN, "    d = dx * f0 + dy * f1\n", "    d = -(dx * f0 + dy * f1)\n"),
+             "sign_pitch": (PLN, "hip_in = math.pi - (par[9] + cv * v + cd * d) + phi_sag", "hip_in = math.pi - (par[9] + cv * v + cd * d) - phi_sag"),
+             "sign_stance": (PLN, "        out[k] = tau[leg_dof[k]] * st_sign[k]\n", "        out[k] = -tau[leg_dof[k]] * st_sign[k]\n"),
+             "sign_stance_ankle": (PLN, "        out[k] = tau[leg_dof[k]] * st_sign[k]\n", "        out[k] = tau[leg_dof[k]] * st_sign[k] * (-1.0 if k == 3 else 1.0)\n"),
+             "foot_pitch_neg": (PLN, "    ch_qpos[0] = foot_pitch\n", "    ch_qpos[0] = -foot_pitch\n"),
+             "foot_pitch_zero": (PLN, "    ch_qpos[0] = foot_pitch\n", "    ch_qpos[0] = 0.0 * foot_pitch\n")}
 if kind not in edits:
     sys.exit(f"unknown probe {name}")
 path, old, new = edits[kind]
