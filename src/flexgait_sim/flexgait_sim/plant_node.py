@@ -191,7 +191,7 @@ class PlantNode(ModelNode):
             self.publish(self.pubs[topic], msg)
         self.heartbeat.sim_time_s = self.next_tick * self.tick_s
         if self.fall_tick is not None:
-            self._finish_run(f"fell at {self.fall_tick * self.tick_s:.3f} s: {plant.fallen}")
+            self._finish_run(f"fell at {self.fall_time_s():.4f} s: {plant.fallen}")
         return True
 
     # ------------------------------------------------------------------ end
@@ -205,12 +205,17 @@ class PlantNode(ModelNode):
         self.heartbeat.detail = why
         self.get_logger().info(f"plant: run over ({why})")
 
+    def fall_time_s(self) -> float:
+        """The simulated time of the fallen state: the end of the tick that fell (the body's own clock
+        after that step, as the in-process runner reports it)."""
+        return (self.fall_tick + 1) * self.tick_s
+
     def finish(self) -> None:
         if not self.summary_path:
             return
         m = self.measures
         t_end = self.next_tick * self.tick_s
-        out = {"fell": self.fall_tick is not None, "fall_time_s": None if self.fall_tick is None else self.fall_tick * self.tick_s,
+        out = {"fell": self.fall_tick is not None, "fall_time_s": None if self.fall_tick is None else self.fall_time_s(),
                "fall_reason": self.plant.fallen, "duration_s": t_end, **m.summary(t_end),
                "steps": [vars(s) for s in m.steps],
                "stop_reason": getattr(self, "stop_reason", None),

@@ -1,6 +1,7 @@
 """Transitions: walk paths of gaits switched in real time (paper 3.4, figs. 5-6).
 
-    flexgait experiment transitions --library original [--segment 20] [--out DIR] [--workers N]
+    flexgait experiment transitions --library original [--segment 20] [--runner inprocess|graph]
+        [--paths 1,2,...] [--out DIR] [--workers N]
 
 Six paths of seven target gaits each, ``segment_s`` per gait (the paper: 20 s, 140 s a path),
 switched irrespective of the gait phase by the planner's scheduled commands; the first gait walks
@@ -12,8 +13,10 @@ through the part of its line inside the library's covered region, seven evenly s
 The paper shows its paths only in figures; these are this project's, by that rule. Control
 parameters: the library's five-nearest-neighbour combination (method ``original``) on the
 reference spinal parameters and gains. Per segment: the realized gait over its last 10 s against
-the target; a path that falls ends there. In-process only for now (the graph runner gives the
-same bits on the same schedule: tests/test_graph_delays_determinism.py).
+the target; a path that falls ends there. ``--runner graph`` walks each path through the ROS 2 node
+graph instead, one path after the other, the switches sent over /gait_command and every path
+recorded to a bag under DIR/bags; it gives the same rows as the in-process runner
+(test_experiment_transitions.py), the cost being wall time (the graph runs at about real time).
 """
 from __future__ import annotations
 
@@ -73,33 +76,77 @@ def _inside(library, line) -> list[tuple[float, float]]:
     return [(float(c), float(s)) for c, s in pts[idx]]
 
 
-def _walk(job) -> list[dict]:
-    """One path in one run (in a worker process): the segments' rows."""
+def _path_run(path: dict, library, seg_s: float):
+    """(the parameter set the path starts with, its schedule of switches) for one path."""
     import dataclasses
 
     from flexgait_supraspinal.gait_commands import ScheduledCommand
 
-    from ..inprocess import InProcessRunner
     from ..parameter_set import ParameterSet
 
-    k, path, library, seg_s = job
     ctrl = [library.interpolate(c, s, method="original", allow_extrapolation=True).parameters
             for c, s in path["targets"]]
     v0 = ctrl[0].initial_speed_m_s
     ps = dataclasses.replace(ParameterSet.reference(), control=ctrl[0])
     sched = [ScheduledCommand.explicit(i * seg_s, cp.replace(initial_speed_m_s=v0), f"gait {i + 1}")
              for i, cp in enumerate(ctrl) if i > 0]
-    r = InProcessRunner(ps)
-    res = r.run(seg_s * len(ctrl), sched)
+    return ps, sched
+
+
+def _walk(job) -> list[dict]:
+    """One path in one in-process run (in a worker process): the segments' rows."""
+    from ..inprocess import InProcessRunner
+
+    k, path, library, seg_s = job
+    ps, sched = _path_run(path, library, seg_s)
+    res = InProcessRunner(ps).run(seg_s * len(path["targets"]), sched)
+    return _rows(k, path, seg_s, res.fell, res.fall_time_s, res.measures)
+
+
+def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> list[dict]:
+    """One path through the ROS 2 node graph, recorded to ``folder/bags/path<k>``: its rows."""
+    import math as _m
+    import shutil
+
+    from flexgait_sim.delays import Pathways
+    from flexgait_sim.gait_measures import GaitMeasures, StepRecord
+
+    from ..graph import GraphLauncher
+
+    ps, sched = _path_run(path, library, seg_s)
+    duration = seg_s * len(path["targets"])
+    work = folder / "work" / f"path{k}"
+    launcher = GraphLauncher(work, ps, duration_s=duration, pace="fast", bag_dir=folder / "bags", run_id=f"path{k}",
+                             manifest={"experiment": "transitions", "path": k, "kind": path["kind"]})
+    with launcher:
+        launcher.start()
+        launcher.send_schedule(sched)
+        res = launcher.wait(timeout_s=120.0 + 20.0 * duration)
+    launcher.collect_logs()
+    if not res.ok or not res.summary:
+        raise RuntimeError(f"transitions: path {k} in the node graph did not finish: {res.message} "
+                           f"(logs: {folder / 'bags' / f'path{k}'})")
+    shutil.rmtree(folder / "work", ignore_errors=True)
+    # the plant node's per-step records are the measures' own (the same GaitMeasures): the window
+    # statistics below are computed from them exactly as the in-process runner computes its own
+    measures = GaitMeasures(tick_s=Pathways.load().tick_s)
+    measures.steps = [StepRecord(**s) for s in res.summary["steps"]]
+    fell = bool(res.summary.get("fell"))
+    t_fall = res.summary.get("fall_time_s")
+    return _rows(k, path, seg_s, fell, float(t_fall) if t_fall is not None else _m.nan, measures)
+
+
+def _rows(k: int, path: dict, seg_s: float, fell: bool, fall_time_s: float, measures) -> list[dict]:
+    """Per segment: the realized gait over its last 10 s against its target, up to a fall."""
     rows = []
     for i, (c, s) in enumerate(path["targets"]):
         t0, t1 = i * seg_s, (i + 1) * seg_s
         row = {"path": k, "kind": path["kind"], "segment": i + 1, "t_start_s": t0, "cadence_target": c,
-               "step_length_target": s, "fell": bool(res.fell and res.fall_time_s <= t1),
-               "fall_time_s": float(res.fall_time_s) if res.fell else None, "cadence_steps_per_min": None,
+               "step_length_target": s, "fell": bool(fell and fall_time_s <= t1),
+               "fall_time_s": float(fall_time_s) if fell else None, "cadence_steps_per_min": None,
                "step_length_m": None, "error_cadence": None, "error_step_length_m": None}
-        if not res.fell or res.fall_time_s > t1:
-            w = res.measures.window_stats(max(t0, t1 - 10.0), t1)
+        if not fell or fall_time_s > t1:
+            w = measures.window_stats(max(t0, t1 - 10.0), t1)
             if math.isfinite(w["cadence_steps_per_min"]) and math.isfinite(w["step_length_m"]):
                 row.update(cadence_steps_per_min=w["cadence_steps_per_min"], step_length_m=w["step_length_m"],
                            error_cadence=w["cadence_steps_per_min"] - c, error_step_length_m=w["step_length_m"] - s)
@@ -119,29 +166,55 @@ def summarize(rows: list[dict]) -> dict:
             "abs_error_cadence_mean_max": m(ec), "abs_error_step_length_m_mean_max": m(es)}
 
 
-def run(library: str, segment_s: float, out: str | None, workers: int | None) -> dict:
+RUNNERS = ("inprocess", "graph")
+
+
+def parse_paths(text: str | None) -> list[int]:
+    """``--paths 1,3``: which of the six paths to walk (1-based); None or '' for all."""
+    if not text:
+        return list(range(1, N_PATHS + 1))
+    try:
+        ks = [int(x) for x in str(text).split(",")]
+    except ValueError:
+        ks = []
+    if not ks or any(not 1 <= k <= N_PATHS for k in ks) or len(set(ks)) != len(ks):
+        raise TransitionsInputError(f"--paths {text}: not allowed; expected distinct path numbers from 1 to "
+                                    f"{N_PATHS}, comma-separated (e.g. 1,4)")
+    return sorted(ks)
+
+
+def run(library: str, segment_s: float, out: str | None, workers: int | None, runner: str = "inprocess",
+        which: str | None = None) -> dict:
     from .transfer import TransferInputError, load
 
     if not (isinstance(segment_s, (int, float)) and math.isfinite(segment_s) and segment_s > 0):
         raise TransitionsInputError(f"--segment {segment_s}: not allowed; expected a finite positive number of "
                                     f"seconds per gait (the paper: 20)")
+    if runner not in RUNNERS:
+        raise TransitionsInputError(f"--runner {runner}: not allowed; expected one of {', '.join(RUNNERS)}")
+    chosen = parse_paths(which)
     try:
         name, lib = load(library)
     except TransferInputError as e:
         raise TransitionsInputError(str(e)) from None
     ps_ = paths(lib)
     t0 = time.monotonic()
-    jobs = [(k + 1, p, lib, segment_s) for k, p in enumerate(ps_)]
-    rows = [r for path_rows in run_jobs(_walk, jobs, workers) for r in path_rows]
-    s = summarize(rows)
     folder = output_folder(out, f"transitions-{name}")
+    jobs = [(k, ps_[k - 1], lib, segment_s) for k in chosen]
+    if runner == "graph":
+        # one path at a time: the graph's nodes take the machine's cores
+        rows = [r for k, p, lb, seg in jobs for r in _walk_graph(k, p, lb, seg, folder)]
+    else:
+        rows = [r for path_rows in run_jobs(_walk, jobs, workers) for r in path_rows]
+    s = summarize(rows)
     write_table(folder / "transitions.csv", COLUMNS, rows)
     ec, es = s["abs_error_cadence_mean_max"], s["abs_error_step_length_m_mean_max"]
     err = (f"; mean (max) error {es[0] * 100:.2f} ({es[1] * 100:.2f}) cm and {ec[0]:.2f} ({ec[1]:.2f}) steps/min "
            f"over {s['segments_measured']} segments" if ec[0] is not None else "")
     s["line"] = (f"transitions {name}: {s['paths'] - len(s['paths_fell'])} of {s['paths']} paths without a fall"
                  f"{err}; paper: {PAPER}; wall {time.monotonic() - t0:.0f} s")
-    s.update(library=name, segment_s=segment_s, targets=[p["targets"] for p in ps_], kinds=[p["kind"] for p in ps_])
+    s.update(library=name, segment_s=segment_s, runner=runner, paths_walked=chosen,
+             targets=[ps_[k - 1]["targets"] for k in chosen], kinds=[ps_[k - 1]["kind"] for k in chosen])
     (folder / "summary.json").write_text(json.dumps(s, indent=1))
     s["out"] = str(folder)
     return s
@@ -151,9 +224,13 @@ def add_arguments(p) -> None:
     p.add_argument("--library", default="original", help="'original' or the path of a library CSV")
     p.add_argument("--segment", type=float, default=20.0, help="seconds per gait (the paper: 20)")
     p.add_argument("--out", default=None)
-    p.add_argument("--workers", type=int, default=None)
+    p.add_argument("--workers", type=int, default=None, help="in-process walks in parallel (the graph runs one at a time)")
+    p.add_argument("--runner", default="inprocess", help="inprocess (default) or graph: each path through the ROS 2 "
+                   "node graph, switched over /gait_command and recorded to a bag under DIR/bags")
+    p.add_argument("--paths", default=None, help="which paths to walk, e.g. 1,4 (default: all six)")
 
 
 def main(args) -> int:
-    return report("transitions", lambda: run(args.library, args.segment, args.out, args.workers),
+    return report("transitions", lambda: run(args.library, args.segment, args.out, args.workers, args.runner,
+                                             args.paths),
                   TransitionsInputError, ("transitions.csv", "summary.json"))
