@@ -45,7 +45,12 @@ NODES = {  # name -> (package, executable)
     "plant": ("flexgait_sim", "plant"),
     "spinal_cord": ("flexgait_spinal", "spinal_cord"),
     "supraspinal": ("flexgait_supraspinal", "supraspinal"),
+    "live": ("flexgait_bringup", "live"),
 }
+# nodes started as `python -m MODULE` (this interpreter, whatever the install): the live bridge is
+# optional and pure Python, and this way a source checkout runs its own code
+MODULE_NODES = {"live": "flexgait_bringup.live.bridge_node"}
+LIVE_DEFAULTS = {"host": "127.0.0.1", "port": 8765, "http_port": 8766}
 
 
 def executable(package: str, name: str) -> str:
@@ -127,7 +132,8 @@ class GraphLauncher:
                  pace: str = "fast", seed: int = 0, record: bool = True, bag_dir: pathlib.Path | None = None,
                  run_id: str = "", manifest: dict | None = None, model: str = "human_3d", sagittal: bool = False,
                  spinal_form: str = "original", node_overrides: dict | None = None,
-                 handle_signals: bool = False):
+                 handle_signals: bool = False, live: dict | None = None):
+        """``live``: start the live bridge too (keys of LIVE_DEFAULTS: host, port, http_port)."""
         self.run_dir = pathlib.Path(run_dir)
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self.parameters = parameters
@@ -142,6 +148,8 @@ class GraphLauncher:
         self.sagittal = sagittal
         self.spinal_form = spinal_form
         self.node_overrides = node_overrides or {}   # node -> extra ROS parameters (tests)
+        self.live = None if live is None else {**LIVE_DEFAULTS, **live}
+        self.live_info_path = self.run_dir / "live.json"
         self.procs: dict[str, subprocess.Popen] = {}
         self.logs: dict[str, object] = {}
         self.summary_path = self.run_dir / "plant_summary.json"
@@ -162,7 +170,7 @@ class GraphLauncher:
         spinal_file = ps.spinal.save(self.run_dir / "spinal_parameters.yaml")
         common = {"duration_s": float(self.duration_s), "model": self.model, "sagittal": self.sagittal,
                   "recorded": bool(self.record)}
-        names = [n for n in NODES if n != "recorder" or self.record]
+        names = [n for n in ("recorder", "plant", "spinal_cord", "supraspinal") if n != "recorder" or self.record]
         peers = [n for n in names if n != "recorder"]
         manifest_path = self.run_dir / "manifest.json"
         manifest_path.write_text(json.dumps(self.manifest, default=str))
@@ -179,6 +187,8 @@ class GraphLauncher:
                             "spinal_parameters": str(spinal_file), "form": self.spinal_form,
                             "control_json": ps.control.to_json(), "library": ps.library,
                             "peers": ["plant", "spinal_cord"], "stop_with": ["plant"]},
+            "live": {**(self.live or {}), "library": ps.library or "", "model": self.model,
+                     "info_path": str(self.live_info_path), "stop_with": ["plant"]},
         }
 
     def write_params_files(self) -> dict[str, pathlib.Path]:
@@ -187,6 +197,8 @@ class GraphLauncher:
         params = self._node_params()
         names = ["recorder", "supraspinal", "spinal_cord", "plant"] if self.record else \
             ["supraspinal", "spinal_cord", "plant"]
+        if self.live is not None:
+            names.append("live")
         out = {}
         for name in names:
             pfile = self.run_dir / f"{name}.params.yaml"
@@ -262,6 +274,7 @@ class GraphLauncher:
             # a node killed in an earlier run left its Fast DDS segment in /dev/shm for good
             remove_stale_segments()
         files = self.write_params_files()
+        self.live_info_path.unlink(missing_ok=True)
         self.logs_dir.mkdir(parents=True, exist_ok=True)
         me = os.getpid()
         for name, pfile in files.items():
@@ -270,7 +283,8 @@ class GraphLauncher:
             pkg, exe = NODES[name]
             log = open(self.log_path(name), "wb")
             self.logs[name] = log
-            cmd = [executable(pkg, exe), "--ros-args", "--params-file", str(pfile)]
+            exe_cmd = [sys.executable, "-m", MODULE_NODES[name]] if name in MODULE_NODES else [executable(pkg, exe)]
+            cmd = exe_cmd + ["--ros-args", "--params-file", str(pfile)]
             # each node in a session (and process group) of its own that the launcher owns: a
             # terminal's signals reach the launcher only, which stops the nodes in order, and stop()
             # can end a node's whole group. Not one group for all: in one session the nodes would
@@ -280,6 +294,20 @@ class GraphLauncher:
                                  env=os.environ.copy(), start_new_session=True, preexec_fn=_child_setup(me))
             self.procs[name] = p
         self._logs_into_bag()
+
+    def live_info(self, timeout_s: float = 20.0) -> dict:
+        """The live bridge's addresses ({"ws_url", "ws_port", "page_url"}) once it serves; {} if it
+        did not within ``timeout_s`` or died."""
+        end = time.monotonic() + timeout_s
+        p = self.procs.get("live")
+        while p is not None and time.monotonic() < end and p.poll() is None:
+            if self.live_info_path.exists():
+                try:
+                    return json.loads(self.live_info_path.read_text())
+                except ValueError:
+                    pass          # being written
+            time.sleep(0.05)
+        return {}
 
     def node_pids(self) -> dict[str, int]:
         return {n: p.pid for n, p in self.procs.items()}

@@ -25,6 +25,7 @@ def add_arguments(p) -> None:
     up.add_argument("--no-record", action="store_true")
     up.add_argument("--seed", type=int, default=0)
     up.add_argument("--model", default="human_3d")
+    add_live_arguments(up)
     pp = sub.add_parser("params", help="write each node's ROS 2 parameter file (for ros2 run ... --params-file)")
     pp.add_argument("--out", required=True, metavar="DIR")
     pp.add_argument("--params", default=None, help="walking parameter set (default: the shipped one)")
@@ -32,6 +33,41 @@ def add_arguments(p) -> None:
     pp.add_argument("--duration", type=float, default=0.0, help="simulated seconds (0 = until stopped)")
     pp.add_argument("--record", default=None, metavar="DIR", help="bag directory (default bags/)")
     pp.add_argument("--model", default="human_3d")
+
+
+def add_live_arguments(p) -> None:
+    """--live and its options (graph up, walk)."""
+    g = p.add_argument_group("live view (docs/LIVE.md)")
+    g.add_argument("--live", action="store_true", help="serve the running graph over the Foxglove WebSocket "
+                   "protocol, and the gait picker page")
+    g.add_argument("--port", type=int, default=8765, help="Foxglove WebSocket port (default 8765)")
+    g.add_argument("--http-port", type=int, default=None, help="gait picker page port (default: --port + 1; "
+                   "-1: no page)")
+    g.add_argument("--live-host", default="127.0.0.1", help="address to bind both to (default 127.0.0.1, "
+                   "this machine only; anything else exposes the graph to the network)")
+
+
+def live_options(args) -> dict | None:
+    """The launcher's ``live`` argument from the parsed options (None without --live)."""
+    if not getattr(args, "live", False):
+        return None
+    http = args.port + 1 if args.http_port is None else args.http_port
+    for name, v, low in (("--port", args.port, 0), ("--http-port", http, -1)):
+        if not low <= v <= 65535:
+            raise ValueError(f"{name} {v}: a port in 0..65535" + (" (or -1)" if low < 0 else ""))
+    return {"host": args.live_host, "port": args.port, "http_port": http}
+
+
+def say_live(launcher, who: str) -> None:
+    """Print where the live bridge serves (or that it did not start)."""
+    if launcher.live is None:
+        return
+    info = launcher.live_info()
+    if not info:
+        _say(f"{who}: the live bridge did not start: see {launcher.log_path('live')}")
+        return
+    _say(f"{who}: live: Foxglove on {info['ws_url']} (layout: src/flexgait_bringup/flexgait_bringup/live/"
+         f"flexgait.layout.json); gait picker on {info['page_url']}")
 
 
 def main(args) -> int:
@@ -45,7 +81,8 @@ def main(args) -> int:
     try:
         ps = ParameterSet.load(args.params or default_parameter_set())
         model = load_model(args.model)
-    except ValueError as exc:      # ParameterSetError, ModelFileError
+        live = live_options(args) if args.action == "up" else None
+    except ValueError as exc:      # ParameterSetError, ModelFileError, a bad port
         print(f"flexgait graph: {exc}", file=sys.stderr)
         return 2
     if args.action == "params":
@@ -56,13 +93,14 @@ def main(args) -> int:
     work = pathlib.Path(tempfile.mkdtemp(prefix=f"flexgait-{run_id}-"))
     launcher = GraphLauncher(work, ps, duration_s=args.duration, pace=args.pace, seed=args.seed,
                              record=not args.no_record, bag_dir=bag_dir, run_id=run_id, manifest=manifest,
-                             model=str(model.path), handle_signals=True)
+                             model=str(model.path), handle_signals=True, live=live)
     try:
         launcher.start()
         pids = " ".join(f"{n}={p.pid}" for n, p in launcher.procs.items())
         _say(f"flexgait graph: nodes started (pace {args.pace}; pids {pids}); "
              f"logs in {launcher.logs_dir if args.no_record else bag_dir / run_id / 'logs'}; "
              f"bag {bag_dir / run_id if not args.no_record else 'not recorded'}. Ctrl-C stops them.")
+        say_live(launcher, "flexgait graph")
         res = launcher.wait()
     finally:
         # a crash of the launcher's own code still stops the nodes (a kill: the parent-death signal)

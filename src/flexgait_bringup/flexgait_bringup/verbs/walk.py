@@ -37,6 +37,9 @@ def add_arguments(p) -> None:
     p.add_argument("--video", action="store_true", help="render the run's video next to its bag")
     p.add_argument("--timeout", type=float, default=None, help="wall-clock limit of a graph run [s]")
     p.add_argument("--model", default="human_3d", help="model parameter file (name or path)")
+    from .graph import add_live_arguments
+
+    add_live_arguments(p)
 
 
 def _fail(msg: str) -> int:
@@ -61,6 +64,15 @@ def main(args) -> int:
 
     if not (math.isfinite(args.duration) and args.duration > 0):
         return _fail(f"--duration: {args.duration} is not allowed (a positive number of seconds)")
+    if args.live:
+        from .graph import live_options
+
+        if args.runner != "graph":
+            return _fail("--live serves the node graph: it needs --runner graph")
+        try:
+            live_options(args)
+        except ValueError as exc:
+            return _fail(str(exc))
     if args.threads == 2 and (args.runner != "inprocess" or not args.no_record):
         # the graph's nodes are processes already, and a recorded in-process run steps tick by tick in Python
         return _fail("--threads 2 is for the in-process runner without recording: add --runner inprocess --no-record")
@@ -164,17 +176,19 @@ def _run_graph(args, ps, model, bag_dir, run_id, manifest, schedule):
     import tempfile
 
     from ..graph import GraphLauncher
+    from .graph import live_options, say_live
 
     work = pathlib.Path(tempfile.mkdtemp(prefix=f"flexgait-{run_id}-"))
     launcher = GraphLauncher(work, ps, duration_s=args.duration, pace=args.pace, seed=args.seed,
                              record=not args.no_record, bag_dir=bag_dir, run_id=run_id, manifest=manifest,
-                             model=str(model.path), handle_signals=True)
+                             model=str(model.path), handle_signals=True, live=live_options(args))
     with launcher:
         try:
             launcher.start()
         except FileNotFoundError as exc:
             print(f"flexgait walk: {exc}", file=sys.stderr)
             return None
+        say_live(launcher, "flexgait walk")
         # library targets go out as targets, so the planner resolves them in its library (the same
         # one, giving the same set) and reports them in /gait/active; sets go out as parameters
         launcher.send_schedule([{"t_s": c["t_s"], "cadence": c["cadence"], "step_length": c["step_length"]}
