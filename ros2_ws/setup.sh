@@ -5,7 +5,8 @@
 #   ros2_ws/setup.sh --force    # redo every step even if nothing changed
 #
 # What it does, each step skipped when its inputs did not change:
-#   1. checks the system tools it needs and names the command that installs a missing one;
+#   1. checks the system tools it needs and names the command that installs a missing one; installs
+#      the browser test's chromium and chromium-driver with apt when missing (tools/install_browser.sh);
 #   2. creates ros2_ws/venv with Python 3.11 (the ROS 2 Jazzy wheels are built for CPython 3.11);
 #   3. installs ros2_ws/requirements.in constrained by the exact lock ros2_ws/requirements.lock;
 #   4. rewrites the hard-coded /opt/python/cp311-cp311 include paths in the installed ROS CMake
@@ -53,6 +54,7 @@ fi
 if ! "$PYTHON" -c 'import sysconfig, os, sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_path("include"), "Python.h")))'; then
   die "Python.h not found for $PYTHON: install the Python 3.11 development headers (python3.11-dev)"
 fi
+"$WS_DIR/tools/install_browser.sh"
 mkdir -p "$STAMPS"
 
 stamp_ok() {  # stamp_ok <name> <hash>: true when the step already ran with these inputs
