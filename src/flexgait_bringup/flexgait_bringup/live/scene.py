@@ -31,16 +31,16 @@ def _p3(p) -> Point3:
     return Point3(x=float(p.x), y=float(p.y), z=float(p.z))
 
 
-def rotation_x_to(v) -> Quaternion:
-    """The shortest rotation that turns +x onto the direction of ``v`` (x, y, z)."""
+def rotation_x_to(v) -> tuple:
+    """The shortest rotation (x, y, z, w) that turns +x onto the direction of ``v`` (x, y, z)."""
     n = math.sqrt(sum(c * c for c in v))
     x, y, z = (c / n for c in v)
-    # q = (1 + x, 0, -z, y) normalized: the half-way rotation about +x cross v
-    w, qx, qy, qz = 1.0 + x, 0.0, -z, y
+    # q = (w, xyz) = (1 + x, (+x) cross v) = (1 + x, 0, -z, y), normalized: the half-way rotation
+    w, qy, qz = 1.0 + x, -z, y
     if w < 1e-9:                   # v points along -x: half a turn about z
-        return Quaternion(x=0.0, y=0.0, z=1.0, w=0.0)
+        return (0.0, 0.0, 1.0, 0.0)
     s = math.sqrt(w * w + qy * qy + qz * qz)
-    return Quaternion(x=qx / s, y=qy / s, z=qz / s, w=w / s)
+    return (0.0, qy / s, qz / s, w / s)
 
 
 def foot_points(markers) -> list:
@@ -53,12 +53,21 @@ def foot_points(markers) -> list:
     return []
 
 
-def scene_update(markers, forces=(), stamp_ns: int | None = None) -> SceneUpdate:
+def arrows(markers, forces) -> list:
+    """[(position, rotation (x, y, z, w), length [m])]: one per foot whose force is at least
+    MIN_ARROW_N; ``forces`` = [(fx, fy, fz) left, right] in N."""
+    out = []
+    for at, f in zip(foot_points(markers), forces):
+        mag = math.sqrt(sum(c * c for c in f))
+        if math.isfinite(mag) and mag >= MIN_ARROW_N:
+            out.append((at, rotation_x_to(f), mag * ARROW_M_PER_N))
+    return out
+
+
+def scene_update(markers, forces=(), stamp_ns: int = 0) -> SceneUpdate:
     """One SceneUpdate: an entity 'body' (lines and spheres from ``markers``) and an entity
-    'ground_reaction' (one arrow per loaded foot; ``forces`` = [(fx, fy, fz) left, right])."""
-    ns = stamp_ns if stamp_ns is not None else (markers.markers[0].header.stamp.sec * 1_000_000_000
-                                                + markers.markers[0].header.stamp.nanosec if markers.markers else 0)
-    ts = timestamp(ns)
+    'ground_reaction' (the :func:`arrows`)."""
+    ts = timestamp(stamp_ns)
     lines, spheres = [], []
     for m in markers.markers:
         if m.ns in LINE_NAMESPACES:
@@ -66,27 +75,29 @@ def scene_update(markers, forces=(), stamp_ns: int | None = None) -> SceneUpdate
                                        points=[_p3(p) for p in m.points], color=_color(m.color),
                                        colors=[_color(c) for c in m.colors] or None))
         elif m.ns == FEET_NAMESPACE:
+            d = float(m.scale.x)
             for p, c in zip(m.points, m.colors or [m.color] * len(m.points)):
-                d = float(m.scale.x)
                 spheres.append(SpherePrimitive(pose=Pose(position=Vector3(x=p.x, y=p.y, z=p.z)),
                                                size=Vector3(x=d, y=d, z=d), color=_color(c)))
-    arrows = []
-    for at, f in zip(foot_points(markers), forces):
-        mag = math.sqrt(sum(c * c for c in f))
-        if not math.isfinite(mag) or mag < MIN_ARROW_N:
-            continue
-        length = mag * ARROW_M_PER_N
-        arrows.append(ArrowPrimitive(pose=Pose(position=Vector3(x=at[0], y=at[1], z=at[2]), orientation=rotation_x_to(f)),
-                                     shaft_length=0.8 * length, shaft_diameter=0.02, head_length=0.2 * length,
-                                     head_diameter=0.05, color=FORCE_COLOR))
+    grf = [ArrowPrimitive(pose=Pose(position=Vector3(x=at[0], y=at[1], z=at[2]),
+                                    orientation=Quaternion(x=q[0], y=q[1], z=q[2], w=q[3])),
+                          shaft_length=0.8 * length, shaft_diameter=0.02, head_length=0.2 * length,
+                          head_diameter=0.05, color=FORCE_COLOR) for at, q, length in arrows(markers, forces)]
     return SceneUpdate(entities=[
         SceneEntity(timestamp=ts, frame_id=WORLD, id="body", lines=lines, spheres=spheres),
-        SceneEntity(timestamp=ts, frame_id=WORLD, id="ground_reaction", arrows=arrows)])
+        SceneEntity(timestamp=ts, frame_id=WORLD, id="ground_reaction", arrows=grf)])
+
+
+def trunk_pose(qpos) -> tuple:
+    """((x, y, z), (qx, qy, qz, qw)) of the trunk from the free joint's qpos (MuJoCo's order:
+    x, y, z, qw, qx, qy, qz)."""
+    x, y, z, qw, qx, qy, qz = (float(v) for v in qpos[:7])
+    return (x, y, z), (qx, qy, qz, qw)
 
 
 def trunk_transform(qpos, stamp_ns: int) -> FrameTransforms:
-    """world -> trunk from the free joint's qpos (x, y, z, qw, qx, qy, qz: MuJoCo's order)."""
-    x, y, z, qw, qx, qy, qz = (float(v) for v in qpos[:7])
+    """world -> trunk (:func:`trunk_pose`)."""
+    (x, y, z), (qx, qy, qz, qw) = trunk_pose(qpos)
     return FrameTransforms(transforms=[FrameTransform(
         timestamp=timestamp(stamp_ns), parent_frame_id=WORLD, child_frame_id=TRUNK,
         translation=Vector3(x=x, y=y, z=z), rotation=Quaternion(x=qx, y=qy, z=qz, w=qw))])
