@@ -104,20 +104,26 @@ class FoxgloveClient:
         self.server_info: dict = {}
         self._subs: dict[int, str] = {}               # subscription id -> topic
         self.received: dict[str, list] = {}           # topic -> [(log time ns, payload bytes)]
+        self.closed = False                           # the server closed the connection
 
     def close(self) -> None:
         self.ws.close()
 
     def pump(self, duration_s: float, until=None) -> None:
-        """Receive for ``duration_s`` (or until ``until()`` is true)."""
+        """Receive for ``duration_s`` (or until ``until()`` is true, or the server closes)."""
+        from websockets.exceptions import ConnectionClosed
+
         end = time.monotonic() + duration_s
-        while time.monotonic() < end:
+        while time.monotonic() < end and not self.closed:
             if until is not None and until():
                 return
             try:
                 m = self.ws.recv(timeout=0.1)
             except TimeoutError:
                 continue
+            except ConnectionClosed:
+                self.closed = True
+                return
             if isinstance(m, str):
                 d = json.loads(m)
                 if d["op"] == "serverInfo":

@@ -11,7 +11,8 @@ setup(
     version="0.1.0",
     packages=find_packages(exclude=["test"]),
     package_data={PACKAGE: ["models/*.yaml", "config/*.yaml", "config/parameter_sets/*.yaml",
-                            "config/parameter_sets/*.csv", "config/parameter_sets/retired/*", "data/*"]},
+                            "config/parameter_sets/*.csv", "config/parameter_sets/retired/*", "data/*",
+                            "live/*.html", "live/*.json"]},
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + PACKAGE]),
         ("share/" + PACKAGE, ["package.xml"]),
@@ -27,5 +28,6 @@ setup(
     maintainer_email="maintainers@flexgait.org",
     description="flexgait bringup: the flexgait CLI, graph launcher, recorder, experiments and optimizer.",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["flexgait = flexgait_bringup.cli:main", "recorder = flexgait_bringup.recorder_node:main"]},
+    entry_points={"console_scripts": ["flexgait = flexgait_bringup.cli:main", "recorder = flexgait_bringup.recorder_node:main",
+                                      "live = flexgait_bringup.live.bridge_node:main"]},
 )

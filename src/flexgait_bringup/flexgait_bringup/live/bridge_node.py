@@ -3,7 +3,7 @@
 Serves, on 127.0.0.1 unless ``host`` says otherwise (docs/LIVE.md):
 
 * ``/scene`` (foxglove.SceneUpdate: segments, muscles coloured by activation, feet, ground
-  reaction arrows), ``/tf`` (foxglove.FrameTransforms: world -> trunk), JSON copies of
+  reaction arrows from /body_state), ``/tf`` (foxglove.FrameTransforms: world -> trunk), JSON copies of
   ``/joint_states``, ``/foot_wrench/left|right``, ``/gait/events``, ``/gait/metrics``,
   ``/gait/active``, ``/gait_command_status``, ``/clock``, and ``/activations`` (one key per
   muscle); every message stamped in simulated time, and the server's time is /clock's;
@@ -12,8 +12,9 @@ Serves, on 127.0.0.1 unless ``host`` says otherwise (docs/LIVE.md):
   ``/live/answer``;
 * the picker page over HTTP (live/page.py) on ``http_port``.
 
-Never on the graph's critical path: it subscribes best-effort, keeping only the latest scene
-message, so DDS drops what it has not taken instead of holding the plant back; a slow client
+Never on the graph's critical path: it subscribes to a plant topic only while a client wants a
+channel made from it, best-effort, keeping only the latest scene message, so DDS drops what it
+has not taken instead of holding the plant back; a slow client
 loses its oldest messages in the server's backlog; it converts at most ``rate_hz`` scenes a
 wall second and nothing without a subscriber; it runs at a lower priority (``nice_increment``).
 """
@@ -24,7 +25,6 @@ import json
 import os
 import pathlib
 import queue
-import threading
 import time
 
 import foxglove
@@ -68,7 +68,14 @@ INPUTS = {
     TOPICS["gait_active"]: (ActiveGait, LATCHED_QOS, True),         # a reliable reader never blocks them
 }
 JSON_TOPICS = [t for t in INPUTS if t not in (TOPICS["markers"], TOPICS["body_state"])]   # those two: /scene, /tf
-WRENCH_TOPICS = (TOPICS["wrench_left"], TOPICS["wrench_right"])
+# the plant's topics each served channel needs: a topic is subscribed only while a channel that
+# needs it has a subscriber (with no viewer the bridge takes nothing from the plant); /clock
+# whenever any of them is
+NEEDS = {"/scene": (TOPICS["markers"], TOPICS["body_state"]), "/tf": (TOPICS["body_state"],),
+         "/activations": (TOPICS["body_state"],),
+         **{t: (t,) for t in (TOPICS["joint_states"], TOPICS["wrench_left"], TOPICS["wrench_right"], TOPICS["clock"],
+                              TOPICS["events"], TOPICS["metrics"])}}
+ALWAYS = (TOPICS["gait_status"], TOPICS["gait_active"])       # the planner's: answers, the gait in force
 
 
 class ClientGate:
@@ -159,7 +166,6 @@ class LiveNode(ModelNode):
         self.latest: dict[str, bytes] = {}
         self.streams: collections.deque = collections.deque(maxlen=512)      # (topic, bytes)
         self.count = 0
-        self.lock = threading.Lock()
         self.gate = ClientGate(self._answer)
         self.server = foxglove.start_server(
             name="flexgait", host=str(g("host")), port=int(g("port")),
@@ -171,15 +177,15 @@ class LiveNode(ModelNode):
         self.act_ch = Channel("/activations", message_encoding="json")
         self.answer_ch = Channel(ANSWER_TOPIC, message_encoding="json")
         self.cmd_pub = self.create_publisher(GaitCommand, COMMAND_TOPIC, COMMAND_QOS)
-        for topic, (cls, qos, every) in INPUTS.items():
-            self.create_subscription(cls, topic, self._callback(topic, every), qos, raw=True)
+        self.subs: dict = {}                 # topic -> its subscription, while needed
+        self._subscribe(set(ALWAYS))
         self.owed: dict[int, tuple[int, object]] = {}       # command id -> (client id, request id)
         self.next_id = COMMAND_ID_BASE
         self.sim_ns = 0
         self._last_flush = 0.0
         self._replay_active = False
         self.active = None                   # the latest /gait/active
-        self.wrench: dict = {}               # topic -> the latest WrenchStamped
+        self.body = None                     # the latest /body_state (its ground reaction: /scene's arrows)
         self.muscle_labels: list[str] = []
         self.page = None
         ws_url = f"ws://{g('host')}:{self.server.port}"
@@ -207,6 +213,23 @@ class LiveNode(ModelNode):
                 self.latest[topic] = data
         return cb
 
+    def _subscribe(self, wanted: set) -> None:
+        """Subscribe to the topics in ``wanted`` (and to no other)."""
+        for topic in set(self.subs) - wanted:
+            self.destroy_subscription(self.subs.pop(topic))
+            self.latest.pop(topic, None)
+        for topic in wanted - set(self.subs):
+            cls, qos, every = INPUTS[topic]
+            self.subs[topic] = self.create_subscription(cls, topic, self._callback(topic, every), qos, raw=True)
+
+    def _channel(self, name: str):
+        return {"/scene": self.scene_ch, "/tf": self.tf_ch, "/activations": self.act_ch}.get(name) or self.json_ch[name]
+
+    def wanted(self) -> set:
+        """The topics the channels with a subscriber need now."""
+        out = {t for ch, topics in NEEDS.items() if self._channel(ch).has_sinks() for t in topics}
+        return out | {TOPICS["clock"]} | set(ALWAYS) if out else set(ALWAYS)
+
     def _on_subscribe(self, topic: str) -> None:
         if topic == TOPICS["gait_active"]:       # a new viewer gets the gait in force at once
             self._replay_active = True
@@ -232,12 +255,12 @@ class LiveNode(ModelNode):
 
     def flush(self) -> None:
         """Send what has arrived: every stream message, the latest of the others."""
+        self._subscribe(self.wanted())
         clock = self._take(TOPICS["clock"])
         if clock is not None:
             self.sim_ns = convert.stamp_ns(clock.clock)
             self.server.broadcast_time(self.sim_ns)
-            if self.json_ch[TOPICS["clock"]].has_sinks():
-                self.json_ch[TOPICS["clock"]].log(convert.to_dict(clock), log_time=self.sim_ns)
+            self._log_json(TOPICS["clock"], clock)
         while self.streams:
             topic, data = self.streams.popleft()
             msg = deserialize_message(data, INPUTS[topic][0])
@@ -249,31 +272,25 @@ class LiveNode(ModelNode):
         if self._replay_active and self.active is not None:
             self._replay_active = False
             self._log_json(TOPICS["gait_active"], self.active)
-        if self.json_ch[TOPICS["joint_states"]].has_sinks():
-            msg = self._take(TOPICS["joint_states"])
+        for topic in (TOPICS["joint_states"], TOPICS["wrench_left"], TOPICS["wrench_right"]):
+            msg = self._take(topic)
             if msg is not None:
-                self._log_json(TOPICS["joint_states"], msg)
-        want_scene = self.scene_ch.has_sinks()
-        for topic in WRENCH_TOPICS:
-            if want_scene or self.json_ch[topic].has_sinks():
-                msg = self._take(topic)
-                if msg is not None:
-                    self.wrench[topic] = msg
-                    self._log_json(topic, msg)
-        if want_scene and TOPICS["markers"] in self.latest:
-            markers = self._take(TOPICS["markers"])
-            forces = [(w.wrench.force.x, w.wrench.force.y, w.wrench.force.z) if w is not None else (0.0, 0.0, 0.0)
-                      for w in (self.wrench.get(t) for t in WRENCH_TOPICS)]
+                self._log_json(topic, msg)
+        body = self._take(TOPICS["body_state"])
+        if body is not None and body.n_samples > 0:
+            self.body = body
+            ns = convert.stamp_ns(body.header.stamp) + int(round((body.n_samples - 1) * body.sample_period_s * 1e9))
+            k = body.n_samples - 1          # the latest sample
+            if self.tf_ch.has_sinks() and body.nq >= 7:
+                self.tf_ch.log(scene.trunk_transform(body.qpos[k * body.nq:k * body.nq + 7], ns), log_time=ns)
+            if self.act_ch.has_sinks():
+                self.act_ch.log(self._activations(body), log_time=ns)
+        markers = self._take(TOPICS["markers"])
+        if markers is not None and self.scene_ch.has_sinks():
+            grf = list(self.body.ground_reaction_n[-6:]) if self.body is not None else []
+            forces = [tuple(grf[3 * leg:3 * leg + 3]) for leg in (0, 1)] if len(grf) == 6 else []
             ns = convert.stamp_ns(markers.markers[0].header.stamp) if markers.markers else self.sim_ns
             self.scene_ch.log(scene.scene_update(markers, forces, ns), log_time=ns)
-        if self.tf_ch.has_sinks() or self.act_ch.has_sinks():
-            body = self._take(TOPICS["body_state"])
-            if body is not None and body.n_samples > 0:
-                ns = convert.stamp_ns(body.header.stamp)
-                if self.tf_ch.has_sinks() and body.nq >= 7:
-                    self.tf_ch.log(scene.trunk_transform(body.qpos[:7], ns), log_time=ns)
-                if self.act_ch.has_sinks():
-                    self.act_ch.log(self._activations(body), log_time=ns)
 
     def _activations(self, body) -> dict:
         n = len(body.activation) // body.n_samples

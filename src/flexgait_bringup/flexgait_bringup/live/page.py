@@ -24,7 +24,7 @@ def page_config(library_path: str | None, ws_port: int) -> dict:
     from flexgait_supraspinal.library import GaitLibrary
 
     lib = GaitLibrary.load(library_path)
-    return {"ws_port": int(ws_port), "library": lib.name,
+    return {"ws_port": int(ws_port), "library": pathlib.Path(lib.name).name,
             "basis": [[p.cadence_steps_per_min, p.step_length_m] for p in lib.points],
             "covered": [[float(c), float(s)] for c, s in lib.covered_region()],
             "human_region": [list(v) for v in HUMAN_REGION_POLYGON]}
