@@ -55,7 +55,25 @@ def live_options(args) -> dict | None:
     for name, v, low in (("--port", args.port, 0), ("--http-port", http, -1)):
         if not low <= v <= 65535:
             raise ValueError(f"{name} {v}: a port in 0..65535" + (" (or -1)" if low < 0 else ""))
+    for name, v in (("--port", args.port), ("--http-port", http)):
+        if v > 0:
+            _check_port_free(args.live_host, v, name)
+    if args.port > 0 and args.port == http:
+        raise ValueError(f"--port and --http-port are both {http}: give two ports")
     return {"host": args.live_host, "port": args.port, "http_port": http}
+
+
+def _check_port_free(host: str, port: int, option: str) -> None:
+    """Refuse a port that another program holds, before any node starts."""
+    import socket
+
+    try:
+        with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as s:
+            s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)     # a listener, not TIME_WAIT, is in use
+            s.bind((host, port))
+    except OSError as exc:
+        raise ValueError(f"{option} {port}: cannot listen on {host}:{port} ({exc.strerror}); another "
+                         f"`--live` graph may hold it: choose another port") from None
 
 
 def say_live(launcher, who: str) -> None:
