@@ -19,10 +19,14 @@ JSON_CHANNELS = {"/joint_states", "/foot_wrench/left", "/foot_wrench/right", "/g
 
 
 def test_a_websocket_client_watches_the_walk_in_sim_time_and_steers_it(tmp_path):
-    g = LiveGraph(tmp_path, DURATION_S)
-    c = None
+    g = LiveGraph(tmp_path, DURATION_S, pace="realtime")     # graph up's default; bounds a fast machine
+    c = stalled = None
     try:
         g.wait_serving()
+        # a viewer that subscribes to everything and then never reads: it must cost the others nothing
+        stalled = FoxgloveClient(g.ws_url)
+        stalled.pump(10, until=lambda: set(CHANNELS) | JSON_CHANNELS <= set(stalled.by_topic))
+        stalled.subscribe(*CHANNELS, *JSON_CHANNELS)
         assert listening_addresses(g.port) == {"127.0.0.1"}
         assert listening_addresses(g.http_port) == {"127.0.0.1"}
         c = FoxgloveClient(g.ws_url)
@@ -82,11 +86,15 @@ def test_a_websocket_client_watches_the_walk_in_sim_time_and_steers_it(tmp_path)
         assert [m["command_id"] for m in active if m["command_id"] >= COMMAND_ID_BASE] == [ok["command_id"]]
         statuses = [m for _, m in c.json_messages("/gait_command_status") if m["command_id"] >= COMMAND_ID_BASE]
         assert len(statuses) == 2
+        n_scene = len(c.received["/scene"])
+        c.pump(2)
+        assert len(c.received["/scene"]) >= n_scene + 10      # still 20 a second, beside the stalled viewer
         c.close()
         c = None
         g.proc.wait(timeout=DURATION_S * 4 + 30)
         assert g.proc.returncode == 0 and "run complete" in g.text(), g.text()[-2000:]
     finally:
-        if c is not None:
-            c.close()
+        for client in (c, stalled):
+            if client is not None:
+                client.close()
         g.stop()

@@ -57,7 +57,7 @@ def _wait(cond, timeout_s, what):
 
 def test_the_gait_picker_steers_the_walk_from_a_headless_browser(tmp_path):
     browser = _browser()
-    g = LiveGraph(tmp_path, DURATION_S)
+    g = LiveGraph(tmp_path, DURATION_S, pace="realtime")     # graph up's default; bounds a fast machine
     try:
         from selenium.webdriver.common.action_chains import ActionChains
         from selenium.webdriver.common.by import By
