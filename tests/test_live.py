@@ -11,7 +11,7 @@ from live_helpers import FoxgloveClient, LiveGraph, listening_addresses
 
 pytestmark = pytest.mark.ros
 
-DURATION_S = 16.0
+DURATION_S = 30.0          # stopped by Ctrl-C (SIGINT) once the checks are done
 TARGET = (112.0, 0.70)          # inside the shipped self-selected library's covered region
 CHANNELS = {"/scene": "foxglove.SceneUpdate", "/tf": "foxglove.FrameTransforms"}
 JSON_CHANNELS = {"/joint_states", "/foot_wrench/left", "/foot_wrench/right", "/gait/events", "/gait/metrics",
@@ -91,8 +91,10 @@ def test_a_websocket_client_watches_the_walk_in_sim_time_and_steers_it(tmp_path)
         assert len(c.received["/scene"]) >= n_scene + 10      # still 20 a second, beside the stalled viewer
         c.close()
         c = None
-        g.proc.wait(timeout=DURATION_S * 4 + 30)
-        assert g.proc.returncode == 0 and "run complete" in g.text(), g.text()[-2000:]
+        # the graph walked on through all of it: Ctrl-C stops it cleanly, every node exiting 0
+        assert g.proc.poll() is None, g.text()[-2000:]
+        assert g.stop() == 0 and "exit codes {'supraspinal': 0, 'spinal_cord': 0, 'plant': 0, 'live': 0}" in g.text(), \
+            g.text()[-2000:]
     finally:
         for client in (c, stalled):
             if client is not None:
