@@ -14,9 +14,11 @@ Serves, on 127.0.0.1 unless ``host`` says otherwise (docs/LIVE.md):
 
 Never on the graph's critical path: it subscribes to a plant topic only while a client wants a
 channel made from it, best-effort, keeping only the latest scene message, so DDS drops what it
-has not taken instead of holding the plant back; a slow client
-loses its oldest messages in the server's backlog; it converts at most ``rate_hz`` scenes a
-wall second and nothing without a subscriber; it runs at a lower priority (``nice_increment``).
+has not taken instead of holding the plant back; a slow client loses its oldest messages in the
+server's backlog; it converts at most ``rate_hz`` scenes a wall second and nothing without a
+subscriber; it runs at a lower priority (``nice_increment``).
+
+    python -m flexgait_bringup.live.bridge_node --ros-args -p port:=8765 -p http_port:=8766   # by hand
 """
 from __future__ import annotations
 
@@ -306,7 +308,7 @@ class LiveNode(ModelNode):
             return
         self._answer({"source": "planner", "client_id": who[0], "request_id": who[1],
                       "command_id": msg.command_id, "accepted": bool(msg.accepted), "field": msg.field,
-                      "reason": msg.reason, "applied_at_s": convert._value(float(msg.applied_at_s))})
+                      "reason": msg.reason, "applied_at_s": convert.json_value(float(msg.applied_at_s))})
 
     def send_commands(self) -> None:
         while True:

@@ -13,23 +13,24 @@ def stamp_ns(stamp) -> int:
     return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
 
 
-def _value(v):
+def json_value(v):
+    """A field value as JSON can hold it."""
     if hasattr(v, "get_fields_and_field_types"):
         return to_dict(v)
     if isinstance(v, float):
         return v if math.isfinite(v) else None
     if isinstance(v, (list, tuple, array.array)) or type(v).__name__ == "ndarray":
-        return [_value(x) for x in v]
+        return [json_value(x) for x in v]
     if isinstance(v, bytes):
         return list(v)
     if hasattr(v, "item"):          # a numpy scalar
-        return _value(v.item())
+        return json_value(v.item())
     return v
 
 
 def to_dict(msg) -> dict:
     """A message as a JSON-ready dict (nested messages as dicts, arrays as lists)."""
-    return {name: _value(getattr(msg, name)) for name in msg.get_fields_and_field_types()}
+    return {name: json_value(getattr(msg, name)) for name in msg.get_fields_and_field_types()}
 
 
 def json_schema(msg_type) -> dict:
