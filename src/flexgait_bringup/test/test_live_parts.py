@@ -17,7 +17,7 @@ from flexgait_bringup.live import commands, convert, scene
 from flexgait_bringup.live.bridge_node import COMMAND_TOPIC, MAX_COMMANDS_PER_S, ClientGate
 from flexgait_bringup.live.page import PageServer, page_config
 from flexgait_msgs.msg import ActiveGait, GaitCommand
-from flexgait_supraspinal.gait_commands import MODE_PARAMETERS, MODE_TARGET, request_from_msg
+from flexgait_supraspinal.gait_commands import MODE_PARAMETERS, MODE_TARGET, GaitRequest
 
 
 # ---------------------------------------------------------------- commands
@@ -25,7 +25,7 @@ def test_a_target_becomes_the_gait_command_gait_set_would_send():
     cmd = commands.parse(b'{"cadence_steps_per_min": 112, "step_length_m": 0.7, "request_id": "p-1"}')
     m = GaitCommand()
     commands.fill_msg(cmd, m, 3_000_000_007, "live:client1")
-    req = request_from_msg(m)          # what the planner reads
+    req = GaitRequest.from_msg(m)          # what the planner reads
     assert (req.mode, req.cadence_steps_per_min, req.step_length_m) == (MODE_TARGET, 112.0, 0.7)
     assert (req.command_id, req.apply_at_s, req.allow_extrapolation) == (3_000_000_007, 0.0, False)
     assert cmd.request_id == "p-1"
