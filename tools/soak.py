@@ -41,7 +41,10 @@ def rss_kib(pid: int) -> int | None:
 
 def random_schedule(library, duration_s: float, every_s: float, seed: int, initial_speed_m_s: float) -> list:
     """Targets inside the library's covered region (rejection sampling in its bounding box), one
-    every ``every_s``, resolved as the planner will (gait_commands.ScheduledCommand)."""
+    every ``every_s``, resolved as the planner will (gait_commands.ScheduledCommand). A covered
+    target whose neighbours do not combine into a valid set (the planner refuses it, naming why)
+    is drawn again: the soak switches between gaits, the refusals have tests of their own."""
+    from flexgait_supraspinal.control_parameters import GaitRequestError
     from flexgait_supraspinal.gait_commands import GaitRequest, ScheduledCommand
 
     rng = random.Random(seed)
@@ -51,10 +54,14 @@ def random_schedule(library, duration_s: float, every_s: float, seed: int, initi
     while t < duration_s:
         while True:
             c, s = round(rng.uniform(c0, c1), 2), round(rng.uniform(s0, s1), 3)
-            if library.covers(c, s):
+            if not library.covers(c, s):
+                continue
+            try:
+                out.append(ScheduledCommand.build(GaitRequest.target(c, s, apply_at_s=t), library,
+                                                  keep_initial_speed=initial_speed_m_s))
                 break
-        out.append(ScheduledCommand.build(GaitRequest.target(c, s, apply_at_s=t), library,
-                                          keep_initial_speed=initial_speed_m_s))
+            except GaitRequestError:
+                continue
         t += every_s
     return out
 

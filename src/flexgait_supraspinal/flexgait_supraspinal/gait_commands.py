@@ -130,10 +130,13 @@ def resolve(req: GaitRequest, library: GaitLibrary | None = None, method: str = 
         except GaitRequestError as exc:
             if set(exc.field.split(", ")) <= set(TARGET_FIELDS):
                 raise
-            # a far extrapolation left a control parameter's range: the command has no such
-            # field, its target is what was wrong
-            raise GaitRequestError(", ".join(TARGET_FIELDS),
-                                   f"target too far outside the library to extrapolate: {exc.reason}") from None
+            # the recombined set left a control parameter's range: the command has no such
+            # field, its target is what was wrong. Outside the covered region that is a far
+            # extrapolation; inside it, neighbours whose sets differ too much to combine there
+            c, s = req.cadence_steps_per_min, req.step_length_m
+            where = ("the library's neighbours of this target do not combine into a valid set"
+                     if lib.covers(c, s) else "target too far outside the library to extrapolate")
+            raise GaitRequestError(", ".join(TARGET_FIELDS), f"{where}: {exc.reason}") from None
         cp = res.parameters
         src = f"library:{res.library} target"
         out = ResolvedGait(control=cp, source=src, target_cadence=float(req.cadence_steps_per_min),

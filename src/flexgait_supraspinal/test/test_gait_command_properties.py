@@ -67,9 +67,10 @@ def check_refusal(msg, exc: GaitRequestError, library) -> None:
             v = c if fields[0] == "cadence_steps_per_min" else s
             assert not (math.isfinite(v) and low < v <= high), (fields, v)
             assert f"({low:g}, {high:g}]" in exc.reason
-        else:                                # outside the library: not covered, or too far to extrapolate
-            assert not library.covers(c, s) or "extrapolate" in exc.reason, (c, s, exc.reason)
-            if "extrapolate" in exc.reason:
+        else:                                # outside the library, too far to extrapolate, or neighbours that do not combine
+            if library.covers(c, s):
+                assert "do not combine into a valid set" in exc.reason, (c, s, exc.reason)
+            elif "extrapolate" in exc.reason:
                 assert msg.allow_extrapolation
             else:
                 assert not msg.allow_extrapolation and "outside the region" in exc.reason
