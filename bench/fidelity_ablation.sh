@@ -9,7 +9,8 @@
 # these locate the gap): probe_propulsion_xF (a_x times F in the stance inverse model), probe_swing_torque_xF
 # (the swing inverse dynamics' torques times F), probe_contact_damping_xF, probe_kv0 (no stretch-velocity
 # term), probe_no_measured_acc (the minimal-jerk plans start from zero acceleration), probe_sign_d,
-# probe_sign_pitch, probe_sign_stance, probe_sign_stance_ankle, probe_foot_pitch_neg, probe_foot_pitch_zero.
+# probe_sign_pitch, probe_sign_stance, probe_sign_stance_ankle, probe_foot_pitch_neg, probe_foot_pitch_zero,
+# probe_no_stance_dorsiflexion (the stance ankle's propulsion torque kept >= 0: no tibialis drive).
 set -e
 name=$1; root=$(cd "$(dirname "$0")/.." && pwd); src=$root/src; dst=${TMPDIR:-/tmp}/flexgait-ablation/$name
 rm -rf $dst; mkdir -p $dst; cp -r $src $dst/src
@@ -70,7 +71,9 @@ if not factor:
              "sign_stance": (PLN, "        out[k] = tau[leg_dof[k]] * st_sign[k]\n", "        out[k] = -tau[leg_dof[k]] * st_sign[k]\n"),
              "sign_stance_ankle": (PLN, "        out[k] = tau[leg_dof[k]] * st_sign[k]\n", "        out[k] = tau[leg_dof[k]] * st_sign[k] * (-1.0 if k == 3 else 1.0)\n"),
              "foot_pitch_neg": (PLN, "    ch_qpos[0] = foot_pitch\n", "    ch_qpos[0] = -foot_pitch\n"),
-             "foot_pitch_zero": (PLN, "    ch_qpos[0] = foot_pitch\n", "    ch_qpos[0] = 0.0 * foot_pitch\n")}
+             "foot_pitch_zero": (PLN, "    ch_qpos[0] = foot_pitch\n", "    ch_qpos[0] = 0.0 * foot_pitch\n"),
+             "no_stance_dorsiflexion": (PLN, "        out[k] = tau[leg_dof[k]] * st_sign[k]\n",
+                                        "        out[k] = tau[leg_dof[k]] * st_sign[k]\n        if k == 3 and out[k] < 0.0:\n            out[k] = 0.0\n")}
 if kind not in edits:
     sys.exit(f"unknown probe {name}")
 path, old, new = edits[kind]
