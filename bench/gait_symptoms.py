@@ -4,7 +4,7 @@
 
 Walks in-process, every tick observed, and prints one row per heel strike: the striking heel's
 vertical and forward speed just before contact, the peak vertical ground force in the first 50 ms,
-the stance's braking and propulsive impulses, the trunk pitch range over the step, the swing
+the foot's braking and propulsive impulses until its next strike, the trunk pitch range over the step, the swing
 ankle's highest point and the stance knee's largest internal angle. Then the means over the
 steps after the first. The numbers are measurements of this body; docs/FIDELITY.md compares them.
 """
@@ -64,14 +64,18 @@ def main(argv=None) -> int:
     print("t_s   leg  heel_vz  heel_vx  peak_Fz_N  brake_Ns  prop_Ns  pitch_min..max_deg  swing_ankle_max_m  stance_knee_max_deg")
     for n, (i, leg) in enumerate(strikes):
         j = strikes[n + 1][0] if n + 1 < len(strikes) else len(t) - 1
-        off = np.flatnonzero(~c[i:, leg])
-        end = i + (off[0] if off.size else len(t) - 1 - i)
+        # the foot's impulses until its next strike (it carries no force in swing): a brief loss of
+        # contact while rolling over the ball must not cut its push-off off
+        same = [k for k, lg in strikes[n + 1:] if lg == leg]
+        end = same[0] if same else len(t) - 1
         vz = (hz[i - 1, leg, 2] - hz[i - 3, leg, 2]) / (2 * dt) if i >= 3 else math.nan
         vx = (hz[i - 1, leg, 0] - hz[i - 3, leg, 0]) / (2 * dt) if i >= 3 else math.nan
         fz = g[i:i + int(0.05 / dt), leg, 2].max()
         gx = g[i:end, leg, 0]
+        stance = c[i:end, leg]
         row = (t[i], leg, vz, vx, fz, gx[gx < 0].sum() * dt, gx[gx > 0].sum() * dt,
-               pitch[i:j].min(), pitch[i:j].max(), az[i:j, 1 - leg].max(), knee[i:end, leg].max())
+               pitch[i:j].min(), pitch[i:j].max(), az[i:j, 1 - leg].max(),
+               knee[i:end, leg][stance].max() if stance.any() else math.nan)
         rows.append(row)
         print(f"{row[0]:5.2f} {'LR'[leg]:>4} {row[2]:8.2f} {row[3]:8.2f} {row[4]:10.0f} {row[5]:9.1f} {row[6]:8.1f}"
               f"  {row[7]:7.1f}..{row[8]:5.1f}  {row[9]:17.3f}  {row[10]:19.1f}")

@@ -30,7 +30,7 @@ from .layout import LEFT, RIGHT, Layout
 from .mujoco_native import MJ_STEP1, MJ_STEP2, address, call_model_data, function_table, no_stage_timers
 from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, integrate_muscles_range, joint_torques,
                       mtu_geometry, muscle_state_outputs, soft_limit_torques)
-from .packed_args import SLOT, Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
+from .packed_args import SLOT, Pack, f64_1d, f64_2d, f64_3d, i32_1d, i64_1d, i64_2d
 from .params import ModelParams, load_model
 from .signals import AfferentLayout
 
@@ -53,7 +53,7 @@ FALL_REASONS = {FALL_TRUNK_LOW: "trunk reference below the minimum height",
 @kernel
 def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi, A, l_ce, S, MP, PJ, PM, PP, C,
              dt, nsub, W, r_tau, qfrc, dof_damping, xfrc, bodies, sample, OFF, SA, par, fall, CF, CA, CP, biasprm,
-             cwork):
+             cwork, alen, amom, mnnz, madr, mcol):
     """Everything the plant does between two mj_step calls, in one compiled call.
 
     mode 1 (a tick, right after mj_step t_k -> t_k+1; mjData kinematics, contacts and sensors
@@ -72,7 +72,9 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     abort_margin, muscles_on, limits_on, push_enabled, push_end_s, simscape_contact, and the trunk
     reference point relative to the trunk COM (3, trunk frame: where the push acts)] (push_enabled
     and push_end_s for _tick); ``bodies`` = [trunk, foot_l, foot_r]; CF: the simscape contact's
-    forces of the sample's time (contact_forces; CA, CP, biasprm, cwork are its other arguments).
+    forces of the sample's time (contact_forces; CA, CP, biasprm, cwork are its other arguments);
+    alen, amom, mnnz, madr, mcol: mjData's actuator lengths and sparse moments (of the step's start)
+    for the contact force the implicit step applied (_fill_sample).
     """
     nm = A.shape[0]
     nj = JQ.shape[0]
@@ -92,6 +94,8 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
         for j in range(nj):
             phiddot[j] = (sign[j] * qvel[JD[j]] - phidot[j]) / dt if JD[j] >= 0 else 0.0
         _fill_sample(phiddot, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf, CF)
+        if par[13] != 0.0:
+            _applied_contact_grf(qvel, biasprm, alen, amom, mnnz, madr, mcol, int(par[17]), grf)
         # --- muscles over [t_k, t_k+1]
         for j in range(nj):
             phi_next[j] = offset[j] + sign[j] * qpos[JQ[j]] if JQ[j] >= 0 else offset[j]
@@ -172,7 +176,8 @@ _TICK_SPEC = ((_F, 1), (_F, 1), (_F, 1), (_F, 1), (_F, 2),                      
               (_F, 1), (_F, 1), (_F, 1), (_F, 2), (_I, 2), (_I, 2), (_F, 3), (_F, 1),  # A l_ce S MP PJ PM PP C
               (_F, 2), (_F, 2), (_F, 1), (_F, 1), (_F, 2),                          # W r_tau qfrc dof_damping xfrc
               (_I, 1), (_F, 1), (_I, 1), (_I, 1), (_F, 1), (_I, 1),                 # bodies sample OFF SA par fall
-              (_F, 2), (_I, 1), (_F, 1), (_F, 2), (_F, 1))                          # CF CA CP biasprm cwork
+              (_F, 2), (_I, 1), (_F, 1), (_F, 2), (_F, 1),                          # CF CA CP biasprm cwork
+              (_F, 1), (_F, 1), (np.int32, 1), (np.int32, 1), (np.int32, 1))         # mjData actuator length, moment
 
 
 # P[_TICK_EXTRA:]: mj_step1's address, mjModel*, mjData*, nsub, mj_step2's address, simscape contact
@@ -224,7 +229,8 @@ def _advance_packed(P, mode, dt):
              f64_3d(P, 17), f64_1d(P, 18), dt, P[e + 3],
              f64_2d(P, 19), f64_2d(P, 20), f64_1d(P, 21), f64_1d(P, 22), f64_2d(P, 23),
              i64_1d(P, 24), f64_1d(P, 25), i64_1d(P, 26), i64_1d(P, 27), f64_1d(P, 28), i64_1d(P, 29),
-             f64_2d(P, 30), i64_1d(P, 31), f64_1d(P, 32), f64_2d(P, 33), f64_1d(P, 34))
+             f64_2d(P, 30), i64_1d(P, 31), f64_1d(P, 32), f64_2d(P, 33), f64_1d(P, 34),
+             f64_1d(P, 35), f64_1d(P, 36), i32_1d(P, 37), i32_1d(P, 38), i32_1d(P, 39))
 
 
 @kernel
@@ -279,6 +285,27 @@ def _muscles_part_own(P, dt, i0, i1, own):
 def _tick_tail(P, dt):
     """The rest of _tick after _tick_head and _muscles_part: prepare the coming step (mode 3)."""
     _advance_packed(P, 3, dt)
+
+
+@kernel
+def _applied_contact_grf(qvel, biasprm, alen, amom, mnnz, madr, mcol, act0, grf):
+    """The ground reaction force per foot that the step just taken applied (after mj_step2): each
+    contact actuator's affine law at the step's start length and its end velocity through the
+    start's moments, F = b0 + b1 L + b2 (J v'), which is what ``implicitfast`` integrates. The law
+    evaluated at the start velocity (contact_forces) is right for the normal force but not for
+    friction in stick, where its slope is ~1e5 N s/m: summed over 9 s of walking it gave -437 N s
+    of horizontal impulse while the body's momentum changed by -5 N s."""
+    for i in range(6):
+        grf[i] = 0.0
+    for sphere in range(8):
+        leg = sphere // 4
+        for k in range(3):
+            row = act0 + 3 * sphere + k
+            v = 0.0
+            a = madr[row]
+            for j in range(mnnz[row]):
+                v += amom[a + j] * qvel[mcol[a + j]]
+            grf[3 * leg + k] += biasprm[row, 0] + biasprm[row, 1] * alen[row] + biasprm[row, 2] * v
 
 
 @kernel
@@ -412,7 +439,8 @@ class Plant:
                              0.0, float(self._push["gain_n_per_m_s"]), 0.0, float(c["sphere_radius_m"]),
                              float(ab["min_trunk_height_m"]), float(ab["max_ankle_height_m"]),
                              math.radians(sl["abort_beyond_deg"]), 1.0, 1.0, 0.0, 0.0, 0.0,
-                             *(-np.asarray(params.section("segments")["trunk"]["com_m"], dtype=float))])
+                             *(-np.asarray(params.section("segments")["trunk"]["com_m"], dtype=float)),
+                             0.0])      # par[17]: the first contact actuator (set below)
         at = self._push.get("applied_at", "trunk_reference")
         if at not in ("trunk_reference", "trunk_com"):
             raise ValueError(f"initial_state.initial_push.applied_at: {at!r} is not 'trunk_reference' or 'trunk_com'")
@@ -430,6 +458,7 @@ class Plant:
         self._biasprm = m.actuator_biasprm if m.nu else np.zeros((0, 10))
         a0 = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f"contact_{mjcf.FOOT_SPHERES[0]}_{params.legs[0]}_x")
         self._contact_act0 = int(a0)
+        self.par[17] = float(max(a0, 0))
         if self.contact_model == "simscape" and (a0 < 0 or m.nu != a0 + 24):
             raise RuntimeError("the simscape contact's 24 actuators are missing from the generated model")
         self.par[9] = 1.0 if muscles else 0.0
@@ -444,7 +473,9 @@ class Plant:
         self.l_mtu, self.v_ce, self.F, self.f_l, self.f_v = W[0, :n], W[1, :n], W[2, :n], W[3, :n], W[4, :n]
         self.phi, self.phidot = W[5, :nj], W[6, :nj]
         self.tau_muscle, self.tau_limit, self.limit_damping = W[8, :nj], W[9, :nj], W[10, :nj]
-        self.grf = W[13, :6].reshape(2, 3)   # ground reaction force per foot at the last completed sample [N]
+        # ground reaction force per foot [N] (world): over the step from the last completed sample (the
+        # simscape contact: what the implicit step applied), at that sample (mujoco contact)
+        self.grf = W[13, :6].reshape(2, 3)
         self.sample = self.afferent_layout.empty()
         self._bodies = np.array([self.trunk_body, *self.foot_bodies], dtype=np.int64)
         self._fall = np.zeros(1, dtype=np.int64)
@@ -467,7 +498,8 @@ class Plant:
                        self.offset, self.lo, self.hi, self.A, self.l_ce, self.stimulation, ms.MP, ms.PJ, ms.PM, ms.PP,
                        ms.C, self.dt, self.nsub, self._W, self.r_tau, self._qfrc, self._dof_damping, self._xfrc,
                        self._bodies, self.sample, self.afferent_layout.offsets, self.SA, self.par, self._fall,
-                       self.contact_force, self._contact_adr, self.contact_par, self._biasprm, self._contact_work)
+                       self.contact_force, self._contact_adr, self.contact_par, self._biasprm, self._contact_work,
+                       d.actuator_length, d.actuator_moment, d.moment_rownnz, d.moment_rowadr, d.moment_colind)
         self._fn = function_table()
         self._m_adr, self._d_adr = address(self.model), address(self.data)
         self._pack = Pack([a for a in self._kargs if isinstance(a, np.ndarray)], _TICK_SPEC,
