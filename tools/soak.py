@@ -150,7 +150,8 @@ def main() -> int:
 
     sampler = threading.Thread(target=sample, daemon=True)
     sampler.start()
-    res = g.wait(timeout_s=args.duration * 1.5 + 300)
+    # the run takes duration / rate of wall time at its pace; a quarter more and 5 min of start-up
+    res = g.wait(timeout_s=args.duration / args.rate * 1.25 + 300)
     stop.set()
     sampler.join(timeout=5)
     g.collect_logs()
