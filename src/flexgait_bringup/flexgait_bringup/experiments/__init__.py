@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import csv
+import json
 import pathlib
 import sys
 
@@ -53,6 +54,13 @@ def write_table(path: pathlib.Path, columns, rows) -> pathlib.Path:
         for r in rows:
             w.writerow(["" if r[c] is None else r[c] for c in columns])
     return path
+
+
+def write_summary(folder: pathlib.Path, summary: dict) -> dict:
+    """``summary`` as folder/summary.json; returns it with ``out`` (the folder) added for the caller."""
+    (folder / "summary.json").write_text(json.dumps(summary, indent=1))
+    summary["out"] = str(folder)
+    return summary
 
 
 def library_and_duration(library: str, duration_s: float, refused: type):

@@ -16,7 +16,6 @@ minus target gait over the last 10 s, for the walks that succeed.
 """
 from __future__ import annotations
 
-import json
 import math
 import pathlib
 import statistics
@@ -24,7 +23,7 @@ import time
 
 import numpy as np
 
-from . import library_and_duration, output_folder, report, run_jobs, write_table
+from . import library_and_duration, output_folder, report, run_jobs, write_summary, write_table
 
 GRIDS = {"coarse": 5, "fine": 20}
 MARGIN = 0.10
@@ -110,9 +109,7 @@ def run(library: str, grid: str, duration_s: float, out: str | None, workers: in
     s["line"] = (f"generalization {name}, {grid} grid: {s['stable']} of {s['targets']} stable over {duration_s:g} s"
                  f"{err}; paper: {PAPER[grid]}; wall {time.monotonic() - t0:.0f} s")
     s.update(library=name, grid=grid, duration_s=duration_s)
-    (folder / "summary.json").write_text(json.dumps(s, indent=1))
-    s["out"] = str(folder)
-    return s
+    return write_summary(folder, s)
 
 
 def _plot(results: list[dict], path: pathlib.Path, title: str) -> None:

@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from . import library_and_duration, output_folder, report, run_jobs, write_table
+from . import library_and_duration, output_folder, report, run_jobs, write_summary, write_table
 
 INTERVALS = (1.0, 3.0, 5.0, 7.5, 10.0)      # steps/min and cm
 SEGMENT_S = 20.0
@@ -103,9 +103,7 @@ def run(library: str, walks: int, duration_s: float, seed: int, out: str | None,
     s["line"] = (f"random transitions {name}: walks lasting {duration_s:g} s per interval {rates}; paper: success "
                  f"falls as the interval grows (fig. 7); wall {time.monotonic() - t0:.0f} s")
     s.update(library=name, start_rows=[x + 1 for x in starts], duration_s=duration_s, seed=seed)
-    (folder / "summary.json").write_text(json.dumps(s, indent=1))
-    s["out"] = str(folder)
-    return s
+    return write_summary(folder, s)
 
 
 def add_arguments(p) -> None:

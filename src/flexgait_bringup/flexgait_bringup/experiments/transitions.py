@@ -20,13 +20,12 @@ recorded to a bag under DIR/bags; it gives the same rows as the in-process runne
 """
 from __future__ import annotations
 
-import json
 import math
 import time
 
 import numpy as np
 
-from . import output_folder, report, run_jobs, write_table
+from . import output_folder, report, run_jobs, write_summary, write_table
 
 N_PATHS, N_GAITS = 6, 7
 COLUMNS = ("path", "kind", "segment", "t_start_s", "cadence_target", "step_length_target", "fell", "fall_time_s",
@@ -105,7 +104,6 @@ def _walk(job) -> list[dict]:
 
 def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> list[dict]:
     """One path through the ROS 2 node graph, recorded to ``folder/bags/path<k>``: its rows."""
-    import math as _m
     import shutil
 
     from flexgait_sim.delays import Pathways
@@ -133,7 +131,7 @@ def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> list[dict]
     measures.steps = [StepRecord(**s) for s in res.summary["steps"]]
     fell = bool(res.summary.get("fell"))
     t_fall = res.summary.get("fall_time_s")
-    return _rows(k, path, seg_s, fell, float(t_fall) if t_fall is not None else _m.nan, measures)
+    return _rows(k, path, seg_s, fell, float(t_fall) if t_fall is not None else math.nan, measures)
 
 
 def _rows(k: int, path: dict, seg_s: float, fell: bool, fall_time_s: float, measures) -> list[dict]:
@@ -215,9 +213,7 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
                  f"{err}; paper: {PAPER}; wall {time.monotonic() - t0:.0f} s")
     s.update(library=name, segment_s=segment_s, runner=runner, paths_walked=chosen,
              targets=[ps_[k - 1]["targets"] for k in chosen], kinds=[ps_[k - 1]["kind"] for k in chosen])
-    (folder / "summary.json").write_text(json.dumps(s, indent=1))
-    s["out"] = str(folder)
-    return s
+    return write_summary(folder, s)
 
 
 def add_arguments(p) -> None:
