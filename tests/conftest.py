@@ -46,8 +46,8 @@ class GraphRun:
                                       spinal_form=spinal_form)
         self.result = None
 
-    def start(self):
-        self.launcher.start()
+    def start(self, schedule=None):
+        self.launcher.start(schedule)
         return self
 
     def wait(self, timeout_s=120.0):

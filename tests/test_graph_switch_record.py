@@ -26,8 +26,7 @@ def test_every_accepted_switch_of_a_burst_is_in_the_bag(graph):
     # 50 commands sent at once: two by two at the same simulated time, 20 ms apart, all learned gaits
     schedule = [ScheduledCommand.build(GaitRequest.target(*points[i % len(points)], apply_at_s=0.5 + 0.02 * (i // 2)),
                                        lib, keep_initial_speed=keep_v) for i in range(N)]
-    r.start()
-    r.launcher.send_schedule(schedule)
+    r.start(schedule)
     res = r.wait(timeout_s=180)
     r.check_clean()
     assert res.summary["fell"] is False, res.summary
@@ -67,3 +66,21 @@ def test_the_recorder_subscribes_to_the_switches_with_the_planners_qos():
 
     assert recorder_node.SWITCH_QOS == supraspinal_node.SWITCH_QOS
     assert supraspinal_node.SWITCH_QOS.depth == SWITCH_DEPTH >= 1000
+
+
+def test_a_start_up_schedule_longer_than_the_topic_keeps_is_refused_before_any_node_starts(tmp_path):
+    """The planner receives a start-up schedule as a late joiner of a transient-local topic that
+    keeps its last COMMAND_DEPTH messages: a longer one would silently lose its first commands."""
+    from flexgait_bringup.graph import GraphLauncher
+    from flexgait_bringup.parameter_set import ParameterSet
+    from flexgait_bringup.verbs.walk import default_parameter_set
+    from flexgait_sim.qos import COMMAND_DEPTH
+
+    ps = ParameterSet.load(default_parameter_set())
+    lib = ps.gait_library()
+    c = ScheduledCommand.build(GaitRequest.target(*map(float, lib.gait[0]), apply_at_s=1.0), lib,
+                               keep_initial_speed=ps.control.initial_speed_m_s)
+    g = GraphLauncher(tmp_path, ps, duration_s=1.0, record=False)
+    with pytest.raises(ValueError, match=f"at most {COMMAND_DEPTH}"):
+        g.start([c] * (COMMAND_DEPTH + 1))
+    assert g.procs == {}

@@ -132,8 +132,10 @@ def main() -> int:
                       bag_dir=out / "bags", run_id=run_id, manifest={"soak": vars(args)}, handle_signals=True,
                       node_overrides={"plant": {"realtime_rate": float(args.rate)}})
     rss: dict[str, list[tuple[float, int]]] = {}
-    g.start()
-    g.send_schedule(schedule)
+    # the first commands before simulated time starts (the topic keeps 200 for a late joiner),
+    # the rest at once after: each is sent long before its apply time
+    g.start(schedule[:200])
+    g.send_schedule(schedule[200:])
     t0 = time.monotonic()
     # wait() spins rclpy and takes the stop signals: it runs in the main thread (where Python
     # delivers signals), the RSS samples are taken by a helper thread meanwhile

@@ -1,8 +1,9 @@
 """The graph launcher: the node set as separate processes, what `ros2 launch` would do here.
 
     with GraphLauncher(work_dir, parameters, duration_s=30, pace="fast", bag_dir=bags, run_id=rid) as g:
-        g.start()                       # recorder, plant, spinal_cord, supraspinal
-        g.send_schedule(schedule)       # GaitCommand messages with apply_at_s
+        g.start(schedule)               # recorder, plant, spinal_cord, supraspinal; the schedule's
+                                        # GaitCommand messages (apply_at_s) reach the planner first
+        g.send_schedule(later)          # more commands while it runs (they apply when they arrive)
         result = g.wait()               # until the plant's run is over, a node dies, or Ctrl-C
 
 Each node's stdout/stderr go to <node>.log in :attr:`GraphLauncher.logs_dir`: <work_dir>/logs for
@@ -154,6 +155,7 @@ class GraphLauncher:
         self.logs: dict[str, object] = {}
         self.summary_path = self.run_dir / "plant_summary.json"
         self._node = None
+        self._startup_schedule: list = []
         self.handle_signals = handle_signals
         self.stop_signal: int | None = None      # the signal that ended the run, if one did
         self._old_handlers: dict = {}
@@ -186,6 +188,7 @@ class GraphLauncher:
                             "planner_constants_json": json.dumps(ps.planner.constants),
                             "spinal_parameters": str(spinal_file), "form": self.spinal_form,
                             "control_json": ps.control.to_json(), "library": ps.library,
+                            "startup_commands": len(self._startup_schedule),
                             "peers": ["plant", "spinal_cord"], "stop_with": ["plant"]},
             "live": {**(self.live or {}), "library": ps.library or "", "model": self.model,
                      "info_path": str(self.live_info_path), "stop_with": ["plant"]},
@@ -262,7 +265,19 @@ class GraphLauncher:
         return self.logs_dir
 
     # ------------------------------------------------------------------ start
-    def start(self) -> None:
+    def start(self, schedule: list | None = None) -> None:
+        """Start the nodes. ``schedule`` (gait_commands.ScheduledCommand), if given, is published
+        at once, and the planner is told how many commands to wait for before it reports running,
+        so that simulated time starts only when each has been answered: an apply time is never
+        passed before its command arrives, whatever discovery takes (on a loaded CI machine a
+        burst sent after start arrived 3.2 s of a fast run's simulated time late)."""
+        from flexgait_sim.qos import COMMAND_DEPTH
+
+        self._startup_schedule = list(schedule or [])
+        if len(self._startup_schedule) > COMMAND_DEPTH:
+            raise ValueError(f"a start-up schedule of {len(self._startup_schedule)} commands: at most "
+                             f"{COMMAND_DEPTH} (the gait command topic's transient-local depth, what a "
+                             "planner that starts later still receives)")
         if self.handle_signals:
             self.install_signal_handlers()
         # compile once here if this code's kernels are not cached yet: otherwise every node process
@@ -294,6 +309,8 @@ class GraphLauncher:
                                  env=os.environ.copy(), start_new_session=True, preexec_fn=_child_setup(me))
             self.procs[name] = p
         self._logs_into_bag()
+        if self._startup_schedule and self.stop_signal is None:
+            self.send_schedule(self._startup_schedule)
 
     def live_info(self, timeout_s: float = 20.0) -> dict:
         """The live bridge's addresses ({"ws_url", "ws_port", "page_url"}) once it serves; {} if it
@@ -315,7 +332,9 @@ class GraphLauncher:
     def send_schedule(self, commands: list) -> None:
         """Publish a schedule (gait_commands.ScheduledCommand) as GaitCommand messages, each as it
         was asked (gait_commands.schedule_messages; transient-local: a planner or recorder that
-        starts later still receives them)."""
+        starts later still receives them). Sent after :meth:`start`, a command whose apply time
+        has passed when it arrives applies at the planner's next tick: give a run's schedule to
+        :meth:`start` instead."""
         if not commands:
             return
         import rclpy

@@ -16,7 +16,8 @@ DATA_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPol
 LATCHED_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=1,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # gait commands: a schedule sent at start-up must reach a planner or recorder that joins late
-COMMAND_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=200,
+COMMAND_DEPTH = 200
+COMMAND_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=COMMAND_DEPTH,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # the answers to them: kept for late joiners too, or a recorder that subscribes after the planner
 # answered a start-up schedule records none of the answers (a 120 s walk with four --switch-to

@@ -56,6 +56,10 @@ class SupraspinalNode(ModelNode):
         dp("control_json", "")
         dp("library", "")
         dp("max_batch_ticks", 50)
+        # commands a launcher publishes before the run (its schedule): the planner says it runs
+        # only once it has answered them all, so the plant cannot pass an apply time before the
+        # command naming it has arrived (discovery can take seconds of a fast run's simulated time)
+        dp("startup_commands", 0)
         pw = Pathways.load()
         dp("ascending_delay_s", pw.delays()["ascending"])
         g = lambda n: self.get_parameter(n).value  # noqa: E731
@@ -75,6 +79,7 @@ class SupraspinalNode(ModelNode):
         self.tick_s = pw.tick_s
         self._warm_up()
         self.max_batch = max(1, int(g("max_batch_ticks")))
+        self.startup_commands = max(0, int(g("startup_commands")))
         self.end_tick = int(round(self.duration_s / self.tick_s)) if self.duration_s > 0 else None
         self.aff = AfferentCodec(self.planner.al, self.tick_s)
         self.desc = DescendingCodec(self.planner.dl, self.tick_s)
@@ -92,7 +97,7 @@ class SupraspinalNode(ModelNode):
         self.next_tick = 0
         self._pending_aff = []
         self.schedule = GaitSchedule()      # accepted switches waiting for their tick
-        self.n_accepted = self.n_refused = self.n_applied = 0
+        self.n_accepted = self.n_refused = self.n_applied = self.n_received = 0
         self._active_source = ("default", float("nan"), float("nan"), [], 0)
 
     def _warm_up(self) -> None:
@@ -127,6 +132,7 @@ class SupraspinalNode(ModelNode):
             self._pending_aff.append((k0, x))
 
     def _on_command(self, msg) -> None:
+        self.n_received += 1
         req = GaitRequest.from_msg(msg)
         status = GaitCommandStatus()
         status.command_id = req.command_id
@@ -165,7 +171,7 @@ class SupraspinalNode(ModelNode):
 
     # ------------------------------------------------------------------ the pump
     def advance(self) -> bool:
-        if not self.started or not self.outputs_ready():
+        if not self.started or not self.outputs_ready() or self.n_received < self.startup_commands:
             return False
         self.report_running()
         limit = min(self.planner.ready_until(), self.next_tick + self.max_batch - 1)

@@ -117,8 +117,7 @@ def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> list[dict]
     launcher = GraphLauncher(work, ps, duration_s=duration, pace="fast", bag_dir=folder / "bags", run_id=f"path{k}",
                              manifest={"experiment": "transitions", "path": k, "kind": path["kind"]})
     with launcher:
-        launcher.start()
-        launcher.send_schedule(sched)
+        launcher.start(sched)
         res = launcher.wait(timeout_s=120.0 + 20.0 * duration)
     launcher.collect_logs()
     if not res.ok or not res.summary:

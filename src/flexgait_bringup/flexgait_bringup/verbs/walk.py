@@ -188,15 +188,15 @@ def _run_graph(args, ps, model, bag_dir, run_id, manifest, schedule):
                              model=str(model.path), handle_signals=True, live=live_options(args))
     with launcher:
         try:
-            launcher.start()
+            # each command goes out as it was asked: a library target as a target, so the planner
+            # resolves it in its library (the same one, giving the same set) and reports it in
+            # /gait/active; a set as its parameters. Given to start, the planner has them all
+            # before simulated time starts
+            launcher.start(schedule)
         except FileNotFoundError as exc:
             print(f"flexgait walk: {exc}", file=sys.stderr)
             return None
         say_live(launcher, "flexgait walk")
-        # each command goes out as it was asked: a library target as a target, so the planner
-        # resolves it in its library (the same one, giving the same set) and reports it in
-        # /gait/active; a set as its parameters
-        launcher.send_schedule(schedule)
         res = launcher.wait(timeout_s=args.timeout)
     bag = res.bag
     if not res.ok:
