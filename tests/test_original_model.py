@@ -1,0 +1,146 @@
+"""flexgait's body and swing inverse model against the original model's own generated code
+(tools/original_model, built from the authors' public repository). Skipped where it is not
+built: CI has no copy of the authors' repository.
+
+What each test expects, and why:
+- the body: in the air, the joint-space response to joint torques (the inverse of the
+  generalized inertia seen by the joints, trunk free) agrees within 4 % of its largest entry.
+  The known differences are the trunk's roll inertia (the original's 4 kg m2 with pitch 2.5 and
+  yaw 1 is no rigid body; MuJoCo gets 3.5) and the original foot's 4 g and 0.2 mm more; both move
+  the entries by 1-3 %.
+- the swing inverse dynamics: given the inputs the original's swing block used, flexgait's
+  SwingModel returns its torques to 1e-3 N m (the same rigid-body equations, solved twice).
+"""
+from __future__ import annotations
+
+import ctypes
+import math
+import pathlib
+import sys
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+BUILD = ROOT / ".original_model"
+pytestmark = pytest.mark.skipif(not (BUILD / "original_model.so").exists(),
+                                reason="the original model is not built (tools/original_model/build.sh)")
+
+sys.path.insert(0, str(ROOT / "tools" / "original_model"))
+
+# the original's Simscape inputs: joint torques in its joint readings, then the push force
+INPUT_OF_CHANNEL = {0: 1, 1: 2, 2: 3, 3: 0, 4: 5, 5: 6, 6: 7, 7: 4}
+
+
+def _original():
+    from original import OriginalModel
+    return OriginalModel(BUILD)
+
+
+def _simscape_accelerations(om, s29, u9):
+    fn = om.lib.ramadan_2021_5be9147a_1_compDerivs
+    fn.restype = ctypes.c_void_p
+    P = ctypes.POINTER(ctypes.c_double)
+    d = np.zeros(29)
+    z = np.zeros(64)
+    err = np.zeros(4)
+    modes = (ctypes.c_int * 64)()
+    en = (ctypes.c_int * 64)(*([1] * 64))
+
+    class Rdv(ctypes.Structure):
+        _fields_ = [("d", P), ("i", ctypes.POINTER(ctypes.c_int))]
+    rdv = Rdv((ctypes.c_double * 8)(), (ctypes.c_int * 8)())
+    s = np.ascontiguousarray(s29, float)
+    u = np.ascontiguousarray(u9, float)
+    r = fn(ctypes.byref(rdv), en, s.ctypes.data_as(P), modes, u.ctypes.data_as(P), z.ctypes.data_as(P),
+           z.ctypes.data_as(P), z.ctypes.data_as(P), d.ctypes.data_as(P), err.ctypes.data_as(P), None)
+    assert not r, ctypes.string_at(r)
+    return d
+
+
+@pytest.mark.parametrize("posture", [
+    [math.pi - 0.4, 0.05, math.pi - 0.3, math.pi / 2 + 0.1, math.pi + 0.2, -0.03, math.pi - 0.1, math.pi / 2 - 0.1],
+    [math.pi, 0.0, math.pi - 0.05, math.pi / 2, math.pi, 0.0, math.pi - 0.05, math.pi / 2],
+    [math.pi - 0.9, 0.1, math.pi - 1.2, math.pi / 2 - 0.2, math.pi + 0.3, 0.08, math.pi - 0.2, math.pi / 2 + 0.3],
+])
+def test_the_body_answers_joint_torques_as_the_originals_does(posture):
+    import mujoco
+
+    from flexgait_sim.angles import AngleMap
+    from flexgait_sim.mjcf import build_model
+    from flexgait_sim.params import load_model
+    from original import JOINT_Q, JOINT_SIGN, JOINT_V
+
+    om = _original()
+    p = load_model("human_3d")
+    m = build_model(p)
+    m.actuator_gainprm[:] = 0.0      # contact actuators off: the body is in the air
+    m.actuator_biasprm[:] = 0.0
+    d = mujoco.MjData(m)
+    am = AngleMap(p)
+    phi = np.array(posture)
+    ours = np.zeros((8, 8))
+    theirs = np.zeros((8, 8))
+    for k in range(8):
+        tau = np.zeros(8)
+        tau[k] = 1.0
+        d.qpos[:3] = [0.0, 0.0, 3.0]
+        d.qpos[3:7] = [1.0, 0.0, 0.0, 0.0]
+        d.qpos[7:] = am.q_from_phi(phi)
+        d.qvel[:] = 0.0
+        d.qfrc_applied[:] = 0.0
+        d.qfrc_applied[6:] = am.qfrc_from_tau(tau)
+        mujoco.mj_forward(m, d)
+        ours[:, k] = am.phidot_from_qdot(d.qacc[6:]) - am.phidot_from_qdot(_free_fall_qacc(m, d, am, phi))
+        s = np.zeros(29)
+        s[1] = 3.0                   # 3 m up (Simscape's y is up)
+        s[3] = 1.0
+        s[JOINT_Q] = JOINT_SIGN * phi
+        u = np.zeros(9)
+        u[INPUT_OF_CHANNEL[k]] = JOINT_SIGN[k]
+        theirs[:, k] = JOINT_SIGN * _simscape_accelerations(om, s, u)[JOINT_V]
+    assert np.max(np.abs(ours - theirs)) < 0.04 * np.max(np.abs(theirs)), (ours, theirs)
+    # the structure too: every entry that matters has the same sign
+    big = np.abs(theirs) > 0.05 * np.max(np.abs(theirs))
+    assert np.all(np.sign(ours[big]) == np.sign(theirs[big]))
+
+
+def _free_fall_qacc(m, d, am, phi):
+    import mujoco
+    d2 = mujoco.MjData(m)
+    d2.qpos[:] = d.qpos
+    mujoco.mj_forward(m, d2)
+    return d2.qacc[6:].copy()
+
+
+def test_the_swing_inverse_model_gives_the_originals_torques():
+    import mujoco
+
+    from flexgait_bringup.inprocess import InProcessRunner
+    from flexgait_bringup.parameter_set import ParameterSet
+    from flexgait_sim.params import load_model
+    from flexgait_supraspinal.internal_model import SwingModel
+    from original import R_SM, simscape_state
+
+    om = _original()
+    om.start(simscape_state(InProcessRunner(ParameterSet.reference()).plant))
+    for _ in range(1000):            # 10 ms: the right leg swings
+        assert om.step(1e-5) == 0
+    # the swing block's inputs and output (names of the generated code): trunk position and XYZ
+    # Euler angles with the leg's internal angles, leg rates, desired accelerations, torques
+    cfg = om.signal("io142lp5co")
+    rates = om.signal("gdfc501uu5")[6:]
+    acc = om.signal("j3sj4fieabusag")[6:]
+    tau_orig = om.signal("be0fejfatp")
+    assert np.max(np.abs(tau_orig)) > 1.0        # a real load, not a resting leg
+
+    def rot(axis, a):
+        c, s = math.cos(a), math.sin(a)
+        return {"x": np.array([[1, 0, 0], [0, c, -s], [0, s, c]]), "y": np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
+                "z": np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])}[axis]
+    r_sim = rot("x", cfg[3]) @ rot("y", cfg[4]) @ rot("z", cfg[5])
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, (R_SM.T @ r_sim @ R_SM).flatten())
+    sw = SwingModel(load_model("human_3d"), "r")
+    tau = sw.inverse_dynamics(R_SM.T @ cfg[:3], quat, cfg[6:10], rates, acc)
+    assert np.allclose(tau, tau_orig, atol=1e-3), (tau, tau_orig)
