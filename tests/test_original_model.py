@@ -10,6 +10,9 @@ What each test expects, and why:
   the entries by 1-3 %.
 - the swing inverse dynamics: given the inputs the original's swing block used, flexgait's
   SwingModel returns its torques to 1e-3 N m (the same rigid-body equations, solved twice).
+- the muscles: at the original's state (activations, fibre lengths, joint angles) flexgait's
+  muscle model gives its MTU lengths, CE velocities and forces to 1e-6 relative (the same Hill
+  model; the CE velocity is solved iteratively here, by closed form there).
 """
 from __future__ import annotations
 
@@ -144,3 +147,34 @@ def test_the_swing_inverse_model_gives_the_originals_torques():
     sw = SwingModel(load_model("human_3d"), "r")
     tau = sw.inverse_dynamics(R_SM.T @ cfg[:3], quat, cfg[6:10], rates, acc)
     assert np.allclose(tau, tau_orig, atol=1e-3), (tau, tau_orig)
+
+
+def test_the_muscles_give_the_originals_forces_and_velocities_at_its_state():
+    from flexgait_bringup.inprocess import InProcessRunner
+    from flexgait_bringup.parameter_set import ParameterSet
+    from flexgait_sim import muscles as mm
+    from flexgait_sim.params import load_model
+    from original import internal_angles, simscape_state
+
+    om = _original()
+    om.start(simscape_state(InProcessRunner(ParameterSet.reference()).plant))
+    for _ in range(10000):           # 0.1 s: left stance loaded, right swing, every muscle moving
+        assert om.step(1e-5) == 0
+    om.refresh()
+    ms = mm.MuscleSet(load_model("human_3d"))
+    phi = internal_angles(om.simscape())
+    # names of the generated code: activations and fibre lengths (states), MTU lengths, CE
+    # velocities and forces (block outputs), left leg then right
+    A = np.r_[om.signal("kechf2ivsi"), om.signal("lrzue3yrkc")]
+    l_ce = np.r_[om.signal("pkuadbdmxx"), om.signal("lx5byknqr0")]
+    l_mtu_o = np.r_[om.signal("hhjy25otyh"), om.signal("ez50uajfji")]
+    v_o = np.r_[om.signal("hqoggwlx1e"), om.signal("ea1xbghrhv")]
+    F_o = np.r_[om.signal("bjlebwfipj"), om.signal("ntcfqy0cgv")]
+    n = ms.n
+    l_mtu, r, v, F, fl, fv = np.zeros(n), np.zeros((n, 2)), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
+    mm.mtu_geometry(phi, ms.MP, ms.PJ, ms.PM, ms.PP, l_mtu, r)
+    mm.muscle_state_outputs(A, l_ce, l_mtu, ms.MP, ms.C, v, F, fl, fv)
+    assert np.max(F_o) > 300.0 and np.max(np.abs(v_o)) > 0.05    # loaded, moving muscles
+    assert np.allclose(l_mtu, l_mtu_o, rtol=1e-9, atol=1e-12)
+    assert np.allclose(v, v_o, rtol=1e-6, atol=1e-9)
+    assert np.allclose(F, F_o, rtol=1e-6, atol=1e-6)

@@ -73,6 +73,11 @@ class OriginalModel:
     def state(self) -> np.ndarray:
         return self._array(self.lib.om_x, self.nx)
 
+    def refresh(self) -> None:
+        """Recompute the block outputs at the current state (after :meth:`step` they are those of
+        the step's last RK4 stage, 1e-8 apart)."""
+        self.lib.om_refresh()
+
     def signal(self, name: str) -> np.ndarray:
         """A block output (rtB field) or a state (rtX field) by its generated name."""
         if ("B", name) in self.fields:

@@ -121,6 +121,9 @@ int om_step(double h) {
   if (rtS->error) return 1;
   return rtS->stop_requested ? 2 : 0;
 }
+/* block outputs at the current state (a minor-step evaluation: after om_step they hold the
+   last RK4 stage's) */
+void om_refresh(void) { memcpy(xt, &rtX, sizeof(X)); derivatives_at(t_now, xt, k4); memcpy(&rtX, xt, sizeof(X)); }
 double om_time(void) { return t_now; }
 int om_nx(void) { return NX; }
 int om_nb(void) { return (int)(sizeof(B) / sizeof(double)); }
