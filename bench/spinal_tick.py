@@ -45,7 +45,7 @@ def _percentiles(ns: np.ndarray) -> tuple[float, float]:
 
 
 def bench_form(form: str, plant, samples, ticks: int) -> dict:
-    from flexgait_spinal.cord import SpinalCord, _spinal_step_packed
+    from flexgait_spinal.cord import SpinalCord, spinal_step
 
     cord = SpinalCord(plant.params, form=form)
     cmds = np.array([_command(cord, samples[k % len(samples)], k) for k in range(len(samples) * 2)])
@@ -80,7 +80,7 @@ def bench_form(form: str, plant, samples, ticks: int) -> dict:
     kern = np.empty(min(ticks, 20000), dtype=np.int64)
     for k in range(kern.size):
         c0 = clock()
-        _spinal_step_packed(cord._pack.P, t, cord._form_code)
+        spinal_step(cord.step_pack, t, cord.form_code)
         kern[k] = clock() - c0
     med, p90 = _percentiles(per_tick)
     parts = {"push_afferent": np.median(parts_ns[:, 0]) / 1e3, "push_descending": np.median(parts_ns[:, 1]) / 1e3,

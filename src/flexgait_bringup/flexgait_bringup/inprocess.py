@@ -122,7 +122,7 @@ class InProcessRunner:
         if threads == 2 and (why := two_thread_refusal(self.pathways)):
             raise ValueError(why)
         self.threads = int(threads)
-        self._muscle_split = None     # threads=2: where FusedLoop._rebalance left the split, for the next run
+        self.muscle_split = None      # threads=2: where the fused loop's rebalancing left the split, for the next run
         if abs(self.plant.dt - self.tick_s) > 1e-12:
             raise ValueError(f"the plant's time step {self.plant.dt} s must equal the control tick {self.tick_s} s")
         n = self.plant.layout.n_muscles
@@ -138,8 +138,7 @@ class InProcessRunner:
     def set_parameters(self, ps: ParameterSet) -> None:
         self.parameters = ps
         self.spinal.set_parameters(ps.spinal)
-        self.planner.planner = ps.planner
-        self.planner._configure_constants()
+        self.planner.set_planner_parameters(ps.planner)
         self.planner.control = ps.control
 
     def reset(self) -> tuple[np.ndarray, np.ndarray]:
@@ -209,7 +208,7 @@ class InProcessRunner:
         applied = []
         fall_t = float("nan")
         fused = None
-        if self.fused_loop and on_tick is None and recorder is None and planner._heavy_packs is not None:
+        if self.fused_loop and on_tick is None and recorder is None and planner.tick_pack is not None:
             fused = FusedLoop(self, self.threads)
         tick_s = self.tick_s
         t0 = time.perf_counter()

@@ -161,7 +161,7 @@ def test_two_threads_give_the_bits_of_one_whatever_the_muscle_split(split):
     pw = Pathways.load(overrides=PIPELINED)
     a = _walk(True, ps, 4.0, pathways=pw)
     r = InProcessRunner(ps, threads=2, pathways=pw)
-    r._muscle_split = split
+    r.muscle_split = split
     import flexgait_bringup.fused_loop as fl
     keep = fl.REBALANCE_TICKS
     fl.REBALANCE_TICKS = 10 ** 9          # hold the split where it was put
@@ -169,7 +169,7 @@ def test_two_threads_give_the_bits_of_one_whatever_the_muscle_split(split):
         b = _walk(True, ps, 4.0, threads=2, runner=r)
     finally:
         fl.REBALANCE_TICKS = keep
-    assert r._muscle_split == split
+    assert r.muscle_split == split
     assert repr(a) == repr(b)
 
 
@@ -200,7 +200,7 @@ def test_the_muscle_split_moves_one_muscle_toward_the_side_that_was_done_first()
     for _ in range(3 * n):
         after(3.0)
     assert f.split == n - 2                         # ... nor above all but 2
-    assert r._muscle_split == n - 2                 # and the runner's next run starts there
+    assert r.muscle_split == n - 2                 # and the runner's next run starts there
 
 
 @two_cpus

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import platform
 
+import numpy as np
 from llvmlite import ir
 from numba import types
 from numba.core import cgutils
@@ -128,3 +129,14 @@ def cpu_nap(typingctx, microseconds):
         builder.call(cgutils.get_or_insert_function(builder.module, fnty, "usleep"), [us])
         return context.get_dummy_value()
     return sig, codegen
+
+
+CACHE_LINE_BYTES = 64
+
+
+def padded_zeros(n: int, dtype=np.float64) -> np.ndarray:
+    """n zeros that share no cache line with any other array: state that one thread of a
+    two-thread loop writes every tick, where a neighbour written by the other thread would move
+    the line between the processors at every store."""
+    pad = CACHE_LINE_BYTES // np.dtype(dtype).itemsize
+    return np.zeros(n + 2 * pad, dtype=dtype)[pad:pad + n]

@@ -53,6 +53,33 @@ def gather_delayed(ring, tick_of_row, delays, tick, initial, out):
     return ok
 
 
+@kernel(inline="always")
+def push_row(ring, tick_of_row, tick, sample):
+    """DelayLine.push's store of ``sample`` for ``tick`` on a DelayLine's arrays, from compiled code
+    (the caller keeps the line's ``newest`` and checks the order)."""
+    row = tick % ring.shape[0]
+    for c in range(sample.shape[0]):
+        ring[row, c] = sample[c]
+    tick_of_row[row] = tick
+
+
+@kernel(inline="always")
+def copy_row(src, src_rows, dst, dst_rows, tick):
+    """The row of ``tick`` from one delay line's ring into another's (of any capacities)."""
+    rs = tick % src.shape[0]
+    rd = tick % dst.shape[0]
+    for c in range(src.shape[1]):
+        dst[rd, c] = src[rs, c]
+    dst_rows[rd] = src_rows[rs]
+
+
+@kernel
+def copy_rows(src, src_rows, dst, dst_rows, first, last):
+    """copy_row for the ticks ``first`` ... ``last``."""
+    for j in range(first, last + 1):
+        copy_row(src, src_rows, dst, dst_rows, j)
+
+
 class DelayLine:
     """Ring buffer of samples indexed by tick, read back with a per-channel delay (in ticks).
 

@@ -28,6 +28,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .atomics import padded_zeros
+from .compiled import kernel
+
 SAMPLE_PERIOD_S = 0.01
 WINDOW_SAMPLES = 1001             # 10 s at 10 ms, the current sample included
 PREFILL_STEP_LENGTH_M = 1.0
@@ -49,6 +52,48 @@ def heading_axes(hip_l, hip_r):
     n = math.hypot(dx, dy) or 1.0
     r0, r1 = dx / n, dy / n                      # right (horizontal)
     return np.array((-r1, r0, 0.0)), np.array((-r0, -r1, -0.0))   # forward = up x right, left
+
+
+# the debounce state of quiet_tick (GaitMeasures.tick_state): int slots MI, float slots MF
+MI_TICK, MI_PREV_L, MI_PREV_R, MI_PREV_DOUBLE, MI_X0_UNSET, MI_ROWS, MI_EVERY = range(7)
+MF_LAST_ON_L, MF_LAST_ON_R = range(2)
+
+
+@kernel(inline="always")
+def quiet_tick(t, raw_l, raw_r, MI, MF, sd, points, rows):
+    """GaitMeasures.update at time ``t`` with the raw contact flags, compiled, for the ticks on which
+    it looks at nothing but the debounce: True if this was one (the last-contact times and the tick
+    count moved, and on a 10 ms sample the body's hip_l, hip_r, trunk_ref and trunk velocity, at
+    sensordata ``sd[points[p]:][:3]``, went into row MI[MI_ROWS] of ``rows`` for quiet_samples);
+    False, with nothing changed, if update() must run whole (a contact change, the onset of double
+    support, the first tick, or ``rows`` full)."""
+    if raw_l:
+        on_l = True
+    else:
+        on_l = t - MF[MF_LAST_ON_L] < DEBOUNCE_S - 1e-9
+    if raw_r:
+        on_r = True
+    else:
+        on_r = t - MF[MF_LAST_ON_R] < DEBOUNCE_S - 1e-9
+    prev_l = MI[MI_PREV_L] != 0
+    prev_r = MI[MI_PREV_R] != 0
+    double = on_l and on_r
+    if on_l != prev_l or on_r != prev_r or (double and MI[MI_PREV_DOUBLE] == 0) or MI[MI_X0_UNSET] != 0:
+        return False
+    if MI[MI_TICK] % MI[MI_EVERY] == 0:
+        n = MI[MI_ROWS]
+        if n == rows.shape[0]:
+            return False
+        for p in range(4):
+            for q in range(3):
+                rows[n, 3 * p + q] = sd[points[p] + q]
+        MI[MI_ROWS] = n + 1
+    if raw_l:
+        MF[MF_LAST_ON_L] = t
+    if raw_r:
+        MF[MF_LAST_ON_R] = t
+    MI[MI_TICK] += 1
+    return True
 
 
 @dataclass
@@ -106,6 +151,9 @@ class GaitMeasures:
             raise ValueError(f"GaitMeasures: history_s must be a positive number of seconds or None, got {self.history_s!r}")
         self._keep = None if self.history_s is None else max(1, int(round(self.history_s / SAMPLE_PERIOD_S)))
         self.recontacts: list[tuple[float, int]] = []  # (t, leg): a strike of the foot that struck last
+        # quiet_tick's state (load_tick_state, store_tick_state), apart from other arrays' cache lines
+        self._tick_I, self._tick_F = padded_zeros(7, np.int64), padded_zeros(2)
+        self._tick_I[MI_EVERY] = self._every
 
     @property
     def n_steps(self) -> int:
@@ -203,6 +251,31 @@ class GaitMeasures:
         self.x = x
         if self._keep is not None and len(self._vh) >= 2 * self._keep:
             self._drop_old()
+
+    @property
+    def tick_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """quiet_tick's int and float state (MI_*, MF_*), valid between load_tick_state and store_tick_state."""
+        return self._tick_I, self._tick_F
+
+    def load_tick_state(self) -> None:
+        """Before quiet_tick runs: the debounce state into tick_state, no rows taken yet."""
+        I, F = self._tick_I, self._tick_F
+        I[MI_TICK] = self._tick
+        I[MI_PREV_L], I[MI_PREV_R] = int(self._prev_contact[0]), int(self._prev_contact[1])
+        I[MI_PREV_DOUBLE], I[MI_X0_UNSET] = int(self._prev_double), int(self.x0 is None)
+        I[MI_ROWS] = 0
+        F[MF_LAST_ON_L], F[MF_LAST_ON_R] = self._last_raw_on
+
+    def store_tick_state(self, rows, t_s: float | None) -> None:
+        """After quiet_tick ran: its state back, the 10 ms samples it put in ``rows``, and ``t_s``,
+        the time of the last tick it did (None if it did none)."""
+        I, F = self._tick_I, self._tick_F
+        self._tick = int(I[MI_TICK])
+        self._last_raw_on[0], self._last_raw_on[1] = float(F[MF_LAST_ON_L]), float(F[MF_LAST_ON_R])
+        if I[MI_ROWS]:
+            self.quiet_samples(rows[:int(I[MI_ROWS])])
+        if t_s is not None:
+            self.t = t_s
 
     def _heel_strike(self, t_s, leg, points, fwd) -> None:
         # the original's asymmetric alternating step counter (MODEL_REFERENCE 6.1)

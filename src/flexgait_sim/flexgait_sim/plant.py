@@ -62,7 +62,7 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     mode 0 (prepare, also after reset): muscle outputs at the current joint state, joint
     torques (muscles + soft limits) and the initial push for the coming step, abort checks.
     modes 2 and 3 are mode 1 without its muscle integration, for two threads (fused_loop.py): 2
-    completes the sample, then :func:`_muscles_part` integrates the muscles in ranges (on either
+    completes the sample, then :func:`muscles_part` integrates the muscles in ranges (on either
     thread), then 3 prepares the coming step.
 
     W is the plant's float workspace: rows l_mtu, v_ce, F, f_l, f_v (per muscle) and phi, phidot,
@@ -71,7 +71,7 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
     ``par`` = [k_limit, w_max, push_on, push_gain, v_init, sphere_r, min_trunk_z, max_ankle_z,
     abort_margin, muscles_on, limits_on, push_enabled, push_end_s, simscape_contact, and the trunk
     reference point relative to the trunk COM (3, trunk frame: where the push acts)] (push_enabled
-    and push_end_s for _tick); ``bodies`` = [trunk, foot_l, foot_r]; CF: the simscape contact's
+    and push_end_s for plant_tick); ``bodies`` = [trunk, foot_l, foot_r]; CF: the simscape contact's
     forces of the sample's time (contact_forces; CA, CP, biasprm, cwork are its other arguments);
     alen, amom, mnnz, madr, mcol: mjData's actuator lengths and sparse moments (of the step's start)
     for the contact force the implicit step applied (_fill_sample).
@@ -169,7 +169,7 @@ def _advance(mode, qpos, qvel, qacc, sd, cfrc_ext, JQ, JD, sign, offset, lo, hi,
         _fill_sample(phiddot, sd, cfrc_ext, JD, sign, l_ce, v_ce, F, phi, phidot, bodies, sample, OFF, SA, par, grf, CF)
 
 
-# dtype and dimensions of the arrays among Plant._kargs (all but dt and nsub), in order: the pack of _tick
+# dtype and dimensions of the arrays among Plant._kargs (all but dt and nsub), in order: the pack of plant_tick
 _F, _I = np.float64, np.int64
 _TICK_SPEC = ((_F, 1), (_F, 1), (_F, 1), (_F, 1), (_F, 2),                          # qpos qvel qacc sd cfrc_ext
               (_I, 1), (_I, 1), (_F, 1), (_F, 1), (_F, 1), (_F, 1),                 # JQ JD sign offset lo hi
@@ -193,7 +193,7 @@ def _set_push(par, t):
 
 
 @kernel
-def _tick(P, stimulation, t, dt):
+def plant_tick(P, stimulation, t, dt):
     """One tick in one compiled call: hold ``stimulation``, mj_step, then _advance in mode 1 on the
     arrays of the pack ``P`` (packed_args: one argument instead of 30, 1.5 us less per call), with
     the initial push on for the step after this one while ``t`` < its end (par[11], par[12])."""
@@ -221,7 +221,7 @@ def _begin_tick(P, stimulation, t):
 
 @kernel(inline="always")
 def _advance_packed(P, mode, dt):
-    """_advance on the arrays of the pack ``P`` (as _tick calls it)."""
+    """_advance on the arrays of the pack ``P`` (as plant_tick calls it)."""
     e = _TICK_EXTRA
     _advance(mode, f64_1d(P, 0), f64_1d(P, 1), f64_1d(P, 2), f64_1d(P, 3), f64_2d(P, 4),
              i64_1d(P, 5), i64_1d(P, 6), f64_1d(P, 7), f64_1d(P, 8), f64_1d(P, 9), f64_1d(P, 10),
@@ -234,16 +234,16 @@ def _advance_packed(P, mode, dt):
 
 
 @kernel
-def _tick_head(P, stimulation, t, dt):
-    """_tick up to its muscle integration (mode 2); then _muscles_part over the muscles in ranges,
-    on either of two threads, and _tick_tail."""
+def tick_head(P, stimulation, t, dt):
+    """plant_tick up to its muscle integration (mode 2); then muscles_part over the muscles in ranges,
+    on either of two threads, and tick_tail."""
     _begin_tick(P, stimulation, t)
     _advance_packed(P, 2, dt)
 
 
 @kernel(inline="always")
 def _integrate_range(P, dt, A, l_ce, l_mtu_buf, phi_buf, work, i0, i1):
-    """Muscles i0 ... i1 - 1 over the step that _tick_head began, with the given state rows and
+    """Muscles i0 ... i1 - 1 over the step that tick_head began, with the given state rows and
     scratch (the plant's own, or a thread's copy); the rest from the pack ``P``."""
     W = f64_2d(P, 19)
     nj = i64_1d(P, 5).shape[0]
@@ -254,17 +254,17 @@ def _integrate_range(P, dt, A, l_ce, l_mtu_buf, phi_buf, work, i0, i1):
 
 
 @kernel
-def _muscles_part(P, dt, i0, i1, phi_buf):
-    """Muscles i0 ... i1 - 1 over the step that _tick_head began, in the plant's arrays (on another
-    thread: its own ``phi_buf``, one value per joint; the muscle rows it writes are not _tick_head's)."""
+def muscles_part(P, dt, i0, i1, phi_buf):
+    """Muscles i0 ... i1 - 1 over the step that tick_head began, in the plant's arrays (on another
+    thread: its own ``phi_buf``, one value per joint; the muscle rows it writes are not tick_head's)."""
     W = f64_2d(P, 19)
     nm = f64_1d(P, 11).shape[0]
     _integrate_range(P, dt, f64_1d(P, 11), f64_1d(P, 12), W[12, :nm], phi_buf, W[14:18], i0, i1)
 
 
 @kernel
-def _muscles_part_own(P, dt, i0, i1, own):
-    """:func:`_muscles_part` in the calling thread's own memory ``own`` (8 rows of at least
+def muscles_part_own(P, dt, i0, i1, own):
+    """:func:`muscles_part` in the calling thread's own memory ``own`` (8 rows of at least
     max(muscles, joints): A, l_ce, the l_MTU buffer, the joints and four work rows), with the
     range's A and l_ce copied in and back: the same operations on the same values, so the same
     bits, without the two threads writing the cache lines where their muscle ranges meet."""
@@ -282,8 +282,8 @@ def _muscles_part_own(P, dt, i0, i1, own):
 
 
 @kernel
-def _tick_tail(P, dt):
-    """The rest of _tick after _tick_head and _muscles_part: prepare the coming step (mode 3)."""
+def tick_tail(P, dt):
+    """The rest of plant_tick after tick_head and muscles_part: prepare the coming step (mode 3)."""
     _advance_packed(P, 3, dt)
 
 
@@ -632,7 +632,7 @@ class Plant:
         self.tick_index += 1
         self.time = self.tick_index * self.dt
         # the kernel sets the push flag for the step after this one (its prepare part) from time
-        _tick(self._pack.P, stimulation, self.time, self.dt)
+        plant_tick(self._pack.P, stimulation, self.time, self.dt)
         return self.sample
 
     def step(self, stimulation: np.ndarray, duration_s: float) -> None:
@@ -669,6 +669,39 @@ class Plant:
         """Velocity of the trunk reference point [m/s] (world) at the current time."""
         a = self.SA[SA_TRUNK_VEL]
         return self._sd[a:a + 3].copy()
+
+    def point_address(self, name: str) -> int:
+        """Where a body point (see body_point) starts in ``sensordata``."""
+        if name not in self._point_adr:
+            raise ValueError(f"body point {name!r} is not one of {sorted(self._point_adr)}")
+        return self._point_adr[name]
+
+    # ------------------------------------------------------------------ the compiled tick
+    # (what the fused in-process loop hands plant_tick, or tick_head, muscles_part and tick_tail)
+    @property
+    def tick_pack(self) -> np.ndarray:
+        """plant_tick's pack of the plant's arrays."""
+        return self._pack.P
+
+    @property
+    def joint_buffer(self) -> np.ndarray:
+        """The per-joint scratch row that muscles_part integrates in (the one plant_tick uses)."""
+        return self._W[11, :len(self.JQ)]
+
+    @property
+    def sensordata(self) -> np.ndarray:
+        """MuJoCo's sensordata, the view the ticks write (body points at point_address)."""
+        return self._sd
+
+    @property
+    def fall_code(self) -> np.ndarray:
+        """The tick's abort condition as one int (0 or a FALL_* code), the array the ticks write."""
+        return self._fall
+
+    @property
+    def actuator_bias(self) -> np.ndarray:
+        """The actuators' bias parameters the ticks set for the simscape contact (mjModel.actuator_biasprm)."""
+        return self._biasprm
 
     def kinetic_energy(self) -> float:
         mujoco.mj_energyVel(self.model, self.data)

@@ -274,12 +274,12 @@ def test_the_stage_timers_are_off_and_the_physics_does_not_depend_on_them(params
 
 @pytest.mark.parametrize("own_memory", [False, True])
 def test_a_tick_in_parts_equals_the_whole_tick(own_memory):
-    # the two-thread loop runs a plant tick as _tick_head, the muscles in two ranges (in any order,
+    # the two-thread loop runs a plant tick as tick_head, the muscles in two ranges (in any order,
     # possibly on two threads; the second thread's range in memory of its own with own_memory)
-    # and _tick_tail; the muscles are independent, so every array of the plant must end each tick
-    # with the bits of _tick itself (but for the muscle integration's scratch rows, which the own
+    # and tick_tail; the muscles are independent, so every array of the plant must end each tick
+    # with the bits of plant_tick itself (but for the muscle integration's scratch rows, which the own
     # memory replaces for its range)
-    from flexgait_sim.plant import _muscles_part, _muscles_part_own, _tick, _tick_head, _tick_tail
+    from flexgait_sim.plant import muscles_part, muscles_part_own, plant_tick, tick_head, tick_tail
 
     a, b = Plant(), Plant()
     for p in (a, b):
@@ -292,22 +292,22 @@ def test_a_tick_in_parts_equals_the_whole_tick(own_memory):
 
     def second_range():
         if own_memory:
-            _muscles_part_own(b._pack.P, b.dt, 11, n, own)
+            muscles_part_own(b._pack.P, b.dt, 11, n, own)
         else:
-            _muscles_part(b._pack.P, b.dt, 11, n, phi_other)
+            muscles_part(b._pack.P, b.dt, 11, n, phi_other)
 
     for k in range(1, 301):
         stim = rng.uniform(0.01, 0.6, n)
         t = k * a.dt
-        _tick(a._pack.P, stim, t, a.dt)
-        _tick_head(b._pack.P, stim, t, b.dt)
+        plant_tick(a._pack.P, stim, t, a.dt)
+        tick_head(b._pack.P, stim, t, b.dt)
         if k % 2:      # either half first
-            _muscles_part(b._pack.P, b.dt, 0, 11, b._kargs[21][11, :nj])
+            muscles_part(b._pack.P, b.dt, 0, 11, b._kargs[21][11, :nj])
             second_range()
         else:
             second_range()
-            _muscles_part(b._pack.P, b.dt, 0, 11, b._kargs[21][11, :nj])
-        _tick_tail(b._pack.P, b.dt)
+            muscles_part(b._pack.P, b.dt, 0, 11, b._kargs[21][11, :nj])
+        tick_tail(b._pack.P, b.dt)
     scratch = [12, 14, 15, 16, 17] if own_memory else []     # W's l_MTU buffer and work rows
     for i, (x, y) in enumerate(zip(a._kargs, b._kargs)):
         if isinstance(x, np.ndarray):

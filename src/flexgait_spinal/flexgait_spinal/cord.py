@@ -254,7 +254,7 @@ _STEP_SPEC = ((_F, 2), (_I, 1), (_I, 1), (_F, 1), (_F, 2), (_I, 1), (_I, 1), (_F
 
 
 @kernel
-def _spinal_step_packed(P, tick, form):
+def spinal_step(P, tick, form):
     """Both delayed reads and _spinal_tick in one call on the arrays of the pack ``P``
     (packed_args); returns -1 if a delayed input is missing (nothing computed), else the ERR_* code."""
     aff, desc = f64_1d(P, 8), f64_1d(P, 9)
@@ -488,7 +488,7 @@ class SpinalCord:
         nxt = self._require_reset()
         if tick != nxt:
             raise ValueError(f"step: ticks must be consecutive; expected tick {nxt}, got {tick}")
-        err = _spinal_step_packed(self._pack.P, tick, self._form_code)
+        err = spinal_step(self._pack.P, tick, self._form_code)
         if err < 0:    # nothing computed: the tick can be stepped again once its inputs are in
             self._fail(err, tick)
         self._next_tick = nxt + 1
@@ -515,6 +515,42 @@ class SpinalCord:
         raise ValueError(f"step {tick}: non-finite stimulation for {', '.join(bad)}; an input read at this tick "
                          f"(afferent l_ce, v_ce, force, phi, trunk_quat/angvel; descending threshold, hip_ref) "
                          f"is not finite")
+
+    # ------------------------------------------------------------------ the compiled step
+    # (what the fused in-process loop hands spinal_step, and the delay lines it feeds)
+    @property
+    def step_pack(self) -> np.ndarray:
+        """spinal_step's pack of the cord's arrays."""
+        return self._pack.P
+
+    @property
+    def form_code(self) -> int:
+        """spinal_step's ``form`` argument (FORM_ORIGINAL or FORM_PAPER)."""
+        return self._form_code
+
+    @property
+    def stimulation(self) -> np.ndarray:
+        """The last step's stimulation (the module outputs' total row; the array spinal_step writes)."""
+        return self._out[R_TOTAL]
+
+    @property
+    def afferent_line(self) -> DelayLine:
+        """The afferent delay line step() reads."""
+        return self._aff
+
+    @property
+    def descending_line(self) -> DelayLine:
+        """The descending delay line step() reads."""
+        return self._desc
+
+    def stepped_to(self, tick: int) -> None:
+        """Record that ``tick`` was the last tick stepped (by spinal_step outside step())."""
+        self._next_tick = tick + 1
+        self.last_tick = tick
+
+    def raise_step_error(self, err: int, tick: int):
+        """Raise what step() raises for spinal_step's non-zero code ``err`` at ``tick``."""
+        self._fail(err, tick)
 
     # ------------------------------------------------------------------ reading
     @property

@@ -28,7 +28,8 @@ import math
 import numpy as np
 
 from flexgait_sim.compiled import kernel
-from flexgait_sim.delays import DelayLine, Pathways
+from flexgait_sim.atomics import padded_zeros
+from flexgait_sim.delays import DelayLine, Pathways, gather_delayed
 from flexgait_sim.layout import LEFT, RIGHT, Layout
 from flexgait_sim.muscles import C_ECC, C_K, C_N, C_RES, C_W, MuscleSet, force_length, force_velocity
 from flexgait_sim.mujoco_native import (MJ_COM_POS, MJ_FULL_M, MJ_INVERSE, MJ_JAC_SITE, MJ_KINEMATICS, MJ_MAKE_M, address,
@@ -41,7 +42,7 @@ from flexgait_spinal.stretch_reflex import threshold_from_stimulation
 
 from .control_parameters import ControlParameters
 from .force_sharing import ForceSharing, ForceSharingError, _leg_forces_network
-from .fsm import GaitStateMachine
+from .fsm import S0, S1, S2, S3, GaitStateMachine, next_state
 from .internal_model import StanceChain, SwingModel
 from .minjerk import minjerk_step
 from .planner_parameters import PlannerParameters
@@ -395,6 +396,84 @@ def fill_plan_inputs(par, dt, alphas, gains, target_lat, targets, early, early_f
     par[20] = prop_limit
 
 
+# ---- the planner's tick in compiled form (planner_tick, the fused in-process loop's): the slots
+# of its int state TI, float state TF and constants TC, and the arrays of its pack in order
+TI_STATE, TI_TRANSITIONS, TI_LAST_HEAVY, TI_LAMBDA_FIRST = range(4)
+TF_ENTERED, TF_SWING_STARTED = range(2)
+(TC_TICK_S, TC_T_SW, TC_PROPULSION, TC_HIP_REF, TC_EARLY_FRACTION, TC_TARGET_LAT, TC_FREEZE, TC_TEXTBOOK,
+ TC_ACC_LIMIT, TC_PROP_LIMIT, TC_PERIOD, TC_CI, TC_HIP_REF_AT, TC_PHASE_AT) = range(14)
+_TICK_SPEC = ((_F, 2), (_I, 1), (_I, 1), (_F, 1),      # the ascending delay line: ring tick_of_row delays initial
+              (_F, 1), (_F, 1), (_F, 1),                # the delayed sample, the command, the jerk integrators
+              (_F, 2), (_F, 2), (_F, 2),                # filter coefficients per interval in ticks, targets, gains
+              (_F, 1), (_I, 1), (_F, 1))                # TC TI TF
+
+
+@kernel(inline="always")
+def tick_arrays(T):
+    """The arrays of the planner's tick pack ``T`` (Supraspinal.tick_pack), as planner_tick takes them."""
+    return (f64_2d(T, 0), i64_1d(T, 1), i64_1d(T, 2), f64_1d(T, 3), f64_1d(T, 4), f64_1d(T, 5), f64_1d(T, 6),
+            f64_2d(T, 7), f64_2d(T, 8), f64_2d(T, 9), f64_1d(T, 10), i64_1d(T, 11), f64_1d(T, 12))
+
+
+@kernel(inline="always")
+def planner_tick(k, fn, heavy_l, heavy_r, arrays):
+    """Supraspinal.step at tick k without a pending command or a running transition, on its tick
+    pack's ``arrays`` (tick_arrays) and heavy-tick packs: the same compiled parts (next_state,
+    fill_plan_inputs, _heavy_tick_packed) with step's and _plan's bookkeeping written out, so the
+    same bits. 0; -1 if the delayed sample is missing; else the heavy tick's error code."""
+    asc_ring, asc_rows, asc_delays, asc_init, a, cmd, acc, alphas, targets, gains, C, IA, FA = arrays
+    if not gather_delayed(asc_ring, asc_rows, asc_delays, k, asc_init, a):
+        return -1
+    tick_s = C[TC_TICK_S]
+    ci = int(C[TC_CI])
+    hip_at, phase_at = int(C[TC_HIP_REF_AT]), int(C[TC_PHASE_AT])
+    T_sw = C[TC_T_SW]
+    t = k * tick_s
+    # GaitStateMachine.update
+    prev = IA[TI_STATE]
+    st = next_state(prev, FA[TF_ENTERED], t, a[ci] > 0.5, a[ci + 1] > 0.5, T_sw)
+    switched = st != prev
+    if switched:
+        FA[TF_ENTERED] = t
+        IA[TI_TRANSITIONS] += 1
+        if prev == S1 or prev == S3:
+            FA[TF_SWING_STARTED] = t
+    IA[TI_STATE] = st
+    sw = 1 if (st == S0 or st == S1) else 0          # RIGHT swings in S0, S1
+    early = st == S0 or st == S2
+    ph_sw = 1.0 if early else 2.0                    # DescendingLayout.PHASE_EARLY/LATE_SWING
+    if switched or k % int(C[TC_PERIOD]) == 0:
+        # Supraspinal._plan
+        last = IA[TI_LAST_HEAVY]
+        dt_ticks = 1 if last < 0 else k - last
+        dt = tick_s if last < 0 else (k - last) * tick_s
+        IA[TI_LAST_HEAVY] = k
+        if switched:
+            acc[HIP] = 0.0
+            acc[KNEE] = 0.0
+            if early:
+                acc[ROLL] = 0.0
+                acc[ANKLE] = 0.0
+        P = heavy_r if sw == 1 else heavy_l
+        row = 0 if early else 1
+        fill_plan_inputs(f64_1d(P, 3), dt, alphas[dt_ticks], gains[row], C[TC_TARGET_LAT], targets[row], early,
+                         C[TC_EARLY_FRACTION], T_sw, t, FA[TF_ENTERED], FA[TF_SWING_STARTED], C[TC_FREEZE],
+                         C[TC_TEXTBOOK], C[TC_ACC_LIMIT], C[TC_PROPULSION], C[TC_PROP_LIMIT])
+        err = _heavy_tick_packed(fn, sw, early, False, IA[TI_LAMBDA_FIRST] != 0, dt, a, P)
+        if err:
+            return err
+        IA[TI_LAMBDA_FIRST] = 0
+        cmd[hip_at] = C[TC_HIP_REF]
+        cmd[hip_at + 1] = C[TC_HIP_REF]
+    if sw == 1:
+        cmd[phase_at] = 0.0
+        cmd[phase_at + 1] = ph_sw
+    else:
+        cmd[phase_at] = ph_sw
+        cmd[phase_at + 1] = 0.0
+    return 0
+
+
 class Supraspinal:
     """State machine, swing and stance planning and the inverse models for both legs."""
 
@@ -426,6 +505,7 @@ class Supraspinal:
         self.stance_chains = (StanceChain(p, "l"), StanceChain(p, "r"))
         self.ascending = DelayLine(self.al.size, self.pathways.ascending_ticks)
         self.fsm = GaitStateMachine()
+        self._heavy_packs = self._tick_pack = None     # bound at reset
         self._configure_constants()
         self.command = self.dl.empty()
         self._pending_control: ControlParameters | None = None
@@ -504,6 +584,82 @@ class Supraspinal:
                 arrays = [x for x in ma if isinstance(x, np.ndarray)] + network
                 ints = [x for x in ma if not isinstance(x, np.ndarray)] + [int(self._phi_idx[LEFT][0])]
                 self._heavy_packs.append(Pack(arrays, _HEAVY_SPEC, extra=ints))
+        self._tick_pack = None if self._heavy_packs is None else self._bind_tick_pack()
+
+    def _bind_tick_pack(self) -> Pack:
+        """planner_tick's pack: the arrays step() and _plan work on, the filter coefficients of every
+        heavy-tick interval up to a period (in ticks), the gains, and the state and constants
+        (load_tick_state writes what a command may change)."""
+        n_al = self.period_ticks + 1
+        alphas = np.zeros((n_al, 4))
+        for d in range(1, n_al):
+            alphas[d] = self._alphas(d * self.tick_s)
+        self._tick_targets = np.zeros((2, 3))
+        # written every tick by the nervous thread of a two-thread loop: no cache line shared
+        self._tick_I, self._tick_F = padded_zeros(4, np.int64), padded_zeros(2)
+        C = self._tick_C = np.zeros(14)
+        C[TC_TICK_S], C[TC_EARLY_FRACTION], C[TC_TARGET_LAT] = self.tick_s, self.early_fraction, self.target_lat
+        C[TC_FREEZE], C[TC_TEXTBOOK], C[TC_ACC_LIMIT] = self.freeze, self.textbook_flag, self.acc_limit
+        C[TC_PROP_LIMIT], C[TC_PERIOD], C[TC_CI] = self.prop_limit, self.period_ticks, self._ci
+        C[TC_HIP_REF_AT], C[TC_PHASE_AT] = self._hip_ref_sl.start, self._phase_sl.start
+        asc = self.ascending
+        return Pack((asc.ring, asc.tick_of_row, asc.delays, asc.initial, self._a_buf, self.command, self._acc, alphas,
+                     self._tick_targets, np.stack([self._gains_early, self._gains_late]), C, self._tick_I,
+                     self._tick_F), _TICK_SPEC)
+
+    # ------------------------------------------------------------------ the compiled tick
+    @property
+    def tick_pack(self) -> np.ndarray | None:
+        """planner_tick's pack (None without the fused network heavy tick): valid until the next reset."""
+        return None if self._tick_pack is None else self._tick_pack.P
+
+    @property
+    def heavy_tick_packs(self) -> tuple[np.ndarray, np.ndarray]:
+        """The fused heavy tick's packs (left swing, right swing), for planner_tick."""
+        return self._heavy_packs[LEFT].P, self._heavy_packs[RIGHT].P
+
+    @property
+    def function_table(self) -> np.ndarray:
+        """The MuJoCo function addresses the heavy tick calls (mujoco_native.function_table)."""
+        return self._fn
+
+    def steady(self) -> bool:
+        """Whether step() is planner_tick: no command pending and no transition running."""
+        return self._pending_control is None and self._ramp is None
+
+    def load_tick_state(self) -> None:
+        """Before planner_tick runs: the state machine, the heavy-tick bookkeeping and the control
+        set in force into the tick pack."""
+        cp, fsm, C, I, F = self.control, self.fsm, self._tick_C, self._tick_I, self._tick_F
+        C[TC_T_SW], C[TC_PROPULSION], C[TC_HIP_REF] = cp.swing_duration_s, cp.propulsion_m_s2, cp.stance_hip_reference_rad
+        self._tick_targets[:] = self._targets()
+        I[TI_STATE], I[TI_TRANSITIONS] = fsm.state, fsm.transitions
+        I[TI_LAST_HEAVY] = -1 if self._last_heavy_tick is None else self._last_heavy_tick
+        I[TI_LAMBDA_FIRST] = int(self._lambda_first)
+        F[TF_ENTERED], F[TF_SWING_STARTED] = fsm.entered_s, fsm.swing_started_s
+
+    def store_tick_state(self) -> None:
+        """After planner_tick ran: its state back into the state machine and the bookkeeping."""
+        fsm, I, F = self.fsm, self._tick_I, self._tick_F
+        fsm.state, fsm.transitions = int(I[TI_STATE]), int(I[TI_TRANSITIONS])
+        fsm.entered_s, fsm.swing_started_s = float(F[TF_ENTERED]), float(F[TF_SWING_STARTED])
+        if I[TI_LAST_HEAVY] >= 0:
+            self._last_heavy_tick = int(I[TI_LAST_HEAVY])
+        self._lambda_first = bool(I[TI_LAMBDA_FIRST])
+
+    def raise_tick_error(self, err: int):
+        """Raise what step() raises for planner_tick's heavy-tick error ``err``."""
+        self._heavy_tick_failed(err, self._a_buf)
+
+    @property
+    def last_heavy_tick(self) -> int | None:
+        """The tick of the last heavy tick (None before the first step's)."""
+        return self._last_heavy_tick
+
+    def set_planner_parameters(self, planner: PlannerParameters) -> None:
+        """Swap the planner's parameters (its constants and gains) from the next step."""
+        self.planner = planner
+        self._configure_constants()
 
     # ------------------------------------------------------------------ state
     def reset(self, initial_afferent: np.ndarray) -> np.ndarray:
