@@ -27,8 +27,9 @@ from flexgait_supraspinal.gait_commands import GaitSchedule, ScheduledCommand, a
 from flexgait_supraspinal.planner import Supraspinal
 
 from . import state_snapshot
-from .fused_loop import STOP_FALL, STOP_MEASURES, STOP_SPINAL, FusedLoop
+from .fused_loop import FusedLoop
 from .parameter_set import ParameterSet
+from .runner_tick import STOP_FALL, STOP_MEASURES, STOP_SPINAL
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,7 @@ import pytest
 from flexgait_bringup import state_snapshot
 from flexgait_bringup.fused_loop import FusedLoop
 from flexgait_sim.delays import Pathways
+from flexgait_sim.plant import B_LAG, B_N, B_OWN
 from flexgait_bringup.inprocess import InProcessRunner, RunnerSnapshot, usable_cpus
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_supraspinal.gait_commands import ScheduledCommand
@@ -184,9 +185,10 @@ def test_the_muscle_split_moves_one_muscle_toward_the_side_that_was_done_first()
 
     def after(lag_per_muscle, ticks=fl.REBALANCE_TICKS):
         # the body's half: 1000 counts a muscle; the nervous half done lag_per_muscle muscles later
-        f.I[fl.I_BALANCE_N] = ticks
-        f.I[fl.I_OWN_SUM] = ticks * 1000 * f.split
-        f.I[fl.I_BALANCE_SUM] = int(ticks * 1000 * lag_per_muscle)
+        balance = f.I[fl.I_BALANCE:]          # the plant's shared-tick balance (plant.B_*)
+        balance[B_N] = ticks
+        balance[B_OWN] = ticks * 1000 * f.split
+        balance[B_LAG] = int(ticks * 1000 * lag_per_muscle)
         f._rebalance()
         return f.split
 

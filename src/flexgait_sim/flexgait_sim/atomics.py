@@ -18,6 +18,8 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
+from .compiled import kernel
+
 _X86 = platform.machine().lower() in ("x86_64", "amd64", "i386", "i686")
 
 
@@ -140,3 +142,46 @@ def padded_zeros(n: int, dtype=np.float64) -> np.ndarray:
     the line between the processors at every store."""
     pad = CACHE_LINE_BYTES // np.dtype(dtype).itemsize
     return np.zeros(n + 2 * pad, dtype=dtype)[pad:pad + n]
+
+
+# spins (x86 pause, about 20 ns each) before a waiting thread yields its processor: waits on two
+# processors last a few microseconds, on one they would last the rest of a time slice. After many
+# more it naps: a worker waiting between two calls of a run (a few hundred microseconds of Python)
+# and, at the end of a run, until it is told to end
+SPINS_BEFORE_YIELD, SPINS_BEFORE_NAP, NAP_US = 2000, 200000, 50
+
+
+@kernel(inline="always")
+def spin_wait(spins):
+    """One round of a spin-wait that has run ``spins`` rounds: pause, yield once it is long, nap
+    once it is very long; returns spins + 1."""
+    if spins < SPINS_BEFORE_YIELD:
+        cpu_pause()
+    elif spins < SPINS_BEFORE_NAP:
+        cpu_yield()
+    else:
+        cpu_nap(NAP_US)
+    return spins + 1
+
+
+@kernel(inline="always")
+def wait_for_tick(S, done, end, k):
+    """Wait until the other thread's counter S[done] (the last tick it did) reaches k - 1; False if
+    S[end] (the last tick it will do) is before k. A thread publishes its end before its last done
+    tick, so seeing that tick means seeing the end too."""
+    spins = 0
+    while True:
+        if load_acquire(S, end) < k:
+            return False
+        if load_acquire(S, done) >= k - 1:
+            break
+        spins = spin_wait(spins)
+    return load_acquire(S, end) >= k
+
+
+@kernel(inline="always")
+def stamp(trace, k, column):
+    """trace[k, column] = the time-stamp counter, where ``trace`` (empty unless a bench asks for a
+    timeline) has a row for tick k."""
+    if k < trace.shape[0]:
+        trace[k, column] = cycle_count()

@@ -23,6 +23,7 @@ import numpy as np
 
 from . import mjcf
 from .angles import AngleMap
+from .atomics import compare_exchange, cycle_count, load_acquire, spin_wait, store_release
 from .compiled import kernel
 from .contact import CP_SIZE, contact_forces, contact_parameters
 from .delays import DelayLine, Pathways
@@ -285,6 +286,60 @@ def muscles_part_own(P, dt, i0, i1, own):
 def tick_tail(P, dt):
     """The rest of plant_tick after tick_head and muscles_part: prepare the coming step (mode 3)."""
     _advance_packed(P, 3, dt)
+
+
+# a tick shared by two threads (tick_shared; the fused loop's): the slots of its int64 board M, a
+# cache line apart: GO = k once tick k's sample is out (its muscles may start), CLAIM = k once a
+# thread has taken the second half, DONE = k once the other thread finished it (DONE_AT: its
+# time-stamp counter then, written before DONE); and of the balance B the split may follow
+# (the other half's lag behind this one [counts], this half's own time, the ticks measured)
+M_GO, M_CLAIM, M_DONE, M_DONE_AT, M_SIZE = 0, 8, 16, 17, 24
+B_LAG, B_OWN, B_N = range(3)
+
+
+@kernel(inline="always")
+def tick_shared(P, stimulation, t, dt, k, split, phi_buf, M, B):
+    """plant_tick as tick k of a run whose muscles another thread may share: this thread integrates
+    muscles 0 ... split - 1, and the rest too unless the other claims them first (M[M_CLAIM] from
+    k - 1 to k, once M[M_GO] = k), integrates them (muscles_part_own) and publishes M[M_DONE] = k.
+    The muscles are independent, so the bits are plant_tick's whoever integrates which."""
+    tick_head(P, stimulation, t, dt)
+    store_release(M, M_GO, k)
+    mine_start = cycle_count()
+    muscles_part(P, dt, 0, split, phi_buf)
+    if compare_exchange(M, M_CLAIM, k - 1, k):
+        muscles_part(P, dt, split, stimulation.shape[0], phi_buf)
+    else:
+        mine_done = cycle_count()
+        spins = 0
+        while load_acquire(M, M_DONE) < k:
+            spins = spin_wait(spins)
+        B[B_LAG] += M[M_DONE_AT] - mine_done
+        B[B_OWN] += mine_done - mine_start
+        B[B_N] += 1
+    tick_tail(P, dt)
+
+
+
+@kernel(inline="always")
+def claim_shared(M, k, S, done, end):
+    """On the other thread of a shared tick k: wait until its muscles may start; True if this
+    thread claimed the second half (integrate it with muscles_part_own, then publish_shared), False
+    if the tick's own thread took it, or has done tick k (S[done] >= k) or ends before it (S[end] < k)."""
+    spins = 0
+    while True:
+        if load_acquire(M, M_GO) >= k:
+            return compare_exchange(M, M_CLAIM, k - 1, k)
+        if load_acquire(S, done) >= k or load_acquire(S, end) < k:
+            return False
+        spins = spin_wait(spins)
+
+
+@kernel(inline="always")
+def publish_shared(M, k):
+    """The claimed half of tick k is integrated: the time-stamp counter then and M[M_DONE] = k."""
+    M[M_DONE_AT] = cycle_count()
+    store_release(M, M_DONE, k)
 
 
 @kernel

@@ -631,7 +631,8 @@ class Supraspinal:
         """Before planner_tick runs: the state machine, the heavy-tick bookkeeping and the control
         set in force into the tick pack."""
         cp, fsm, C, I, F = self.control, self.fsm, self._tick_C, self._tick_I, self._tick_F
-        C[TC_T_SW], C[TC_PROPULSION], C[TC_HIP_REF] = cp.swing_duration_s, cp.propulsion_m_s2, cp.stance_hip_reference_rad
+        C[TC_T_SW], C[TC_PROPULSION] = cp.swing_duration_s, cp.propulsion_m_s2
+        C[TC_HIP_REF] = cp.stance_hip_reference_rad
         self._tick_targets[:] = self._targets()
         I[TI_STATE], I[TI_TRANSITIONS] = fsm.state, fsm.transitions
         I[TI_LAST_HEAVY] = -1 if self._last_heavy_tick is None else self._last_heavy_tick
