@@ -92,11 +92,11 @@ def main():
 
     def tick(stim):
         # what the tick's mj_step uses (prepared by the tick before): torques, damping, push
-        Q.append(r.plant._qfrc.copy())
-        D.append(r.plant._dof_damping.copy())
-        X.append(r.plant._xfrc.copy())
+        Q.append(r.plant.data.qfrc_applied.copy())
+        D.append(r.plant.model.dof_damping.copy())
+        X.append(r.plant.data.xfrc_applied.copy())
         out = orig(stim)
-        B.append(r.plant._biasprm.copy())      # the contact actuators as the tick's step set them
+        B.append(r.plant.actuator_bias.copy())      # the contact actuators as the tick's step set them
         return out
 
     # the in-process runs and the MuJoCo replay alternate, --repeats times each, and each keeps its
@@ -128,7 +128,7 @@ def main():
     p = r.plant
     m, d = p.model, p.data
     Q, D, X, B = np.array(Q), np.array(D), np.array(X), np.array(B)
-    mj_args = (d.qfrc_applied, m.dof_damping, d.xfrc_applied, p._biasprm, int(function_table()[MJ_STEP]), address(m),
+    mj_args = (d.qfrc_applied, m.dof_damping, d.xfrc_applied, p.actuator_bias, int(function_table()[MJ_STEP]), address(m),
                address(d))
     replay_inputs(Q[:2], D[:2], X[:2], B[:2], *mj_args)     # compile (or load) the replay kernel outside the timing
     mj_walls = []

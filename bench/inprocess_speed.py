@@ -86,12 +86,12 @@ def main():
     def rec_tick(stim):
         # what the tick's mj_step will use: joint torques, the soft limits' implicit damping and
         # the initial push, all prepared by the previous tick
-        qfrcs.append(r.plant._qfrc.copy())
-        damps.append(r.plant._dof_damping.copy())
-        xfrcs.append(r.plant._xfrc.copy())
+        qfrcs.append(r.plant.data.qfrc_applied.copy())
+        damps.append(r.plant.model.dof_damping.copy())
+        xfrcs.append(r.plant.data.xfrc_applied.copy())
         stims.append(np.asarray(stim).copy())
         out = orig_tick(stim)
-        biases.append(r.plant._biasprm.copy())    # the contact actuators as the tick's step set them
+        biases.append(r.plant.actuator_bias.copy())    # the contact actuators as the tick's step set them
         return out
 
     r.plant.tick = rec_tick
@@ -113,7 +113,7 @@ def main():
     qf, xf, damp = d.qfrc_applied, d.xfrc_applied, m.dof_damping
 
     Q, D, X, B = np.array(qfrcs), np.array(damps), np.array(xfrcs), np.array(biases)
-    bp = p._biasprm
+    bp = p.actuator_bias
     step_fn, m_adr, d_adr = int(function_table()[MJ_STEP]), address(m), address(d)
 
     def mujoco_alone():
@@ -198,7 +198,7 @@ def main():
         r2, why_no_two = None, str(e)
     best_two = [math.inf] * len(starts)
     S = np.array(stims)
-    plant_replay(p._pack.P, S[:1], 0, p.dt)    # compile it before any timing (the state is restored below)
+    plant_replay(p.tick_pack, S[:1], 0, p.dt)    # compile it before any timing (the state is restored below)
     chunk_same = True
     for rep in range(args.repeats):
         for i, k0 in enumerate(starts):
@@ -222,7 +222,7 @@ def main():
                 else:
                     state_snapshot.restore(snap.record)
                     t0 = time.perf_counter()
-                    plant_replay(p._pack.P, S[k0:k1], k0, p.dt)
+                    plant_replay(p.tick_pack, S[k0:k1], k0, p.dt)
                     best_plant[i] = min(best_plant[i], time.perf_counter() - t0)
                     q_plant = d.qpos.copy()
             chunk_same &= bool(np.array_equal(q_loop, q_mj) and np.array_equal(q_loop, q_plant)
@@ -291,18 +291,18 @@ def two_thread_timeline(ps, dur):
     hz = (_tsc() - a) / (time.perf_counter() - t0)
     n = int(round(dur * 1000)) + 1
     traces, calls = [], []
-    init, run2 = FusedLoop.__init__, FusedLoop._run_two_threads
+    init, run_fused = FusedLoop.__init__, FusedLoop.run
 
     def traced_init(self, *args, **kw):
         init(self, *args, **kw)
         self.trace = np.zeros((n, 8), dtype=np.int64)
         traces.append(self.trace)
 
-    def counted(self, k0, k_end):
+    def counted(self, k0, k_end, **kw):
         calls.append(k0)
-        return run2(self, k0, k_end)
+        return run_fused(self, k0, k_end, **kw)
 
-    FusedLoop.__init__, FusedLoop._run_two_threads = traced_init, counted
+    FusedLoop.__init__, FusedLoop.run = traced_init, counted
     try:
         r = InProcessRunner(ps, threads=2)
         r.run(0.2)
@@ -311,7 +311,7 @@ def two_thread_timeline(ps, dur):
         r = InProcessRunner(ps, threads=2)
         res = r.run(dur, stop_on_fall=False)
     finally:
-        FusedLoop.__init__, FusedLoop._run_two_threads = init, run2
+        FusedLoop.__init__, FusedLoop.run = init, run_fused
     T = traces[0][:res.ticks]
     first = set(calls)                   # a call's first tick waits for the thread: left out
     ok = np.array([k not in first and T[k, 5] > 0 and T[k, 7] > 0 for k in range(len(T))])

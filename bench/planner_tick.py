@@ -56,10 +56,10 @@ def main():
         heavy = 0
         t0 = time.perf_counter()
         for k in range(n):
-            last = pl._last_heavy_tick
+            last = pl.last_heavy_tick
             pl.step(k)
             pl.push_afferent(k, aff[k])
-            heavy += pl._last_heavy_tick != last
+            heavy += pl.last_heavy_tick != last
         dt = time.perf_counter() - t0
         out.append((method, dt, heavy))
     # the MuJoCo share of a heavy tick: the same five calls on the internal models, left swing,

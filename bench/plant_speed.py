@@ -63,7 +63,7 @@ def measure(params, duration, repeat):
     # limits' implicit damping, the initial push (prepared by the tick before)
     Q, D, X = np.zeros((n, m.nv)), np.zeros((n, m.nv)), np.zeros((n, m.nbody, 6))
     B = np.zeros((n, m.nu, 10))
-    bp = plant._biasprm
+    bp = plant.actuator_bias
     reset_standing(plant, posture)
     for k in range(n):
         Q[k], D[k], X[k] = d.qfrc_applied, m.dof_damping, d.xfrc_applied

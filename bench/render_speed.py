@@ -36,11 +36,11 @@ def poses(seconds: float):
     return r.model, out
 
 
-def gl_renderer_string(fr) -> str:
+def gl_renderer_string() -> str:
+    """The GL renderer of the current context (a frame rendered makes the renderer's current)."""
     try:
         from OpenGL import GL
 
-        fr.renderer._gl_context.make_current()
         return GL.glGetString(GL.GL_RENDERER).decode()
     except Exception as exc:  # noqa: BLE001 - informative only
         return f"unknown ({exc})"
@@ -67,11 +67,11 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for quality in ("high", "fast"):
             fr = FrameRenderer(params, a.width, a.height, "follow", quality=quality)
+            fr.render(*states[0])   # first frame: shader compilation, buffers
             if quality == "high":
-                print(f"GL renderer: {gl_renderer_string(fr)}")
+                print(f"GL renderer: {gl_renderer_string()}")
             print(f"\n{a.width} x {a.height}, quality {quality}, {len(states)} frames per pass, "
                   f"median of {a.repeat}")
-            fr.render(*states[0])   # first frame: shader compilation, buffers
 
             def run(text: bool, video: bool) -> float:
                 w = VideoWriter(Path(tmp) / "bench.mp4", 30, a.width, a.height) if video else None

@@ -41,7 +41,7 @@ def main(argv: list[str] | None = None) -> int:
     sub = full.add_subparsers(dest="verb", metavar="VERB")
     for verb, (module, help_text) in VERBS.items():
         p = sub.add_parser(verb, help=help_text, description=help_text)
-        p.set_defaults(_module=module)
+        p.set_defaults(verb_module=module)
         if known.verb == verb:
             _load(module).add_arguments(p)
     args = full.parse_args(argv)
@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
         full.print_help()
         return 0
     try:
-        return int(_load(args._module).main(args) or 0)
+        return int(_load(args.verb_module).main(args) or 0)
     except KeyboardInterrupt:
         return 130
     except BrokenPipeError:

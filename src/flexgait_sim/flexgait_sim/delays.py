@@ -197,7 +197,7 @@ class Pathways:
                 raise ValueError(f"delay override {name!r}: pathway {pathway} has no {part!r}; allowed: "
                                  f"{', '.join(allowed)}")
         obj = type(self)(raw=raw, tick_s=self.tick_s)
-        obj._validate()
+        obj.validate()
         return obj
 
     def ticks(self, seconds: float, what: str) -> int:
@@ -206,7 +206,8 @@ class Pathways:
             raise ValueError(f"{what}: delay {seconds} s is not a whole number of {self.tick_s} s ticks")
         return int(n)
 
-    def _validate(self) -> None:
+    def validate(self) -> None:
+        """ValueError unless every delay is a whole number of ticks, and one tick or more between nodes."""
         for name, pw in self.raw["pathways"].items():
             if name == "gait_command":
                 continue

@@ -304,7 +304,7 @@ class SpinalParameters:
     def __eq__(self, other) -> bool:
         if not isinstance(other, SpinalParameters):
             return NotImplemented
-        return (np.array_equal(self._values, other._values) and self.constants == other.constants
+        return (np.array_equal(self._values, other.to_vector()) and self.constants == other.constants
                 and self.specs == other.specs)
 
     def __repr__(self) -> str:

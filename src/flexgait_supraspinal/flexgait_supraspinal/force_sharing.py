@@ -456,6 +456,12 @@ class ForceSharing:
                                    int(network.homogeneous)], self._jidx, self.sagittal_index,
                                   self.frontal_index]).astype(np.int64)
 
+    def network_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """What _leg_forces_network takes of this force sharing: the network's packed float and int
+        parameters and the sagittal work row (for a compiled heavy tick; ForceSharingError without a network)."""
+        self._need_network()
+        return self._P, self._I, self._sag
+
     def _need_network(self) -> ForceNetwork:
         if self.network is None:
             raise ForceSharingError("no force network attached: construct ForceSharing with network='default' "

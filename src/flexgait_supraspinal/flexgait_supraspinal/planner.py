@@ -567,8 +567,7 @@ class Supraspinal:
                 self._bal, self._tau_st, self._prop, self.tau))
         self._heavy_packs = None        # the fused heavy tick's packs, one per swing leg
         if self.method == "network" and self.fused:
-            fs = self.force_sharing
-            fs._need_network()
+            net_P, net_I, net_sag = self.force_sharing.network_arrays()
             for leg in (LEFT, RIGHT):
                 sl = self._leg_sl[leg]
                 if sl.start != leg * self._leg_force_buf.shape[1] or sl.stop - sl.start != self._leg_force_buf.shape[1]:
@@ -577,7 +576,7 @@ class Supraspinal:
                     raise RuntimeError("the fused heavy tick expects each leg's joint angles as one block")
             ms = self.muscles
             # _heavy_tick_network's arguments after the model arguments, in _HEAVY_SPEC's order
-            network = [fs._P, fs._I, fs._sag, self._leg_force_buf, self.forces, ms.MP, ms.C, self._lambda_prev,
+            network = [net_P, net_I, net_sag, self._leg_force_buf, self.forces, ms.MP, ms.C, self._lambda_prev,
                        self.command, self.stimulation_desired, np.array([self.hill_floor, self.K_l, self.h])]
             self._heavy_packs = []
             for ma in self._model_args:

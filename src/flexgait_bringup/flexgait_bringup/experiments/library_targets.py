@@ -71,7 +71,7 @@ def main(argv=None) -> int:
     from flexgait_supraspinal.library import GaitLibrary
 
     library = GaitLibrary.load(args.library) if args.library else base.gait_library()
-    times = switch_robustness._times(args.times)
+    times = switch_robustness.parse_times(args.times)
     from flexgait_supraspinal.library import GaitTargetError
 
     rows = []

@@ -27,7 +27,8 @@ from ..inprocess import InProcessRunner
 from ..parameter_set import ParameterSet, ParameterSetError
 
 
-def _times(text: str) -> list[float]:
+def parse_times(text: str) -> list[float]:
+    """Times [s] from a comma list or a range ``from:to:step`` (both ends included)."""
     if ":" in text:
         a, b, step = (float(x) for x in text.split(":"))
         return [float(x) for x in np.arange(a, b + 1e-9, step)]
@@ -90,7 +91,7 @@ def main(argv=None) -> int:
     if not start.same_body_and_gains(target):
         print(f"switch_robustness: {a.target} is not a set of the body of {a.start}", file=sys.stderr)
         return 2
-    times, transitions = _times(a.times), [float(x) for x in a.transitions.split(",")]
+    times, transitions = parse_times(a.times), [float(x) for x in a.transitions.split(",")]
     if not all(0 <= t < a.duration for t in times):
         print(f"switch_robustness: --times must lie in [0, {a.duration}) s", file=sys.stderr)
         return 2

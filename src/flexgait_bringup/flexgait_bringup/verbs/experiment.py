@@ -38,11 +38,11 @@ def add_arguments(p) -> None:
     sub.required = True
     for name, (module, help_text) in EXPERIMENTS.items():
         sp = sub.add_parser(name, help=help_text, description=help_text)
-        sp.set_defaults(_experiment_module=module)
+        sp.set_defaults(experiment_module=module)
         # the experiment modules import their heavy dependencies inside functions, so adding
         # every sub-command's arguments stays cheap
         _load(module).add_arguments(sp)
 
 
 def main(args) -> int:
-    return int(_load(args._experiment_module).main(args) or 0)
+    return int(_load(args.experiment_module).main(args) or 0)

@@ -52,9 +52,22 @@ def add_arguments(p) -> None:
                     "20, the optimization's; the gait is measured over its last 10 s)")
     from ..experiments import library_build
 
-    library_build.add_arguments(bp)
-    _CAMPAIGN_DEFAULTS.update({a.dest: (a.default, a.option_strings[0]) for a in bp._actions
-                               if a.dest not in ("help", "sets", "out", "duration")})
+    campaign = _Recording(bp)
+    library_build.add_arguments(campaign)
+    _CAMPAIGN_DEFAULTS.update({a.dest: (a.default, a.option_strings[0]) for a in campaign.actions})
+
+
+class _Recording:
+    """A parser's add_argument that keeps the actions it makes (argparse lists a parser's actions
+    only in a private attribute): the campaign's options, refused with SETs."""
+
+    def __init__(self, parser):
+        self.parser, self.actions = parser, []
+
+    def add_argument(self, *args, **kwargs):
+        action = self.parser.add_argument(*args, **kwargs)
+        self.actions.append(action)
+        return action
 
 
 _CAMPAIGN_DEFAULTS: dict = {}
