@@ -415,12 +415,19 @@ def tick_arrays(T):
             f64_2d(T, 7), f64_2d(T, 8), f64_2d(T, 9), f64_1d(T, 10), i64_1d(T, 11), f64_1d(T, 12))
 
 
+@kernel
+def planner_tick_packed(k, fn, heavy_l, heavy_r, T):
+    """planner_tick on the arrays of the tick pack ``T`` (Supraspinal.step's call from Python)."""
+    return planner_tick(k, fn, heavy_l, heavy_r, tick_arrays(T))
+
+
 @kernel(inline="always")
 def planner_tick(k, fn, heavy_l, heavy_r, arrays):
-    """Supraspinal.step at tick k without a pending command or a running transition, on its tick
-    pack's ``arrays`` (tick_arrays) and heavy-tick packs: the same compiled parts (next_state,
-    fill_plan_inputs, _heavy_tick_packed) with step's and _plan's bookkeeping written out, so the
-    same bits. 0; -1 if the delayed sample is missing; else the heavy tick's error code."""
+    """Supraspinal.step at tick k (once the control set in force is in TC and the targets), on its
+    tick pack's ``arrays`` (tick_arrays) and heavy-tick packs: the state machine's update, and at a
+    switch or every period the heavy tick (_plan's bookkeeping, fill_plan_inputs, _heavy_tick_packed).
+    step() calls it through planner_tick_packed, the fused loop inlined. 0; -1 if the delayed sample
+    is missing (nothing changed); else the heavy tick's error code."""
     asc_ring, asc_rows, asc_delays, asc_init, a, cmd, acc, alphas, targets, gains, C, IA, FA = arrays
     if not gather_delayed(asc_ring, asc_rows, asc_delays, k, asc_init, a):
         return -1
@@ -594,6 +601,7 @@ class Supraspinal:
         for d in range(1, n_al):
             alphas[d] = self._alphas(d * self.tick_s)
         self._tick_targets = np.zeros((2, 3))
+        self._tick_control = None             # the control set TC and the targets hold
         # written every tick by the nervous thread of a two-thread loop: no cache line shared
         self._tick_I, self._tick_F = padded_zeros(4, np.int64), padded_zeros(2)
         C = self._tick_C = np.zeros(14)
@@ -623,16 +631,19 @@ class Supraspinal:
         return self._fn
 
     def steady(self) -> bool:
-        """Whether step() is planner_tick: no command pending and no transition running."""
+        """Whether the next step keeps the control set in force: no command pending, no transition
+        running (the fused loop runs only such ticks; the others apply the change in Python first)."""
         return self._pending_control is None and self._ramp is None
 
     def load_tick_state(self) -> None:
-        """Before planner_tick runs: the state machine, the heavy-tick bookkeeping and the control
-        set in force into the tick pack."""
+        """Before planner_tick runs: the state machine, the heavy-tick bookkeeping and (when it
+        changed: the control sets are frozen) the control set in force into the tick pack."""
         cp, fsm, C, I, F = self.control, self.fsm, self._tick_C, self._tick_I, self._tick_F
-        C[TC_T_SW], C[TC_PROPULSION] = cp.swing_duration_s, cp.propulsion_m_s2
-        C[TC_HIP_REF] = cp.stance_hip_reference_rad
-        self._tick_targets[:] = self._targets()
+        if cp is not self._tick_control:
+            C[TC_T_SW], C[TC_PROPULSION] = cp.swing_duration_s, cp.propulsion_m_s2
+            C[TC_HIP_REF] = cp.stance_hip_reference_rad
+            self._tick_targets[:] = self._targets()
+            self._tick_control = cp
         I[TI_STATE], I[TI_TRANSITIONS] = fsm.state, fsm.transitions
         I[TI_LAST_HEAVY] = -1 if self._last_heavy_tick is None else self._last_heavy_tick
         I[TI_LAMBDA_FIRST] = int(self._lambda_first)
@@ -745,6 +756,17 @@ class Supraspinal:
             self.control_applied_tick = tick
         elif self._ramp is not None and tick % self.period_ticks == 0:
             self._advance_transition(tick)
+        if self._tick_pack is not None:
+            # the fused loop's very tick (planner_tick), from Python
+            self.load_tick_state()
+            err = planner_tick_packed(tick, self._fn, self._heavy_packs[LEFT].P, self._heavy_packs[RIGHT].P,
+                                      self._tick_pack.P)
+            self.store_tick_state()
+            if err < 0:
+                self.ascending.read(tick, self._a_buf)       # raises: the delay line says what is missing
+            elif err > 0:
+                self._heavy_tick_failed(err, self._a_buf)
+            return self.command
         a = self.ascending.read(tick, self._a_buf)
         t = tick * self.tick_s
         ci = self._ci
