@@ -11,6 +11,7 @@ import pytest
 from flexgait_bringup import state_snapshot
 from flexgait_bringup.fused_loop import FusedLoop
 from flexgait_sim.delays import Pathways
+from flexgait_sim.plant import B_LAG, B_N, B_OWN
 from flexgait_bringup.inprocess import InProcessRunner, RunnerSnapshot, usable_cpus
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_supraspinal.gait_commands import ScheduledCommand
@@ -161,7 +162,7 @@ def test_two_threads_give_the_bits_of_one_whatever_the_muscle_split(split):
     pw = Pathways.load(overrides=PIPELINED)
     a = _walk(True, ps, 4.0, pathways=pw)
     r = InProcessRunner(ps, threads=2, pathways=pw)
-    r._muscle_split = split
+    r.muscle_split = split
     import flexgait_bringup.fused_loop as fl
     keep = fl.REBALANCE_TICKS
     fl.REBALANCE_TICKS = 10 ** 9          # hold the split where it was put
@@ -169,7 +170,7 @@ def test_two_threads_give_the_bits_of_one_whatever_the_muscle_split(split):
         b = _walk(True, ps, 4.0, threads=2, runner=r)
     finally:
         fl.REBALANCE_TICKS = keep
-    assert r._muscle_split == split
+    assert r.muscle_split == split
     assert repr(a) == repr(b)
 
 
@@ -184,9 +185,10 @@ def test_the_muscle_split_moves_one_muscle_toward_the_side_that_was_done_first()
 
     def after(lag_per_muscle, ticks=fl.REBALANCE_TICKS):
         # the body's half: 1000 counts a muscle; the nervous half done lag_per_muscle muscles later
-        f.I[fl.I_BALANCE_N] = ticks
-        f.I[fl.I_OWN_SUM] = ticks * 1000 * f.split
-        f.I[fl.I_BALANCE_SUM] = int(ticks * 1000 * lag_per_muscle)
+        balance = f.I[fl.I_BALANCE:]          # the plant's shared-tick balance (plant.B_*)
+        balance[B_N] = ticks
+        balance[B_OWN] = ticks * 1000 * f.split
+        balance[B_LAG] = int(ticks * 1000 * lag_per_muscle)
         f._rebalance()
         return f.split
 
@@ -200,7 +202,7 @@ def test_the_muscle_split_moves_one_muscle_toward_the_side_that_was_done_first()
     for _ in range(3 * n):
         after(3.0)
     assert f.split == n - 2                         # ... nor above all but 2
-    assert r._muscle_split == n - 2                 # and the runner's next run starts there
+    assert r.muscle_split == n - 2                 # and the runner's next run starts there
 
 
 @two_cpus
