@@ -24,10 +24,12 @@ extern const char *ramadan_2021_5be9147a_1_compOutputsDyn(const void *, const in
    compute its outputs from states and inputs: group 0 the 117 kinematic ones, group 1 the 9
    dynamic ones (joint accelerations, a knee torque) */
 static NeslSimulator sims[3] = {{0}, {1}, {2}};
-static NeslSimulationDataData simdata[4]; static NeslSimulationData simd[4]; static int nsimd = 0;
+static NeslSimulationDataData simdata[8]; static NeslSimulationData simd[8]; static int nsimd = 0;
 static NeuDiagnosticManager diag;
 NeslSimulator *nesl_lease_simulator(const char *name, int which, int group) { (void)name; return &sims[which == 0 ? 0 : 1 + group]; }
-NeslSimulationData *nesl_create_simulation_data(void) { simd[nsimd].mData = &simdata[nsimd]; return &simd[nsimd++]; }
+NeslSimulationData *nesl_create_simulation_data(void) {
+  if (nsimd >= 8) { fprintf(stderr, "simscape: more simulation data than expected\n"); abort(); }
+  simd[nsimd].mData = &simdata[nsimd]; return &simd[nsimd++]; }
 int nesl_initialize_simulator(NeslSimulator *s, const NeModelParameters *p, NeuDiagnosticManager *m) { (void)s; (void)p; (void)m; return 0; }
 NeuDiagnosticManager *rtw_create_diagnostics(void) { return &diag; }
 void ramadan_2021_5be9147a_1_gateway(void) {}
@@ -94,6 +96,7 @@ static void init_nonfinite(void) {
 /* start: parameters as they are in rtP (set them before), the Simscape state from the caller */
 extern PrevZCX rtPrevZCX;
 int om_init(const double *simscape_state29) {
+  nsimd = 0;                          /* MdlStart creates the simulation data anew */
   memset(&rtB, 0, sizeof(B)); memset(&rtDW, 0, sizeof(DW)); memset(&rtX, 0, sizeof(X)); memset(&rtPrevZCX, 0, sizeof(PrevZCX));
   init_nonfinite();
   t_now = 0; rtS->tstart = 0; rtS->tfinal = 1e9; rtS->dx = k1; rtS->error = NULL; rtS->stop_requested = 0;
