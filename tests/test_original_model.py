@@ -10,6 +10,11 @@ What each test expects, and why:
   the entries by 1-3 %.
 - the swing inverse dynamics: given the inputs the original's swing block used, flexgait's
   SwingModel returns its torques to 1e-3 N m (the same rigid-body equations, solved twice).
+- the swing plan: fed the original's sensed swing state, target and remaining time, flexgait's
+  minjerk_step (with the acceleration each step realized, as flexgait's planner gets it)
+  integrates the original's desired hip and knee accelerations to 0.1 rad/s2 over the first
+  30 ms of a swing, the heel strike of the other leg included (its joint-velocity jumps enter the
+  plan through the -9 a0 / T term: a sampled acceleration would miss them).
 - the muscles: at the original's state (activations, fibre lengths, joint angles) flexgait's
   muscle model gives its MTU lengths, CE velocities and forces to 1e-6 relative (the same Hill
   model; the CE velocity is solved iteratively here, by closed form there).
@@ -178,3 +183,37 @@ def test_the_muscles_give_the_originals_forces_and_velocities_at_its_state():
     assert np.allclose(l_mtu, l_mtu_o, rtol=1e-9, atol=1e-12)
     assert np.allclose(v, v_o, rtol=1e-6, atol=1e-9)
     assert np.allclose(F, F_o, rtol=1e-6, atol=1e-6)
+
+
+def test_the_minimal_jerk_plan_integrates_the_originals_swing_accelerations():
+    from flexgait_bringup.inprocess import InProcessRunner
+    from flexgait_bringup.parameter_set import ParameterSet
+    from flexgait_supraspinal.minjerk import minjerk_step
+    from original import JOINT_SIGN, JOINT_V, internal_angles, simscape_state
+
+    om = _original()
+    om.start(simscape_state(InProcessRunner(ParameterSet.reference()).plant))
+    dt = 1e-5
+    while om.time < 0.499:           # the left leg's swing starts at 0.504 s (the right heel strike)
+        assert om.step(dt) == 0
+    rows = []
+    while om.time < 0.535:
+        assert om.step(dt) == 0
+        om.refresh()
+        s = om.simscape()
+        # names of the generated code: the planner's targets (x, v, a per DoF: hip, knee, ankle,
+        # roll), the hip and knee plans' remaining time, the desired accelerations (hip, roll, knee, ankle)
+        rows.append(np.r_[internal_angles(s)[:4], JOINT_SIGN[:4] * s[JOINT_V][:4], om.signal("mdpmtnya1s5j")[[0, 3]],
+                          om.signal("ducknsvq0q"), om.signal("j3sj4fieabusag0")[6:10]])
+    r = np.array(rows)
+    i0 = int(np.argmax(r[:, 10] > 0.3))          # the first sample of early swing
+    assert 0 < i0 < len(r) - 3000
+    for dof, (q_col, target_col, out_col) in {"hip": (0, 8, 11), "knee": (2, 9, 13)}.items():
+        coef, integ = np.zeros(6), np.zeros(1)
+        err = 0.0
+        for i in range(i0, i0 + 3000):
+            realized = (r[i + 1, 4 + q_col] - r[i, 4 + q_col]) / dt
+            a = minjerk_step(r[i, q_col], r[i, 4 + q_col], realized, r[i, target_col], r[i, 10], coef, integ, dt, 0.03, False)
+            err = max(err, abs(a - r[i + 1, out_col]))
+        assert err < 0.1, (dof, err)
+        assert np.max(np.abs(r[i0:i0 + 3000, out_col])) > 20.0      # a real plan, not a resting leg
