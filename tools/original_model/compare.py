@@ -13,6 +13,7 @@ seconds, and each model's fall time.
 from __future__ import annotations
 
 import argparse
+import ctypes
 import pathlib
 import sys
 import time
@@ -48,6 +49,9 @@ def main(argv=None) -> int:
     ap.add_argument("--build", default=None, help="build folder of build.sh (default .original_model)")
     ap.add_argument("--row", type=int, default=None, help="basis gait of the original library (1-98)")
     ap.add_argument("--original-only", action="store_true", help="walk the original's code only")
+    ap.add_argument("--log", default=None, metavar="FILE.npz",
+                    help="save the original's Simscape state and each contact sphere's world force every 0.5 ms "
+                         "(ground forces need --dt 5e-6: the stick-slip friction is stiffer than RK4 at 10 us)")
     args = ap.parse_args(argv)
 
     from flexgait_bringup.inprocess import InProcessRunner
@@ -77,18 +81,29 @@ def main(argv=None) -> int:
     n = int(round(args.duration / args.dt))
     per_ms = int(round(0.001 / args.dt))
     log_o, status = {}, 0
+    per_log = max(1, int(round(0.0005 / args.dt)))
+    saved = {"t": [], "simscape": [], "contact_force_world": []}
+    forces = (ctypes.c_double * 24).in_dll(om.lib, "g_contact_fw")
     for i in range(n):
         status = om.step(args.dt)
         if (i + 1) % per_ms == 0:
             s = om.simscape()
             log_o[(i + 1) // per_ms] = (s[0], s[7], internal_angles(s))
+        if args.log and (i + 1) % per_log == 0:
+            om.refresh()            # the forces at the current state, not the last RK4 stage's
+            saved["t"].append(om.time)
+            saved["simscape"].append(om.simscape())
+            saved["contact_force_world"].append(np.array(forces[:]).reshape(8, 3))
         if status:
             break
+    if args.log:
+        np.savez(args.log, **{k: np.array(v) for k, v in saved.items()},
+                 note="Simscape world: x forward, y up, z right; spheres 0-3 right foot, 4-7 left")
     o_end = om.time
     if args.original_only:
         xs = sorted(log_o)
         x_end = log_o[xs[-1]][0] if xs else float("nan")
-        print(f"row {args.row}: original's code {'stops at %.2f s (status %d)' % (o_end, status) if status else 'walks %.0f s' % args.duration}, "
+        print(f"row {args.row}: original's code {'stops at %.2f s (status %d)' % (o_end, status) if status else 'walks %g s' % args.duration}, "
               f"{x_end - log_o[xs[0]][0]:.2f} m, mean speed {(x_end - log_o[xs[0]][0]) / max(o_end, 1e-9):.2f} m/s; "
               f"wall {time.monotonic() - t0:.0f} s", flush=True)
         return 0
