@@ -89,17 +89,19 @@ def test_the_body_answers_joint_torques_as_the_originals_does(posture):
     phi = np.array(posture)
     ours = np.zeros((8, 8))
     theirs = np.zeros((8, 8))
+    d.qpos[:3] = [0.0, 0.0, 3.0]
+    d.qpos[3:7] = [1.0, 0.0, 0.0, 0.0]
+    d.qpos[7:] = am.q_from_phi(phi)
+    d.qvel[:] = 0.0
+    d.qfrc_applied[:] = 0.0
+    mujoco.mj_forward(m, d)
+    free_fall = am.phidot_from_qdot(d.qacc[6:].copy())       # zero torques: the joints' own share
     for k in range(8):
         tau = np.zeros(8)
         tau[k] = 1.0
-        d.qpos[:3] = [0.0, 0.0, 3.0]
-        d.qpos[3:7] = [1.0, 0.0, 0.0, 0.0]
-        d.qpos[7:] = am.q_from_phi(phi)
-        d.qvel[:] = 0.0
-        d.qfrc_applied[:] = 0.0
         d.qfrc_applied[6:] = am.qfrc_from_tau(tau)
         mujoco.mj_forward(m, d)
-        ours[:, k] = am.phidot_from_qdot(d.qacc[6:]) - am.phidot_from_qdot(_free_fall_qacc(m, d, am, phi))
+        ours[:, k] = am.phidot_from_qdot(d.qacc[6:]) - free_fall
         s = np.zeros(29)
         s[1] = 3.0                   # 3 m up (Simscape's y is up)
         s[3] = 1.0
@@ -111,14 +113,6 @@ def test_the_body_answers_joint_torques_as_the_originals_does(posture):
     # the structure too: every entry that matters has the same sign
     big = np.abs(theirs) > 0.05 * np.max(np.abs(theirs))
     assert np.all(np.sign(ours[big]) == np.sign(theirs[big]))
-
-
-def _free_fall_qacc(m, d, am, phi):
-    import mujoco
-    d2 = mujoco.MjData(m)
-    d2.qpos[:] = d.qpos
-    mujoco.mj_forward(m, d2)
-    return d2.qacc[6:].copy()
 
 
 def test_the_swing_inverse_model_gives_the_originals_torques():

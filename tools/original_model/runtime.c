@@ -89,7 +89,7 @@ static void derivatives_at(double t, const double *x, double *k) {
   memcpy(&rtX, x, sizeof(X)); set_time(t, 0); rtS->dx = k; MdlOutputs(0); MdlDerivatives();
 }
 /* what the registration did: non-finite parameter values, zero-crossing states "uninitialized" */
-static void init_nonfinite(void) {
+static void init_registration_state(void) {
   rt_InitInfAndNaN(sizeof(real_T));
 #include "init_statements.inc"
 }
@@ -98,7 +98,7 @@ extern PrevZCX rtPrevZCX;
 int om_init(const double *simscape_state29) {
   nsimd = 0;                          /* MdlStart creates the simulation data anew */
   memset(&rtB, 0, sizeof(B)); memset(&rtDW, 0, sizeof(DW)); memset(&rtX, 0, sizeof(X)); memset(&rtPrevZCX, 0, sizeof(PrevZCX));
-  init_nonfinite();
+  init_registration_state();
   t_now = 0; rtS->tstart = 0; rtS->tfinal = 1e9; rtS->dx = k1; rtS->error = NULL; rtS->stop_requested = 0;
   set_time(0, 1);
   MdlStart(); MdlOutputsTID4(4); MdlInitialize(); MdlEnable();

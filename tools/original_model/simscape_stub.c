@@ -12,8 +12,7 @@
 #include <string.h>
 #include <stdio.h>
 
-double g_contact_fn[8];      /* normal force of each sphere at the last call (diagnostics) */
-double g_contact_fw[8][3];   /* its force in the world frame (x forward, y up, z right) */
+double g_contact_fw[8][3];   /* each sphere's force at the last call, world frame (x forward, y up, z right) */
 static int g_cw_index = 0;
 
 double pmf_get_inf(void) { return INFINITY; }
@@ -84,7 +83,7 @@ void sm_core_compiler_computeContactWrenches(int a, int b, double *dist, const p
    const void *n4, pm_math_SpatialVector *out) {
   (void)a; (void)b; (void)v1; (void)v2; (void)v3; (void)v4; (void)t1; (void)t3; (void)n1; (void)c; (void)d; (void)n2; (void)n3; (void)n4;
   int idx = g_cw_index++ % 8;
-  memset(out, 0, sizeof *out); g_contact_fn[idx] = 0; memset(g_contact_fw[idx], 0, sizeof g_contact_fw[idx]);
+  memset(out, 0, sizeof *out); memset(g_contact_fw[idx], 0, sizeof g_contact_fw[idx]);
   double pen = -*dist;
   if (!(pen > 0)) return;
   double Rs[9], Rt[9], Rb[9];         /* sphere in the world, sphere in its body, body in the world */
@@ -102,6 +101,6 @@ void sm_core_compiler_computeContactWrenches(int a, int b, double *dist, const p
   double Fb[3]; for (int i = 0; i < 3; i++) Fb[i] = Rb[i]*Fw[0] + Rb[3+i]*Fw[1] + Rb[6+i]*Fw[2];
   out->a[0] = r[1]*Fb[2] - r[2]*Fb[1]; out->a[1] = r[2]*Fb[0] - r[0]*Fb[2]; out->a[2] = r[0]*Fb[1] - r[1]*Fb[0];
   out->a[3] = Fb[0]; out->a[4] = Fb[1]; out->a[5] = Fb[2];
-  g_contact_fn[idx] = fn; memcpy(g_contact_fw[idx], Fw, sizeof Fw);
+  memcpy(g_contact_fw[idx], Fw, sizeof Fw);
 }
 PmfMessageId sm_ssci_recordRunTimeError(const char *a, const char *b, NeuDiagnosticManager *m) { (void)m; fprintf(stderr, "%s: %s\n", a, b); return a; }

@@ -320,7 +320,6 @@ def tick_shared(P, stimulation, t, dt, k, split, phi_buf, M, B):
     tick_tail(P, dt)
 
 
-
 @kernel(inline="always")
 def claim_shared(M, k, S, done, end):
     """On the other thread of a shared tick k: wait until its muscles may start; True if this
