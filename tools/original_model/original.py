@@ -115,3 +115,26 @@ def simscape_state(plant) -> np.ndarray:
 
 def internal_angles(simscape29: np.ndarray) -> np.ndarray:
     return JOINT_SIGN * np.asarray(simscape29)[JOINT_Q]
+
+
+def mujoco_state(plant, simscape29: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(qpos, qvel) of a flexgait plant (3-D model) for the original's 29 Simscape states: the
+    inverse of :func:`simscape_state`."""
+    import mujoco
+
+    s = np.asarray(simscape29, float)
+    qpos = plant.data.qpos.copy()
+    qvel = plant.data.qvel.copy()
+    qpos[:3] = R_SM.T @ s[0:3]
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, s[3:7])
+    q = np.zeros(4)
+    mujoco.mju_mat2Quat(q, (R_SM.T @ R.reshape(3, 3) @ R_SM).flatten())
+    qpos[3:7] = q
+    qvel[:3] = R_SM.T @ s[7:10]
+    qvel[3:6] = R_SM.T @ s[10:13]
+    phi = JOINT_SIGN * s[JOINT_Q]
+    phidot = JOINT_SIGN * s[JOINT_V]
+    qpos[plant.JQ] = plant.angles.q_from_phi(phi)
+    qvel[plant.JD] = plant.angles.qdot_from_phidot(phidot)
+    return qpos, qvel

@@ -35,6 +35,7 @@ NeuDiagnosticManager *rtw_create_diagnostics(void) { return &diag; }
 void ramadan_2021_5be9147a_1_gateway(void) {}
 static const int DYN_OUT[9] = {2, 5, 8, 11, 14, 17, 20, 23, 24};
 static double out126[126];
+double g_inputs[9];   /* the network's inputs at the last derivative call: joint torques, the push */
 int ne_simulator_method(NeslSimulator *s, int method, NeslSimulationData *dd, NeuDiagnosticManager *m) {
   NeslSimulationDataData *d = dd->mData; (void)m;
   double u[9]; const double *in = d->mInputValues.mX; const int *off = d->mInputOffsets.mX;
@@ -46,6 +47,7 @@ int ne_simulator_method(NeslSimulator *s, int method, NeslSimulationData *dd, Ne
     if (method == NESL_SIM_OUTPUTS) { memcpy(d->mOutputs.mX, x, 29 * sizeof(double)); return 0; }
     if (method == NESL_SIM_DERIVATIVES) {
       double err[4];
+      memcpy(g_inputs, u, sizeof u);
       const char *r = ramadan_2021_5be9147a_1_compDerivs(&RDV, en, x, modes, u, z, z, z, d->mDx.mX, err, NULL);
       if (r) { fprintf(stderr, "simscape derivatives: %s\n", r); return 1; }
     }

@@ -645,6 +645,23 @@ class Plant:
         self._run_kernel(0)
         return self.sample
 
+    def set_state(self, qpos, qvel, activation, ce_length_m, time_s: float) -> None:
+        """Put the body (MuJoCo qpos, qvel) and the muscles (activations, fibre lengths [m]) into a
+        given state at ``time_s`` (a whole tick), e.g. another simulator's for a replay, and prepare
+        the coming step as :meth:`reset` does (contact forces, joint torques, soft limits)."""
+        m, d = self.model, self.data
+        d.qpos[:] = qpos
+        d.qvel[:] = qvel
+        self.A[:] = activation
+        self.l_ce[:] = ce_length_m
+        self.tick_index = int(round(time_s / self.dt))
+        self.time = self.tick_index * self.dt
+        mujoco.mj_forward(m, d)
+        if self.par[13]:
+            self._contact_now()
+            mujoco.mj_forward(m, d)
+        self._run_kernel(0)
+
     # the kernels read the push settings from par: v_init (par[4]), push on (par[11]), its end (par[12])
     @property
     def v_init(self) -> float:
