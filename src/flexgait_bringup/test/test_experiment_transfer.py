@@ -22,11 +22,11 @@ def walked(lib):
     return tr.transfer_rows(lib, [1, 2, 3], 2.0, workers=1)
 
 
-def _result(row, fell=False, cadence=None, step=None, rec_cadence=100.0, rec_step=0.86, fall_time_s=None):
+def _result(row, fell=False, cadence=None, step=None, rec_cadence=100.0, rec_step=0.86, fall_time_s=None, speed=None):
     r = {"row": row, "fell": fell, "fall_time_s": fall_time_s, "fall_reason": "x" if fell else None,
-         "cadence_steps_per_min": cadence, "step_length_m": step, "speed_m_s": None,
+         "cadence_steps_per_min": cadence, "step_length_m": step, "speed_m_s": speed,
          "recorded_cadence_steps_per_min": rec_cadence, "recorded_step_length_m": rec_step,
-         "held_out": row % 2 == 0}
+         "held_out": row % 2 == 0, "per_step_cadence_steps_per_min": cadence, "per_step_step_length_m": step}
     r["near_recorded"] = tr.near_recorded(r)
     return r
 
@@ -93,6 +93,25 @@ def test_summary_counts_odd_and_even_rows_apart():
         "transfer original: 3/6 walk 20 s (odd 1/3, even 2/3); 2 within 2 steps/min and 0.05 m; "
         "median fall 3.0 s; wall 11 s")
     assert tr.summarize(results[:2])["median_fall_time_s"] is None
+
+
+def test_the_written_library_holds_the_rows_that_walked_ahead_with_the_gait_measured_here(lib, tmp_path):
+    # 100 steps/min of 0.84 m is 1.40 m/s forward if the walk kept its heading (cadence x step / 60)
+    results = [_result(1, cadence=100.0, step=0.84, speed=1.40),    # walks ahead: kept
+               _result(2, cadence=100.0, step=0.84, speed=1.27),    # 91 % of 1.40: kept
+               _result(3, cadence=100.0, step=0.84, speed=-0.6),    # turned back: left out
+               _result(4, fell=True, fall_time_s=3.0),              # fell: left out
+               _result(5, cadence=110.0, step=0.70, speed=1.283),   # kept
+               _result(7, cadence=120.0, step=0.60, speed=1.20)]    # kept
+    w = tr.walking_library(lib, results, "a test", "2026-12-24")
+    assert [p.source for p in w.points] == [f"{lib.points[r - 1].source} (row {r})" for r in (1, 2, 5, 7)]
+    assert [p.parameters for p in w.points] == [lib.points[r - 1].parameters for r in (1, 2, 5, 7)]
+    assert [(p.cadence_steps_per_min, p.step_length_m) for p in w.points] == [(100.0, 0.84), (100.0, 0.84),
+                                                                               (110.0, 0.70), (120.0, 0.60)]
+    back = load_library(w.write(tmp_path / "lib.csv"))
+    assert [p.parameters for p in back.points] == [p.parameters for p in w.points]
+    # fewer than three rows that walk: no library
+    assert tr.walking_library(lib, results[:3], "a test", "2026-12-24") is None
 
 
 # --- walks ------------------------------------------------------------------------------------------

@@ -1,14 +1,20 @@
 """Transfer: walk each basis gait of a gait library on this body and compare with the recorded gait.
 
     flexgait experiment transfer --library original [--rows 1,5,7-9] [--duration 20] [--out DIR]
-                                 [--workers N]
+                                 [--workers N] [--write-library FILE]
 
 A library row holds control parameters and the gait (cadence, step length) they produced on the
 body the library was recorded on. Each row here walks from rest on the reference parameter set
-with its control replaced by the row's, in-process, for ``duration_s``; the realized gait is the
-per-step summary over the last 10 s. Rows are numbered from 1 as in the file (the library itself
-counts from 0). Even rows are marked ``held_out``: the calibration rule reports odd and even rows
-apart, so a fit to the odd rows can be judged on the even ones.
+with its control replaced by the row's, in-process, for ``duration_s``; the realized gait is measured
+as the recorded one was, with the original's measures at the end (10 s moving means of the heel
+distance held at each double-support onset and of the heading speed, cadence = 60 speed / step
+length; gait_measures), the per-step means over the last 10 s beside it. Rows are numbered from 1
+as in the file (the library itself counts from 0). Even rows are marked ``held_out``: the
+calibration rule reports odd and even rows apart, so a fit to the odd rows can be judged on the
+even ones.
+
+``--write-library FILE``: the rows that walk the whole duration and keep their heading, as a gait
+library of this body: the same control parameters, each with the gait measured here.
 """
 from __future__ import annotations
 
@@ -29,9 +35,12 @@ NEAR_CADENCE_STEPS_PER_MIN = 2.0
 NEAR_STEP_LENGTH_M = 0.05
 LIBRARIES = {"original": "basis_library_original.csv"}     # names accepted besides a path
 EXIT_REFUSED = 2
+# a row "keeps its heading" when its speed along +x is at least this share of cadence x step length
+HEADING_SPEED_SHARE = 0.9
 
 COLUMNS = ("row", "fell", "fall_time_s", "fall_reason", "cadence_steps_per_min", "step_length_m", "speed_m_s",
-           "recorded_cadence_steps_per_min", "recorded_step_length_m", "near_recorded", "held_out")
+           "recorded_cadence_steps_per_min", "recorded_step_length_m", "near_recorded", "held_out",
+           "per_step_cadence_steps_per_min", "per_step_step_length_m")
 
 
 class TransferInputError(ValueError):
@@ -109,7 +118,7 @@ def _finite(x) -> float | None:
 
 def _walk(job) -> dict:
     """Walk one library row (runs in a worker process). For a row that falls the realized gait
-    is that of the steps before the fall."""
+    is the measures at the fall."""
     from ..inprocess import InProcessRunner
     from ..parameter_set import ParameterSet
 
@@ -117,10 +126,13 @@ def _walk(job) -> dict:
     ps = dataclasses.replace(ParameterSet.reference(), control=point.parameters)
     res = InProcessRunner(ps).run(duration_s)
     s = res.summary()
+    om = s["original_measures"]
     out = {"row": row, "fell": bool(res.fell), "fall_time_s": float(res.fall_time_s) if res.fell else None,
            "fall_reason": res.fall_reason if res.fell else None,
-           "cadence_steps_per_min": _finite(s["cadence_steps_per_min"]), "step_length_m": _finite(s["step_length_m"]),
-           "speed_m_s": _finite(s["speed_m_s"]),
+           "cadence_steps_per_min": _finite(om["cadence_steps_per_min"]),
+           "step_length_m": _finite(om["mean_step_length_m"]), "speed_m_s": _finite(s["speed_m_s"]),
+           "per_step_cadence_steps_per_min": _finite(s["cadence_steps_per_min"]),
+           "per_step_step_length_m": _finite(s["step_length_m"]),
            "recorded_cadence_steps_per_min": float(point.cadence_steps_per_min),
            "recorded_step_length_m": float(point.step_length_m), "held_out": row % 2 == 0}
     out["near_recorded"] = near_recorded(out)
@@ -132,6 +144,26 @@ def transfer_rows(library, rows: list[int], duration_s: float, workers: int = 1)
     ``duration_s``, in the order of ``rows`` whatever the number of worker processes."""
     jobs = [(r, library.points[r - 1], duration_s) for r in rows]
     return map_jobs(_walk, jobs, max(1, min(workers, len(jobs))))
+
+
+def walking_library(lib, results: list[dict], measurement: str, date: str):
+    """A GaitLibrary of the rows in ``results`` that walked the whole run and kept their heading
+    (speed along +x >= HEADING_SPEED_SHARE of cadence x step length / 60: a walk that turned
+    back measures a step length but no forward speed): each row's control parameters from ``lib``
+    with the cadence and step length measured here. None if fewer than three rows qualify (a
+    library needs an area of gaits)."""
+    from flexgait_supraspinal.library import BasisPoint, GaitLibrary
+
+    points = []
+    for r in results:
+        c, sl, v = r["cadence_steps_per_min"], r["step_length_m"], r["speed_m_s"]
+        if r["fell"] or c is None or sl is None or v is None or v < HEADING_SPEED_SHARE * c * sl / 60.0:
+            continue
+        src = lib.points[r["row"] - 1]
+        points.append(BasisPoint(src.parameters, c, sl, source=f"{src.source} (row {r['row']})",
+                                 measurement=measurement, date=date,
+                                 notes=f"recorded {src.cadence_steps_per_min:.1f} steps/min, {src.step_length_m:.3f} m"))
+    return GaitLibrary(points) if len(points) >= 3 else None
 
 
 # --- reporting -----------------------------------------------------------------------------------
@@ -205,7 +237,8 @@ def plot(results: list[dict], path, title: str = "") -> pathlib.Path:
     return p
 
 
-def run(library: str, rows: str | None, duration_s: float, out: str | None, workers: int | None) -> dict:
+def run(library: str, rows: str | None, duration_s: float, out: str | None, workers: int | None,
+        write_library: str | None = None) -> dict:
     """Check the inputs, walk the rows, write ``transfer.csv``, ``transfer.png`` and
     ``summary.json`` under ``out`` (default ``out/experiments/transfer-<library name>/``) and
     return the summary (its ``line`` the one-line report)."""
@@ -231,6 +264,16 @@ def run(library: str, rows: str | None, duration_s: float, out: str | None, work
              code_version=code_version())
     write_csv(results, out_dir / "transfer.csv")
     plot(results, out_dir / "transfer.png", summary_line(name, s, duration_s))
+    if write_library:
+        import datetime
+
+        walked = walking_library(lib, results, f"flexgait in-process {duration_s:g} s walk from rest, the original's measures "
+                                 f"at its end, code {s['code_version']}", datetime.date.today().isoformat())
+        if walked is None:
+            raise TransferInputError(f"--write-library {write_library}: fewer than three rows walked and kept their "
+                                     "heading; no library written")
+        walked.write(write_library)
+        s.update(library_written=str(write_library), library_points=len(walked))
     (out_dir / "summary.json").write_text(json.dumps(s, indent=1) + "\n", encoding="utf-8")
     s["out"] = str(out_dir)
     return s
@@ -248,14 +291,19 @@ def add_arguments(p) -> None:
     p.add_argument("--out", default=None, metavar="DIR",
                    help="output folder (default out/experiments/transfer-<library name>/)")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: the usable CPUs)")
+    p.add_argument("--write-library", default=None, metavar="FILE",
+                   help="write the rows that walk the whole duration and keep their heading as a gait library "
+                        "of this body (their gait as measured here) to FILE (CSV)")
 
 
 def main(args) -> int:
     try:
-        s = run(args.library, args.rows, args.duration, args.out, args.workers)
+        s = run(args.library, args.rows, args.duration, args.out, args.workers, args.write_library)
     except TransferInputError as e:
         print(f"flexgait experiment transfer: {e}", file=sys.stderr)
         return EXIT_REFUSED
     print(f"wrote {s['out']}/transfer.csv, transfer.png, summary.json")
     print(s["line"])
+    if s.get("library_written"):
+        print(f"wrote {s['library_written']}: {s['library_points']} basis points of this body")
     return 0
