@@ -12,11 +12,10 @@ setup:
 walk: setup
 	$(ENV) flexgait walk --duration 30 --switch 15 $(SWITCH_CADENCE) $(SWITCH_STEP_LENGTH) --video
 
-# a gait inside the self-selected body's library that no optimization learned (interpolated
-# from its sets; docs/GAIT_LIBRARY.md); switched into at any of 16 tested times it walks on
-# (docs/OPTIMIZATION.md, "Re-derived on 2026-12-17", with the four-point library shipped since)
+# a gait inside the shipped library (the original's basis gaits that walk on this body,
+# docs/GAIT_LIBRARY.md) that no basis point has: interpolated from its five nearest points
 SWITCH_CADENCE ?= 110
-SWITCH_STEP_LENGTH ?= 0.68
+SWITCH_STEP_LENGTH ?= 0.80
 
 test: setup
 	$(ENV) python -m pytest -q -m "not slow"

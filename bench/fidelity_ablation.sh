@@ -2,7 +2,7 @@
 # Leave-one-out ablation of the fidelity changes (docs/FIDELITY.md): copy the sources, revert one
 # change in the copy's model, delay or planner file, then walk the reference vector 20 s and the
 # 98 original basis gaits 20 s each. Run from a shell with ros2_ws/env.sh sourced.
-#   bench/fidelity_ablation.sh all|contact_mujoco|tick_1ms|tick_0.25ms|tick_0.125ms|spindle_group|stance_trunk_body|push_com
+#   bench/fidelity_ablation.sh all|contact_mujoco|tick_1ms|tick_0.25ms|tick_0.125ms|spindle_group|trunk_com_described|trunk_roll_rigid|push_com
 # (tick_0.25ms, tick_0.125ms: not a reverted change but a convergence check, every loop's total
 # delay kept, the one-tick links at the finer tick: how far is the 0.5 ms tick from the continuous model?)
 # Sensitivity probes, not model changes (the calibration rule forbids tuning the original's parameters;
@@ -83,7 +83,9 @@ open(path, "w").write(text.replace(old, new))
 PY
   ;;
   spindle_group) sed -i '/^    spindle_delay_s:/d; /^    joint_delay_s:/d' $PW ;;
-  stance_trunk_body) sed -i 's/^    com_m: \[0.0, 0.0, 0.0\]/    com_m: [0.0, 0.0, -0.05]/' $Y ;;
+  trunk_com_described) sed -i 's/^    com_m: \[0.0, 0.0, 0.0\]$/    com_m: [0.0, 0.0, -0.05]/; s/^    source_inertia_kg_m2: .*$/    source_inertia_kg_m2: [3.5, 2.5, 1.0]/' $Y
+    grep -q '^    com_m: \[0.0, 0.0, -0.05\]$' $Y ;;
+  trunk_roll_rigid) sed -i 's/^    source_inertia_kg_m2: .*$/    source_inertia_kg_m2: [3.5, 2.5, 1.0]/' $Y ;;
   push_com) sed -i 's/^    applied_at: trunk_reference/    applied_at: trunk_com/' $Y ;;
   *) echo "unknown variant $name"; exit 2 ;;
 esac

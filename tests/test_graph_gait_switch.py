@@ -12,9 +12,9 @@ from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.recording import BagReader
 from flexgait_supraspinal.library import N_NEIGHBOURS
 
-# 110 steps/min, 0.68 m: inside the self-selected body's library (its convex hull), learned by
-# no optimization run; the switch at 5 s comes while the self-selected gait is still settling
-SWITCH = ["--switch", "5", "110", "0.68"]
+# 110 steps/min, 0.80 m: inside the shipped library (its convex hull), no basis point of it; the
+# switch at 5 s comes while the self-selected gait is still settling
+SWITCH = ["--switch", "5", "110", "0.80"]
 
 
 def _walk(tmp_path, runner, record):
@@ -36,7 +36,7 @@ def test_graph_switches_to_a_library_target_and_walks_on(tmp_path):
     switched = [m for m in msgs if math.isfinite(m.target_cadence_steps_per_min)]
     assert switched, "no /gait/active with a target"
     m = switched[-1]
-    assert (m.target_cadence_steps_per_min, m.target_step_length_m) == (110.0, 0.68)
+    assert (m.target_cadence_steps_per_min, m.target_step_length_m) == (110.0, 0.80)
     # the original method's five neighbours, or every point of a smaller library
     lib = ParameterSet.load("self_selected").gait_library()
     assert "library" in m.source and len(m.neighbour_rows) == min(N_NEIGHBOURS, len(lib))

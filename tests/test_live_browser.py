@@ -15,9 +15,9 @@ from live_helpers import ROOT, LiveGraph
 pytestmark = pytest.mark.ros
 
 DURATION_S = 30.0
-# from the self-selected gait (about 109.6 steps/min, 0.67 m) toward a slower one inside the
-# library's covered region: in-process, the same switch settles at about 107.6 steps/min, 0.65 m
-TARGET = (105.0, 0.655)
+# from the self-selected gait (about 103 steps/min, 0.845 m) toward a faster one inside the
+# library's covered region: in-process, a switch there settles at about 109 steps/min
+TARGET = (110.0, 0.80)
 HUMAN_RANGE = (135.0 - 91.0, 0.925 - 0.625)      # gait_region: one unit of each axis
 STEPS_BEFORE, STEPS_AFTER = 6, 10
 
@@ -90,7 +90,7 @@ def test_the_gait_picker_steers_the_walk_from_a_headless_browser(tmp_path):
         (ROOT / "out").mkdir(exist_ok=True)
         shutil.copy(shot, ROOT / "out" / "live_picker.png")
         assert _distance(after) < _distance(before) - 0.02, (before, after)
-        assert after["c"] < before["c"] - 1.0                 # slower, as asked
+        assert after["c"] > before["c"] + 1.0                 # faster, as asked
         assert browser.find_element(By.ID, "realized").text.startswith(f"{after['c']:.1f}")
         assert shot.stat().st_size > 10_000
     finally:

@@ -87,31 +87,44 @@ def test_the_body_answers_joint_torques_as_the_originals_does(posture):
     d = mujoco.MjData(m)
     am = AngleMap(p)
     phi = np.array(posture)
-    ours = np.zeros((8, 8))
-    theirs = np.zeros((8, 8))
     d.qpos[:3] = [0.0, 0.0, 3.0]
     d.qpos[3:7] = [1.0, 0.0, 0.0, 0.0]
     d.qpos[7:] = am.q_from_phi(phi)
     d.qvel[:] = 0.0
     d.qfrc_applied[:] = 0.0
     mujoco.mj_forward(m, d)
-    free_fall = am.phidot_from_qdot(d.qacc[6:].copy())       # zero torques: the joints' own share
+    R = np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]])       # MuJoCo world -> Simscape world
+
+    def response(qacc):
+        """Joint accelerations (internal angles), trunk angular (trunk frame) and linear (world)
+        accelerations, in MuJoCo's axes."""
+        return np.r_[am.phidot_from_qdot(qacc[6:]), qacc[3:6], qacc[0:3]]
+    free_fall = response(d.qacc.copy())                       # zero torques: gravity's share
+    ours, theirs = np.zeros((14, 8)), np.zeros((14, 8))
+    s = np.zeros(29)
+    s[1] = 3.0                       # 3 m up (Simscape's y is up)
+    s[3] = 1.0
+    s[JOINT_Q] = JOINT_SIGN * phi
+
+    def their_response(u):
+        dx = _simscape_accelerations(om, s, u)
+        return np.r_[JOINT_SIGN * dx[JOINT_V], R.T @ dx[10:13], R.T @ dx[7:10]]
+    their_free_fall = their_response(np.zeros(9))
     for k in range(8):
         tau = np.zeros(8)
         tau[k] = 1.0
         d.qfrc_applied[6:] = am.qfrc_from_tau(tau)
         mujoco.mj_forward(m, d)
-        ours[:, k] = am.phidot_from_qdot(d.qacc[6:]) - free_fall
-        s = np.zeros(29)
-        s[1] = 3.0                   # 3 m up (Simscape's y is up)
-        s[3] = 1.0
-        s[JOINT_Q] = JOINT_SIGN * phi
+        ours[:, k] = response(d.qacc) - free_fall
         u = np.zeros(9)
         u[INPUT_OF_CHANNEL[k]] = JOINT_SIGN[k]
-        theirs[:, k] = JOINT_SIGN * _simscape_accelerations(om, s, u)[JOINT_V]
-    assert np.max(np.abs(ours - theirs)) < 0.04 * np.max(np.abs(theirs)), (ours, theirs)
-    # the structure too: every entry that matters has the same sign
-    big = np.abs(theirs) > 0.05 * np.max(np.abs(theirs))
+        theirs[:, k] = their_response(u) - their_free_fall
+    # each joint's and the trunk's response to every joint torque, row by row against the row's
+    # largest entry: the trunk rows are the ones a 5 cm error in the trunk's mass centre moves
+    # by 12 % (its pitch answer to a hip torque) while the joint rows hardly notice it
+    scale = np.max(np.abs(theirs), axis=1, keepdims=True)
+    assert np.all(np.abs(ours - theirs) <= 0.02 * scale), np.round((ours - theirs) / scale, 3)
+    big = np.abs(theirs) > 0.05 * scale
     assert np.all(np.sign(ours[big]) == np.sign(theirs[big]))
 
 

@@ -29,7 +29,7 @@ from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_supraspinal.gait_commands import ScheduledCommand
 from flexgait_bringup.parameter_set import ParameterSet
 ps = ParameterSet.load("self_selected")
-to = ParameterSet.load("target_100_0.70")
+to = ParameterSet.load("original_row_91")
 r = InProcessRunner(ps)
 res = r.run(4.0, [ScheduledCommand.explicit(2.0, to.control, "switch")])
 h = hashlib.sha256()

@@ -47,19 +47,19 @@ def _walk(fused: bool, ps, duration_s, schedule=(), stop_on_fall=True, threads=1
 def test_a_walk_with_a_gait_switch_is_the_same_in_both_loops():
     # 12 s: the measures' 10 s window fills, and the switch at 5 s runs its 2 s transition (in
     # Python) between fused stretches
-    ps, to = ParameterSet.load("self_selected"), ParameterSet.load("target_100_0.70")
-    sched = [ScheduledCommand.explicit(5.0, to.control, "to 100/0.70")]
+    ps, to = ParameterSet.load("self_selected"), ParameterSet.load("original_row_91")
+    sched = [ScheduledCommand.explicit(5.0, to.control, "to row 91")]
     a, b = _walk(False, ps, 12.0, sched), _walk(True, ps, 12.0, sched)
-    assert not a["fell"] and a["applied"] == [(round(5.0 / TICK_S), "to 100/0.70")]
+    assert not a["fell"] and a["applied"] == [(round(5.0 / TICK_S), "to row 91")]
     assert repr(a) == repr(b)      # repr: nan (the first step's step time) equals nan there
 
 
 @pytest.mark.parametrize("stop_on_fall", [True, False])
 def test_a_fall_is_the_same_in_both_loops(stop_on_fall):
-    # the self-selected set with three times its propulsion acceleration pitches the trunk over
-    # within a few seconds (measured: 4.4 s)
+    # the self-selected set without its propulsion acceleration stalls and falls within a few
+    # seconds (measured: 3.7 s)
     ps = ParameterSet.load("self_selected")
-    ps.control = ps.control.replace(propulsion_m_s2=3.0 * ps.control.propulsion_m_s2)
+    ps.control = ps.control.replace(propulsion_m_s2=0.0)
     a, b = _walk(False, ps, 6.0, stop_on_fall=stop_on_fall), _walk(True, ps, 6.0, stop_on_fall=stop_on_fall)
     assert a["fell"] and math.isfinite(a["fall_time_s"])
     n = round(6.0 / TICK_S)
@@ -75,11 +75,11 @@ two_cpus = pytest.mark.skipif(usable_cpus() < 2, reason="threads=2 needs two pro
 
 @two_cpus
 def test_two_threads_give_the_bits_of_one_in_a_walk_with_a_gait_switch():
-    ps, to = ParameterSet.load("self_selected"), ParameterSet.load("target_100_0.70")
-    sched = [ScheduledCommand.explicit(5.0, to.control, "to 100/0.70")]
+    ps, to = ParameterSet.load("self_selected"), ParameterSet.load("original_row_91")
+    sched = [ScheduledCommand.explicit(5.0, to.control, "to row 91")]
     pw = Pathways.load(overrides=PIPELINED)
     a, b = _walk(True, ps, 12.0, sched, pathways=pw), _walk(True, ps, 12.0, sched, threads=2, pathways=pw)
-    assert not a["fell"] and a["applied"] == [(round(5.0 / TICK_S), "to 100/0.70")]
+    assert not a["fell"] and a["applied"] == [(round(5.0 / TICK_S), "to row 91")]
     assert repr(a) == repr(b)
 
 
@@ -87,7 +87,7 @@ def test_two_threads_give_the_bits_of_one_in_a_walk_with_a_gait_switch():
 @pytest.mark.parametrize("stop_on_fall", [True, False])
 def test_two_threads_give_the_bits_of_one_in_a_fall(stop_on_fall):
     ps = ParameterSet.load("self_selected")
-    ps.control = ps.control.replace(propulsion_m_s2=3.0 * ps.control.propulsion_m_s2)
+    ps.control = ps.control.replace(propulsion_m_s2=0.0)
     pw = Pathways.load(overrides=PIPELINED)
     a = _walk(True, ps, 6.0, stop_on_fall=stop_on_fall, pathways=pw)
     b = _walk(True, ps, 6.0, stop_on_fall=stop_on_fall, threads=2, pathways=pw)

@@ -238,16 +238,17 @@ def test_walk_evaluation_is_deterministic():
     assert not a.fell and a.sim_s == pytest.approx(2.0)
 
 
-def _switch_objective(duration_s, switch_at_s, frozen=("control.initial_speed_m_s",), with_rest=False):
+def _switch_objective(duration_s, switch_at_s, frozen=("control.initial_speed_m_s",), with_rest=False,
+                      start_set="self_selected"):
     from flexgait_bringup.optimize.evaluation import EvalConfig
     from flexgait_bringup.optimize.layout import StageLayout
     from flexgait_bringup.optimize.objective import WalkObjective
     from flexgait_bringup.parameter_set import ParameterSet
 
-    start = ParameterSet.load("self_selected")
+    start = ParameterSet.load(start_set)
     layout = StageLayout.build("target", start, frozen=frozen)
     cfg = EvalConfig(stage="target", duration_s=duration_s, cadence_target=CAD_T, step_length_target=SL_T,
-                     switch_from="self_selected" if switch_at_s else "", switch_at_s=tuple(switch_at_s),
+                     switch_from=str(start_set) if switch_at_s else "", switch_at_s=tuple(switch_at_s),
                      switch_with_rest=with_rest)
     return WalkObjective(cfg, start, layout), layout.normalize(start.to_vector())
 
@@ -260,11 +261,19 @@ def _longer_swing(obj, z, fraction):
     return z
 
 
-def test_switch_in_evaluation_of_the_set_in_force_is_the_plain_walk():
-    # switching the self-selected gait to itself changes nothing (the transition blends
-    # a + u (b - a) with b = a, bit-exact): a switch at 1 s plus 2 s after it is the plain 3 s walk
-    switched, z = _switch_objective(2.0, [1.0])
-    plain, _ = _switch_objective(3.0, [])
+def test_switch_in_evaluation_of_the_set_in_force_is_the_plain_walk(tmp_path):
+    # switching the gait in force to itself changes nothing (the transition blends a + u (b - a)
+    # with b = a, bit-exact): a switch at 1 s plus 2 s after it is the plain 3 s walk. The set in
+    # force is the self-selected one as the optimizer's normalized vector decodes it (the round
+    # trip lower + (x - lower) / (upper - lower) * (upper - lower) may move a value by an ulp)
+    from flexgait_bringup.parameter_set import ParameterSet
+
+    obj, z = _switch_objective(3.0, [])
+    ps = ParameterSet.load("self_selected")
+    decoded = ps.from_vector(obj.layout.denormalize(z, ps.to_vector()))
+    path = decoded.save(tmp_path / "decoded.yaml")
+    switched, z = _switch_objective(2.0, [1.0], start_set=path)
+    plain, _ = _switch_objective(3.0, [], start_set=path)
     a, b = switched(z), plain(z)
     assert a.switch_at_s == 1.0 and a.sim_s == pytest.approx(3.0)
     np.testing.assert_equal(a.to_dict() | {"wall_s": 0, "switch_at_s": 0},

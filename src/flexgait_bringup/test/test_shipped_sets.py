@@ -55,9 +55,5 @@ def test_a_shipped_set_names_a_library_it_belongs_to(name):
     from flexgait_supraspinal.library import GaitLibrary
 
     lib = GaitLibrary.load(ps.library)
-    # the library's rows are sets of this body: the set's own control parameters are one of them
-    # when the set was built into it
-    sources = {p.source for p in lib.points}
-    assert f"set:{ps.name}" in sources
-    row = [p for p in lib.points if p.source == f"set:{ps.name}"][0]
-    assert row.parameters == ps.control
+    # the library's rows are gaits of this body, the set's own among them
+    assert ps.control in [p.parameters for p in lib.points]

@@ -65,10 +65,24 @@ def test_threads_two_is_refused_where_it_does_not_apply():
     assert p.returncode == 2 and "spinal afferent delays of at least two" in p.stderr
 
 
-def test_switch_to_a_set_for_another_body_is_refused():
-    p = _walk("--duration", "2", "--switch-to", "1", "reference")
+def _other_body_set(tmp_path):
+    """The self-selected set with one spinal parameter changed: a set of another body."""
+    from flexgait_bringup.parameter_set import shipped_path
+
+    raw = yaml.safe_load(shipped_path("self_selected").read_text())
+    name = next(iter(raw["spinal"]))
+    raw["spinal"][name] *= 1.01
+    raw["name"] = "other_body"
+    raw["library"] = str(shipped_path("self_selected").parent / raw["library"])
+    f = tmp_path / "other_body.yaml"
+    f.write_text(yaml.safe_dump(raw))
+    return f
+
+
+def test_switch_to_a_set_for_another_body_is_refused(tmp_path):
+    p = _walk("--duration", "2", "--switch-to", "1", str(_other_body_set(tmp_path)))
     assert p.returncode == 2
-    assert "reference" in p.stderr and "spinal parameters or balance gains" in p.stderr
+    assert "other_body" in p.stderr and "spinal parameters or balance gains" in p.stderr
 
 
 def test_switch_to_a_missing_set_is_refused():
@@ -110,9 +124,9 @@ def test_library_build_measures_each_set(tmp_path):
 
 def test_library_build_refuses_a_falling_set_and_mixed_bodies(tmp_path):
     p = _library("reference", "--out", str(tmp_path / "a.csv"), "--duration", "12")
-    # the original parameters fall within seconds in this implementation (docs/MODEL.md)
+    # the original's reference vector falls at 5.3 s here (its own code, run here, at 8.2 s; docs/FIDELITY.md)
     assert p.returncode == 2 and "falls at" in p.stderr and "reference" in p.stderr
-    p = _library("self_selected", "reference", "--out", str(tmp_path / "b.csv"))
+    p = _library("self_selected", str(_other_body_set(tmp_path)), "--out", str(tmp_path / "b.csv"))
     assert p.returncode == 2 and "one body" in p.stderr
     assert not (tmp_path / "a.csv").exists() and not (tmp_path / "b.csv").exists()
 
@@ -125,8 +139,7 @@ def test_switch_robustness_experiment_counts_walks_and_falls():
     # switching the self-selected gait to itself walks on (3 s runs)
     rows = run(ss, ss, [1.0], [0.0, 2.0], duration_s=3.0)
     assert [r["ok"] for r in rows] == [True, True] and all(r["end_s"] == 3.0 for r in rows)
-    # the original model's parameters do not walk this body (they fall at 7.4 s since the
-    # propulsion solve stopped depending on the CPU's BLAS, at 3.7 s before): a run that falls is not ok
+    # the original's reference vector falls at 5.3 s on this body: a run that falls is not ok
     rows = run(ref, ref, [1.0], [0.0], duration_s=10.0)
     assert rows[0]["fell"] and not rows[0]["ok"] and rows[0]["end_s"] < 10.0
 
@@ -152,7 +165,7 @@ def test_library_targets_walks_what_the_interpolation_gives():
 
     ss = ParameterSet.load("self_selected")
     lib = ss.gait_library()
-    point = next(p for p in lib.points if p.source == "set:self_selected")
+    point = next(p for p in lib.points if p.parameters == ss.control)
     c, s = point.cadence_steps_per_min, point.step_length_m
     # a basis point interpolates to its own control parameters (test_library), so the experiment's
     # walk from rest is the set's own walk, measure for measure, and switching the set into itself
@@ -169,11 +182,11 @@ def test_library_targets_walks_what_the_interpolation_gives():
 def test_library_targets_lists_a_target_outside_the_region_as_refused(capsys):
     from flexgait_bringup.experiments.library_targets import main
 
-    # 104 steps/min with 0.72 m steps lies outside the self-selected body's library (its convex
-    # hull covers 0.72 m steps from 106.7 to 115.4 steps/min): refused with the library's message, not walked
-    assert main(["--targets", "104:0.72", "--json", "--workers", "1"]) == 0
+    # 100 steps/min with 0.70 m steps (short and slow) lies outside the shipped library, whose
+    # gaits at 100 steps/min step 0.80-0.89 m: refused with the library's message, not walked
+    assert main(["--targets", "100:0.70", "--json", "--workers", "1"]) == 0
     row = json.loads(capsys.readouterr().out)["rows"][0]
-    assert (row["cadence_target"], row["step_length_target"]) == (104.0, 0.72)
+    assert (row["cadence_target"], row["step_length_target"]) == (100.0, 0.70)
     assert "outside the region" in row["refused"] and "rest_fell" not in row
 
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 from xml.sax.saxutils import quoteattr
 
 import mujoco
+import numpy as np
 
 from .params import ModelParams
 
@@ -234,5 +235,21 @@ def sensors_xml(p: ModelParams) -> str:
 
 
 def build_model(p: ModelParams, *, visual_extras: bool = False, fixed_trunk: bool = False) -> mujoco.MjModel:
-    """Compile the plant model."""
-    return mujoco.MjModel.from_xml_string(build_mjcf(p, visual_extras=visual_extras, fixed_trunk=fixed_trunk))
+    """Compile the plant model.
+
+    The trunk's inertia of the source (``segments.trunk.source_inertia_kg_m2``: roll 4, pitch 2.5,
+    yaw 1 kg m2, which the original's Simscape body has) is no rigid body's, and MuJoCo accepts only
+    physical ones (``inertia_kg_m2``). The excess is added as armature on the free joint's rotational
+    degrees of freedom, which are the trunk's own axes through its mass centre: the joint-space
+    inertia is then the source's exactly; only the gyroscopic term omega x (I omega) uses the rigid part.
+    """
+    m = mujoco.MjModel.from_xml_string(build_mjcf(p, visual_extras=visual_extras, fixed_trunk=fixed_trunk))
+    t = p.section("segments")["trunk"]
+    if "source_inertia_kg_m2" in t and not fixed_trunk and not p.sagittal:
+        excess = np.asarray(t["source_inertia_kg_m2"], float) - np.asarray(t["inertia_kg_m2"], float)
+        if np.any(excess < 0) or (np.any(excess > 0) and np.any(np.asarray(t["com_m"], float) != 0.0)):
+            raise ValueError("segments.trunk: source_inertia_kg_m2 must be at least inertia_kg_m2 on every axis, "
+                             "and the trunk's mass centre at its frame (com_m = 0): the armature acts about the frame")
+        jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "trunk")
+        m.dof_armature[m.jnt_dofadr[jid] + 3:m.jnt_dofadr[jid] + 6] += excess
+    return m

@@ -125,7 +125,7 @@ def test_stance_chain_matches_the_plant_geometry(params):
         chain.configure(pitch, np.array([phi[f"{j}_{leg}"] for j in ("hip_flex", "hip_abd", "knee", "ankle")]))
         ref = plant.body_point("trunk_ref") - plant.body_point(f"ball_{leg}")
         assert chain.data.site_xpos[chain.ref_site] == pytest.approx(ref, abs=1e-9)
-        com_in_trunk = np.array(params.section("internal_models")["stance_trunk"]["com_m"], dtype=float)
+        com_in_trunk = np.array(params.section("segments")["trunk"]["com_m"], dtype=float)
         R = d.xmat[plant.trunk_body].reshape(3, 3)
         assert chain.trunk_com() == pytest.approx(ref + R @ com_in_trunk, abs=1e-9)
 

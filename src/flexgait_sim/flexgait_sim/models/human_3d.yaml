@@ -29,11 +29,14 @@ segments:                    # section 2.1
   trunk:
     mass_kg: 53.5
     box_size_m: [0.2, 0.2, 0.8]           # depth (x), width (y), length (z), centred on the reference point
-    com_m: [0.0, 0.0, -0.05]              # COM 5 cm below the trunk reference point
-    # principal inertia about (x roll, y pitch, z yaw). The source gives roll 4, yaw 1, pitch 2.5,
+    # the mass centre at the trunk reference frame, 0.35 m above the hips, as the original's Simscape
+    # body has it: its generated code answers joint torques so, and not with the 5 cm lower centre
+    # its published description gives (docs/FIDELITY.md, "The body against the original's code")
+    com_m: [0.0, 0.0, 0.0]
+    # principal inertia about (x roll, y pitch, z yaw). The original has roll 4, yaw 1, pitch 2.5,
     # which violates the triangle inequality (2.5 + 1 < 4): no rigid body has it and MuJoCo
-    # rejects it. Roll is lowered to 3.5, the largest physically possible value with pitch and
-    # yaw kept (pitch matters most for sagittal walking).
+    # rejects it. The rigid part has roll 3.5, the largest physical value; the rest of the source's
+    # (source_inertia_kg_m2) is armature on the trunk's rotational degrees of freedom (mjcf.build_model)
     inertia_kg_m2: [3.5, 2.5, 1.0]
     source_inertia_kg_m2: [4.0, 2.5, 1.0]
     hip_offset_m: [0.0, 0.10, -0.35]      # left hip; the right hip mirrors y
@@ -58,16 +61,6 @@ segments:                    # section 2.1
     heel_half_width_m: 0.025
     ball_x_m: 0.16
     ball_half_width_m: 0.05
-
-internal_models:             # the planner's models where the original's differ from its body
-  # the stance chain of the propulsion inverse model (model_left_ball.mat of the original): its
-  # trunk has the segment's mass with the centre of mass at the trunk reference frame, 0.35 m
-  # above the hip (the body's is 0.30 m). Principal inertia as the body's (the source's roll 4 is
-  # not physically possible with pitch 2.5 and yaw 1; roll does not enter the sagittal rows).
-  stance_trunk:
-    mass_kg: 53.5
-    com_m: [0.0, 0.0, 0.0]
-    inertia_kg_m2: [3.5, 2.5, 1.0]
 
 contact:                     # section 2.5
   # simscape: the original's per-sphere penalty law (flexgait_sim/contact.py), acting at the

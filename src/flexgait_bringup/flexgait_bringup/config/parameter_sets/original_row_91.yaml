@@ -1,0 +1,93 @@
+# flexgait walking parameter set (flexgait_bringup.parameter_set)
+name: original_row_91
+provenance:
+  what: 'row 91 of the original model''s basis library (dataset.mat of the authors''
+    repository, recorded there at 113.4 steps/min, 0.714 m) with the original''s reference
+    spinal parameters and gains (assign_parameters.m): the original''s own parameters,
+    unchanged; a second gait of the same spinal parameters and gains, 8 steps/min
+    faster, to switch to'
+  why: '2026-12-24: the body''s trunk got the original''s mass centre and roll inertia
+    (docs/FIDELITY.md); every set optimized on the previous body fell or lost its
+    meaning (parameter_sets/retired/README.md)'
+  how:
+  - 'flexgait experiment transfer --library original --duration 100 --write-library
+    self_selected.library.csv: row 91 walks 100 s'
+  - 'its initial speed x (1 -0.5 %, -0.3 %, -0.1 %, +0.1 %, +0.3 %, +0.5 %): 6 of
+    6 walk 100 s'
+  stage: self-selected
+  source_row: 91
+  written: '2026-12-24T20:56:01.080348+00:00'
+  measures_20s:
+    cost: 501.1739222092443
+    fell: false
+    fall_time_s: .nan
+    x_fall_m: 28.501868154706553
+    speed_m_s: 1.4428819396703403
+    cadence_steps_per_min: 109.30893899029037
+    step_length_m: 0.7920021654213519
+    d_steady: 1.1739222092443353
+    sim_s: 20.0
+    error: ''
+    max_turn_deg: 1.4224732386180419
+    switch_at_s: .nan
+  check:
+    cost: 501.2150075343503
+    fell: false
+    fall_time_s: .nan
+    x_fall_m: 143.72393044335865
+    speed_m_s: 1.4508703866892614
+    cadence_steps_per_min: 109.42093354367682
+    step_length_m: 0.7955719292653232
+    d_steady: 1.2150075343503475
+    sim_s: 100.0
+    error: ''
+    max_turn_deg: 11.42415948519524
+    switch_at_s: .nan
+spinal:
+  basis_stim_HAB: 0.008598263637539
+  basis_stim_HAD: 0.002560374076028
+  basis_stim_HFL: 0.001620752260236
+  basis_stim_GLU: 0.010359422514029
+  basis_stim_HAM: 0.030408778236257
+  basis_stim_RF: 0.000201178751375
+  basis_stim_VAS: 0.033382791982204
+  basis_stim_BFSH: 0.002026679377026
+  basis_stim_GAS: 0.006818211291121
+  basis_stim_SOL: 0.001141229105197
+  basis_stim_TA: 0.023766444935868
+  cl_gain_GLU: 0.001030660225848
+  cl_gain_VAS: 0.000609163672865
+  cl_gain_SOL: 0.000154152777915
+  cl_lat_gain_HAB: 0.0001112412002620313
+  pko_gain_HAM: 7.0084044639e-05
+  pko_lBFSH_offset_VAS: 5.080684947593116
+  pko_gain_VAS: 0.09665841875031
+  pko_lBFSH_offset_BFSH: 2.870300019986082
+  pko_gain_BFSH: 0.812585678592052
+  pko_gain_GAS: 0.000977890689071
+  fmch_gain_RF: 2.201963664035377
+  fmch_gain_HAM: 0.233171395293302
+  lat_trunk_kp_HAB: 4.269296408336134
+  lat_trunk_kd_HAB: 0.516492706663585
+  lat_trunk_kp_HAD: 0.312203130963664
+  lat_trunk_kd_HAD: 0.263275466881572
+gains:
+  cd_early: 0.371992217346335
+  cv_early: 0.094042862512862
+  cd_lat_early: 0.011596978802569
+  cv_lat_early: 0.401925897590226
+  cd_late: 0.770760424617186
+  cv_late: 0.194626637917364
+  cd_lat_late: 0.011596978802569
+  cv_lat_late: 0.401925897590226
+control:
+  initial_speed_m_s: 1.3279463164918166
+  swing_duration_s: 0.6392128526350385
+  propulsion_m_s2: 0.15142825421683012
+  stance_hip_reference_rad: 2.7860843223515026
+  late_swing_hip_target_rad: 2.397766509797286
+  late_swing_knee_target_rad: 6.283185307179586
+  swing_ankle_target_rad: 2.3522104636953447
+  early_swing_hip_target_rad: 4.280430453810181
+  early_swing_knee_target_rad: 3.3880183852782153
+library: self_selected.library.csv
