@@ -54,6 +54,16 @@ def test_a_walk_with_a_gait_switch_is_the_same_in_both_loops():
     assert repr(a) == repr(b)      # repr: nan (the first step's step time) equals nan there
 
 
+def test_the_exact_delay_table_walks_the_same_in_both_loops():
+    # no descending and no efferent delay (Pathways.exact): the cord reads the planner's command of
+    # its own tick and the plant the cord's stimulation of its own tick, in both loops
+    pw = Pathways.exact()
+    ps = ParameterSet.load("self_selected")
+    a, b = _walk(False, ps, 3.0, pathways=pw), _walk(True, ps, 3.0, pathways=pw)
+    assert not a["fell"] and repr(a) == repr(b)
+    assert a["state"] != _walk(True, ps, 3.0)["state"]       # and it is another walk than the graph table's
+
+
 @pytest.mark.parametrize("stop_on_fall", [True, False])
 def test_a_fall_is_the_same_in_both_loops(stop_on_fall):
     # the self-selected set without its propulsion acceleration stalls and falls within a few

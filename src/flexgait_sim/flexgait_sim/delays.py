@@ -161,6 +161,34 @@ class Pathways:
             raise ValueError(f"cannot read the pathway table {p}: {exc}") from exc
         return cls(raw=raw, tick_s=float(raw["tick_s"])).with_delays(overrides or {})
 
+    @classmethod
+    def exact(cls, path: str | pathlib.Path | None = None) -> "Pathways":
+        """The table nearest the original's continuous model that a tick allows, in-process only:
+        no descending and no efferent delay (the original has neither), each force-feedback loop's
+        whole delay (2.5 / 5 / 10 ms) on its afferent link, and one tick wherever a signal comes
+        from the body (the sample of t_k is complete only after the step from t_k: ascending,
+        spindles, joints, trunk). A reflex loop is then its afferent delay alone and the planner's
+        loop one tick, where the node graph's table needs three (every link a tick). The node
+        graph cannot run it: a topic between nodes takes a tick."""
+        base = cls.load(path)
+        raw = copy.deepcopy(base.raw)
+        pw = raw["pathways"]
+        eff = float(pw["efferent"]["delay_s"])
+        pw["efferent"]["delay_s"] = 0.0
+        pw["descending"]["delay_s"] = 0.0
+        aff = pw["afferent"]["delay_s"]
+        for g in aff:
+            aff[g] = float(aff[g]) + eff
+        raw["zero_link_delays"] = ["efferent", "descending"]
+        obj = cls(raw=raw, tick_s=base.tick_s)
+        obj.validate()
+        return obj
+
+    @property
+    def in_process_only(self) -> bool:
+        """Whether a link of this table has no delay (:meth:`exact`): no node graph can run it."""
+        return bool(self.raw.get("zero_link_delays"))
+
     def delays(self) -> dict[str, float]:
         """Every delay of the table that :meth:`with_delays` can set [s], by name: a pathway
         (``efferent``), an afferent muscle group (``afferent.knee``) or an afferent signal kind
@@ -207,14 +235,16 @@ class Pathways:
         return int(n)
 
     def validate(self) -> None:
-        """ValueError unless every delay is a whole number of ticks, and one tick or more between nodes."""
+        """ValueError unless every delay is a whole number of ticks, and one tick or more between nodes
+        (zero on the links an in-process table, :meth:`exact`, names in ``zero_link_delays``)."""
+        zero_ok = set(self.raw.get("zero_link_delays") or ())
         for name, pw in self.raw["pathways"].items():
             if name == "gait_command":
                 continue
             d = pw["delay_s"]
             values = d.values() if isinstance(d, dict) else [d]
             for v in values:
-                if self.ticks(v, f"pathway {name}") < 1:
+                if self.ticks(v, f"pathway {name}") < (0 if name in zero_ok else 1):
                     raise ValueError(f"pathway {name}: every pathway between nodes needs a delay of at least "
                                      f"one tick ({self.tick_s} s), got {v}")
 

@@ -109,3 +109,19 @@ def test_a_group_delay_reaches_the_afferent_channels_of_that_group_only():
 def test_a_delay_override_that_cannot_hold_is_refused(name, delay, match):
     with pytest.raises(ValueError, match=match):
         Pathways.load().with_delays({name: delay})
+
+
+def test_the_exact_table_has_no_link_delays_and_keeps_every_loops_total():
+    base, ex = Pathways.load(), Pathways.exact()
+    assert (ex.efferent_ticks, ex.descending_ticks) == (0, 0)
+    # what comes from the body keeps its tick: the sample of t_k is complete only after the step
+    assert ex.ascending_ticks == base.ascending_ticks == 1
+    # a force-feedback loop (afferent + efferent) is the original's 2.5 / 5 / 10 ms in both tables
+    for g, total_s in (("hip", 0.0025), ("knee", 0.005), ("ankle", 0.01)):
+        for pw in (base, ex):
+            assert pw.ticks(pw.delay_s("afferent")[g], g) + pw.efferent_ticks == round(total_s / pw.tick_s)
+    assert ex.in_process_only and not base.in_process_only
+    # the node graph's table refuses a link without delay; the exact one takes overrides as usual
+    with pytest.raises(ValueError, match="at least one tick"):
+        base.with_delays({"efferent": 0.0})
+    assert ex.with_delays({"afferent.hip": 0.003}).delay_s("afferent")["hip"] == 0.003
