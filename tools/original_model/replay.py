@@ -11,6 +11,12 @@ Simscape state, activations, fibre lengths and its stimulation averaged over the
 from the original after 20, 50 and 100 ms (largest joint-angle difference, trunk position and
 pitch). A plant that is the original's stays close for a window much shorter than the gait's
 instability grows; where it parts, the phase of the gait says which part of the body to look at.
+
+--controller: the other half. flexgait's whole nervous system (cord and planner, in-process)
+runs with the plant held on the original's trajectory (after every tick the plant is put into the
+original's state of that time), and the stimulation it sends each tick is compared with the
+original's: per --every seconds, the largest difference of any muscle's mean stimulation and the
+RMS over all muscles.
 """
 from __future__ import annotations
 
@@ -58,6 +64,11 @@ def main(argv=None) -> int:
     ap.add_argument("--starts", type=float, default=0.25, help="spacing of the window starts [s]")
     ap.add_argument("--tick", type=float, default=None, help="flexgait's tick [s] (default: the model file's)")
     ap.add_argument("--cache", default=None, help="npz of the original's log (written if missing)")
+    ap.add_argument("--controller", action="store_true", help="compare the nervous system instead of the body")
+    ap.add_argument("--every", type=float, default=0.25, help="--controller: table rows every this many seconds")
+    ap.add_argument("--dump", default=None, help="--controller: save both stimulations (npz)")
+    ap.add_argument("--exact-links", action="store_true", help="--controller: no descending and efferent delay "
+                    "(Pathways.exact)")
     args = ap.parse_args(argv)
 
     from compare import basis_gait
@@ -70,7 +81,9 @@ def main(argv=None) -> int:
     rtp = {}
     if args.row is not None:
         ps, rtp = basis_gait(ps, args.row)
-    runner = InProcessRunner(ps)
+    from flexgait_sim.delays import Pathways
+
+    runner = InProcessRunner(ps, pathways=Pathways.exact() if args.exact_links else None)
     tick0 = runner.plant.dt
     cache = pathlib.Path(args.cache) if args.cache else None
     if cache and cache.exists():
@@ -85,6 +98,8 @@ def main(argv=None) -> int:
     n_log = len(log["t"])
     print(f"# the original: {'stops' if stopped else 'walks'} to {log['t'][-1]:.3f} s; flexgait tick {tick0 * 1e3:g} ms")
 
+    if args.controller:
+        return compare_controller(runner, log, args.every, args.dump)
     overrides = {"world": {"timestep_s": args.tick}} if args.tick else None
     from flexgait_sim.params import load_model
     plant = Plant(load_model("human_3d", overrides=overrides) if overrides else "human_3d")
@@ -118,6 +133,38 @@ def main(argv=None) -> int:
                 cells.append(f"{dphi[j]:+.2f} ({JOINTS[j]}), {dx:+.1f}/{dz:+.1f}, {pitch:+.2f}")
         print(f"| {t0:.2f} | " + " | ".join(cells) + " |", flush=True)
         t0 += args.starts
+    return 0
+
+
+def compare_controller(runner, log, every, dump=None):
+    """The nervous system on the original's trajectory: the stimulation it applies each tick
+    against the original's (its mean over the same tick)."""
+    plant = runner.plant
+    names = plant.layout.muscles
+    n_log = len(log["t"])
+    applied = []
+
+    def hold_on_original(run, sample):
+        k = run.plant.tick_index
+        applied.append(run.plant.stimulation.copy())
+        if k < n_log:
+            qpos, qvel = mujoco_state(run.plant, log["simscape"][k])
+            run.plant.set_state(qpos, qvel, log["A"][k], log["l_ce"][k], k * run.plant.dt)
+
+    runner.run((n_log - 1) * plant.dt, on_tick=hold_on_original, stop_on_fall=False)
+    mine = np.array(applied)
+    theirs = log["stim"][:len(mine)]
+    if dump:
+        np.savez(dump, flexgait=mine, original=theirs, muscles=np.array(names))
+    per = int(round(every / plant.dt))
+    print("| t [s] | largest mean difference (muscle): flexgait - original | RMS over muscles and ticks |")
+    print("|---|---|---|")
+    for k0 in range(0, len(mine) - per + 1, per):
+        d = mine[k0:k0 + per] - theirs[k0:k0 + per]
+        m = d.mean(axis=0)
+        j = int(np.argmax(np.abs(m)))
+        print(f"| {k0 * plant.dt:.2f}-{(k0 + per) * plant.dt:.2f} | {m[j]:+.3f} ({names[j]}; original "
+              f"{theirs[k0:k0 + per, j].mean():.3f}) | {np.sqrt(np.mean(d ** 2)):.3f} |", flush=True)
     return 0
 
 

@@ -122,9 +122,9 @@ def _walk(job) -> dict:
     from ..inprocess import InProcessRunner
     from ..parameter_set import ParameterSet
 
-    row, point, duration_s = job
+    row, point, duration_s, pathways = job
     ps = dataclasses.replace(ParameterSet.reference(), control=point.parameters)
-    res = InProcessRunner(ps).run(duration_s)
+    res = InProcessRunner(ps, pathways=pathways).run(duration_s)
     s = res.summary()
     om = s["original_measures"]
     out = {"row": row, "fell": bool(res.fell), "fall_time_s": float(res.fall_time_s) if res.fell else None,
@@ -139,10 +139,11 @@ def _walk(job) -> dict:
     return {c: out[c] for c in COLUMNS}
 
 
-def transfer_rows(library, rows: list[int], duration_s: float, workers: int = 1) -> list[dict]:
+def transfer_rows(library, rows: list[int], duration_s: float, workers: int = 1, pathways=None) -> list[dict]:
     """One result dict (keys :data:`COLUMNS`) per 1-based row of ``library`` walked for
-    ``duration_s``, in the order of ``rows`` whatever the number of worker processes."""
-    jobs = [(r, library.points[r - 1], duration_s) for r in rows]
+    ``duration_s``, in the order of ``rows`` whatever the number of worker processes; ``pathways``:
+    the delay table (default: the shipped one)."""
+    jobs = [(r, library.points[r - 1], duration_s, pathways) for r in rows]
     return map_jobs(_walk, jobs, max(1, min(workers, len(jobs))))
 
 
@@ -238,7 +239,7 @@ def plot(results: list[dict], path, title: str = "") -> pathlib.Path:
 
 
 def run(library: str, rows: str | None, duration_s: float, out: str | None, workers: int | None,
-        write_library: str | None = None) -> dict:
+        write_library: str | None = None, exact_links: bool = False) -> dict:
     """Check the inputs, walk the rows, write ``transfer.csv``, ``transfer.png`` and
     ``summary.json`` under ``out`` (default ``out/experiments/transfer-<library name>/``) and
     return the summary (its ``line`` the one-line report)."""
@@ -255,13 +256,15 @@ def run(library: str, rows: str | None, duration_s: float, out: str | None, work
     out_dir = pathlib.Path(out) if out else pathlib.Path("out") / "experiments" / f"transfer-{name}"
     out_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    results = transfer_rows(lib, picked, duration_s, workers)
+    from flexgait_sim.delays import Pathways
+
+    results = transfer_rows(lib, picked, duration_s, workers, Pathways.exact() if exact_links else None)
     wall = time.perf_counter() - t0
     s = summarize(results)
     s.update(line=summary_line(name, s, duration_s, wall), library=name, library_path=str(lib.path),
              duration_s=duration_s, requested_rows=picked, workers=workers, wall_s=wall,
              near_cadence_steps_per_min=NEAR_CADENCE_STEPS_PER_MIN, near_step_length_m=NEAR_STEP_LENGTH_M,
-             code_version=code_version())
+             code_version=code_version(), exact_links=bool(exact_links))
     write_csv(results, out_dir / "transfer.csv")
     plot(results, out_dir / "transfer.png", summary_line(name, s, duration_s))
     if write_library:
@@ -291,6 +294,9 @@ def add_arguments(p) -> None:
     p.add_argument("--out", default=None, metavar="DIR",
                    help="output folder (default out/experiments/transfer-<library name>/)")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: the usable CPUs)")
+    p.add_argument("--exact-links", action="store_true",
+                   help="no descending and no efferent delay (Pathways.exact: the loops as the original's "
+                        "continuous model has them, as near as a tick allows; in-process only)")
     p.add_argument("--write-library", default=None, metavar="FILE",
                    help="write the rows that walk the whole duration and keep their heading as a gait library "
                         "of this body (their gait as measured here) to FILE (CSV)")
@@ -298,7 +304,7 @@ def add_arguments(p) -> None:
 
 def main(args) -> int:
     try:
-        s = run(args.library, args.rows, args.duration, args.out, args.workers, args.write_library)
+        s = run(args.library, args.rows, args.duration, args.out, args.workers, args.write_library, args.exact_links)
     except TransferInputError as e:
         print(f"flexgait experiment transfer: {e}", file=sys.stderr)
         return EXIT_REFUSED
