@@ -506,8 +506,9 @@ class Supraspinal:
         self.K_l = float(spinal.constants.K_l_per_m)
         self.h = float(spinal.constants.h) if spinal_form == "paper" else 0.0
         self.muscles = MuscleSet(p)
+        net = self.planner.constants.get("force_network_file") or "default"
         self.force_sharing = force_sharing or ForceSharing(
-            p, network="default" if self.planner.constants["force_sharing"] == "network" else None)
+            p, network=net if self.planner.constants["force_sharing"] == "network" else None)
         self.swing_models = (SwingModel(p, "l"), SwingModel(p, "r"))
         self.stance_chains = (StanceChain(p, "l"), StanceChain(p, "r"))
         self.ascending = DelayLine(self.al.size, self.pathways.ascending_ticks)

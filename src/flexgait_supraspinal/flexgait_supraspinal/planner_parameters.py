@@ -70,6 +70,10 @@ class PlannerParameters:
             raise PlannerParameterError(f"minjerk_form: '{c.get('minjerk_form')}' is not one of original, textbook")
         if c.get("force_sharing") not in ("network", "exact"):
             raise PlannerParameterError(f"force_sharing: '{c.get('force_sharing')}' is not one of network, exact")
+        net = c.get("force_network_file", "")
+        if not isinstance(net, str) or (net and not pathlib.Path(net).is_file()):
+            raise PlannerParameterError(f"force_network_file: {net!r} is not a weight file; allowed: '' (the shipped "
+                                        "network) or the path of a file ForceNetwork.load reads")
         p = float(c.get("planner_period_s", 0))
         if not (0.0 < p <= 0.02):
             raise PlannerParameterError(f"planner_period_s: {p} is not in (0, 0.02] s")
