@@ -49,6 +49,7 @@ def run_manifest(ps, model, args, run_id: str, schedule: list) -> dict:
         "pace": getattr(args, "pace", None),
         "duration_s": getattr(args, "duration", None),
         "seed": getattr(args, "seed", 0),
+        "exact_links": bool(getattr(args, "exact_links", False)),
         "code_version": code_version(),
         "model": {"name": model.name, "path": str(model.path), "digest": model.digest(),
                   "sagittal": model.sagittal, "yaml": pathlib.Path(model.path).read_text()},

@@ -85,6 +85,15 @@ def test_switch_to_a_set_for_another_body_is_refused(tmp_path):
     assert "other_body" in p.stderr and "spinal parameters or balance gains" in p.stderr
 
 
+def test_exact_links_walk_in_process_only():
+    a = _summary(_walk("--duration", "2", "--exact-links"))
+    b = _summary(_walk("--duration", "2"))
+    assert not a["fell"] and a["distance_m"] != b["distance_m"]     # another delay table, another walk
+    p = subprocess.run([sys.executable, "-m", "flexgait_bringup.cli", "walk", "--runner", "graph", "--exact-links",
+                        "--duration", "2", "--no-record"], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and "--exact-links" in p.stderr
+
+
 def test_switch_to_a_missing_set_is_refused():
     p = _walk("--duration", "2", "--switch-to", "1", "no_such_set")
     assert p.returncode == 2 and "no_such_set" in p.stderr

@@ -29,6 +29,9 @@ def add_arguments(p) -> None:
     p.add_argument("--threads", type=int, choices=[1, 2], default=1,
                    help="inprocess with --no-record: 2 runs the planner and spinal cord on a second thread beside "
                         "the plant (the same bits, about 1.3x faster here, two cores busy; default 1)")
+    p.add_argument("--exact-links", action="store_true",
+                   help="inprocess: no descending and no efferent delay (the original has neither; the node graph "
+                        "needs a tick on every link), the reflex loops' delays kept (Pathways.exact)")
     p.add_argument("--seed", type=int, default=0, help="recorded with the run (the model itself is deterministic)")
     p.add_argument("--params", default=None, metavar="FILE",
                    help="walking parameter set (default: the shipped self-selected set)")
@@ -78,6 +81,9 @@ def main(args) -> int:
             live_options(args)
         except ValueError as exc:
             return _fail(str(exc))
+    if args.exact_links and (args.runner != "inprocess" or args.threads == 2):
+        return _fail("--exact-links is for the in-process runner on one thread (a node graph's links and the "
+                     "two-thread loop need a tick each): add --runner inprocess")
     if args.threads == 2 and (args.runner != "inprocess" or not args.no_record):
         # the graph's nodes are processes already, and a recorded in-process run steps tick by tick in Python
         return _fail("--threads 2 is for the in-process runner without recording: add --runner inprocess --no-record")
@@ -232,7 +238,9 @@ def _run_inprocess(args, ps, model, bag_dir, run_id, manifest, schedule):
     from ..inprocess_record import InProcessRecorder
     from ..recording import BagWriter
 
-    runner = InProcessRunner(ps, model, threads=args.threads)
+    from flexgait_sim.delays import Pathways
+
+    runner = InProcessRunner(ps, model, threads=args.threads, pathways=Pathways.exact() if args.exact_links else None)
     writer = None if args.no_record else BagWriter(bag_dir, run_id=run_id, manifest=manifest)
     rec = InProcessRecorder(writer, runner) if writer else None
     start_target = (args.gait[0], args.gait[1]) if args.gait else (float("nan"), float("nan"))
