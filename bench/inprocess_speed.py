@@ -40,7 +40,7 @@ from flexgait_bringup.fused_loop import FusedLoop
 from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
-from flexgait_sim.atomics import cycle_count
+from flexgait_common.atomics import cycle_count
 from flexgait_sim.mujoco_native import MJ_STEP, address, function_table, replay_inputs
 from flexgait_sim.plant import plant_tick
 from numba import njit

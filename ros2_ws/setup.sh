@@ -124,7 +124,7 @@ else
 fi
 # ---------------------------------------------------------------- 7. compiled model kernels
 # numba caches each kernel on first use; compiling them here once keeps node start-up and test
-# runs fast (the cache folder is keyed by the kernels' sources, see flexgait_sim/_numba_cache.py)
+# runs fast (the cache folder is keyed by the kernels' sources, see flexgait_common/_numba_cache.py)
 (
   cd "$ROOT_DIR"
   # shellcheck disable=SC1091

@@ -139,14 +139,15 @@ def test_model_cores_never_import_rclpy(pkg):
     assert out.stdout.strip().splitlines()[-1] == "False"
 
 
-def test_colcon_lists_the_five_packages_with_their_dependencies():
+def test_colcon_lists_the_six_packages_with_their_dependencies():
     out = subprocess.run(["colcon", "graph"], cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     text = out.stdout
-    for pkg in ("flexgait_msgs", "flexgait_sim", "flexgait_spinal", "flexgait_supraspinal", "flexgait_bringup"):
+    for pkg in ("flexgait_msgs", "flexgait_common", "flexgait_sim", "flexgait_spinal", "flexgait_supraspinal",
+                "flexgait_bringup"):
         assert pkg in text
     info = subprocess.run(["colcon", "info", "flexgait_bringup"], cwd=ROOT, capture_output=True, text=True, timeout=60)
-    for dep in ("flexgait_msgs", "flexgait_sim", "flexgait_spinal", "flexgait_supraspinal"):
+    for dep in ("flexgait_msgs", "flexgait_common", "flexgait_sim", "flexgait_spinal", "flexgait_supraspinal"):
         assert dep in info.stdout
     # the layered dependencies: spinal needs the plant's layout, the planner needs both
     sup = subprocess.run(["colcon", "info", "flexgait_supraspinal"], cwd=ROOT, capture_output=True, text=True,

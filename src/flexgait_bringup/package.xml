@@ -14,6 +14,7 @@
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>flexgait_msgs</exec_depend>
+  <exec_depend>flexgait_common</exec_depend>
   <exec_depend>flexgait_sim</exec_depend>
   <exec_depend>flexgait_spinal</exec_depend>
   <exec_depend>flexgait_supraspinal</exec_depend>

@@ -14,6 +14,7 @@
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>flexgait_msgs</exec_depend>
+  <exec_depend>flexgait_common</exec_depend>
   <!-- Python packages from PyPI, pinned in ros2_ws/requirements.lock (no rosdep keys for all of them) -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

@@ -10,6 +10,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>flexgait_msgs</exec_depend>
+  <exec_depend>flexgait_common</exec_depend>
   <exec_depend>flexgait_sim</exec_depend>
   <!-- Python packages from PyPI, pinned in ros2_ws/requirements.lock (no rosdep keys for all of them) -->
   <exec_depend>python3-numpy</exec_depend>

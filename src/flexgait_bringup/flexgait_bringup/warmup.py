@@ -4,7 +4,7 @@ launcher runs it first when the cache of the current code is not warm yet).
 
     python -m flexgait_bringup.warmup [--if-needed]
 
-The cache folder is keyed by the kernels' sources (flexgait_sim/_numba_cache.py), so a code change
+The cache folder is keyed by the kernels' sources (flexgait_common/_numba_cache.py), so a code change
 starts a cold one. A warm-up that finished leaves a marker in the folder: a folder that merely holds
 some kernels (a unit test compiled them) is not warm, because the node processes would each compile
 the rest at start-up, all at once.
@@ -22,7 +22,7 @@ MARKER = ".flexgait-warm"
 
 
 def cache_dir() -> pathlib.Path:
-    import flexgait_sim  # noqa: F401  (configures NUMBA_CACHE_DIR for this code version)
+    import flexgait_common  # noqa: F401  (configures NUMBA_CACHE_DIR for this code version)
 
     return pathlib.Path(os.environ["NUMBA_CACHE_DIR"])
 

@@ -1,4 +1,2 @@
-"""flexgait_sim: the plant (MuJoCo body, Hill-type muscles, sensors) and the shared model layout."""
-from . import _numba_cache
-
-_numba_cache.configure()
+"""flexgait_sim: the body (MuJoCo skeleton, Hill-type muscles, ground contact, sensors) and the plant node."""
+import flexgait_common  # noqa: F401  (points numba's cache at this code version's folder before any kernel compiles)

@@ -49,7 +49,7 @@ import math
 
 import numpy as np
 
-from .compiled import kernel
+from flexgait_common.compiled import kernel
 
 # slots of the contact parameter vector CP (A and V_S: the stick-slip constants derived from the rest)
 CP_K, CP_B, CP_W, CP_MU_S, CP_MU_K, CP_V_C, CP_A, CP_V_S = range(8)

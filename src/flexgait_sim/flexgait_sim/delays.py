@@ -16,7 +16,8 @@ from importlib import resources
 import numpy as np
 import yaml
 
-from .compiled import kernel
+from flexgait_common.compiled import kernel
+
 from .layout import Layout
 from .signals import AfferentLayout
 

@@ -28,8 +28,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .atomics import padded_zeros
-from .compiled import kernel
+from flexgait_common.atomics import padded_zeros
+from flexgait_common.compiled import kernel
 
 SAMPLE_PERIOD_S = 0.01
 WINDOW_SAMPLES = 1001             # 10 s at 10 ms, the current sample included

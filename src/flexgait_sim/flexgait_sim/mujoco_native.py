@@ -27,7 +27,7 @@ from llvmlite import ir
 from numba import cfunc, types
 from numba.extending import intrinsic
 
-from .compiled import kernel
+from flexgait_common.compiled import kernel
 
 # slots of the function-address table FN (function_table())
 MJ_STEP, MJ_KINEMATICS, MJ_INVERSE, MJ_COM_POS, MJ_MAKE_M, MJ_JAC_SITE, MJ_FULL_M, MJ_STEP1, MJ_STEP2 = range(9)

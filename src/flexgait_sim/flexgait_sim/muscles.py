@@ -24,7 +24,8 @@ import math
 
 import numpy as np
 
-from .compiled import kernel
+from flexgait_common.compiled import kernel
+
 from .params import ModelParams
 
 # column indices of the per-muscle parameter table MP

@@ -21,17 +21,18 @@ import math
 import mujoco
 import numpy as np
 
+from flexgait_common.atomics import compare_exchange, cycle_count, load_acquire, spin_wait, store_release
+from flexgait_common.compiled import kernel
+from flexgait_common.packed_args import SLOT, Pack, f64_1d, f64_2d, f64_3d, i32_1d, i64_1d, i64_2d
+
 from . import mjcf
 from .angles import AngleMap
-from .atomics import compare_exchange, cycle_count, load_acquire, spin_wait, store_release
-from .compiled import kernel
 from .contact import CP_SIZE, contact_forces, contact_parameters
 from .delays import DelayLine, Pathways
 from .layout import LEFT, RIGHT, Layout
 from .mujoco_native import MJ_STEP1, MJ_STEP2, address, call_model_data, function_table, no_stage_timers
 from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, integrate_muscles_range, joint_torques,
                       mtu_geometry, muscle_state_outputs, soft_limit_torques)
-from .packed_args import SLOT, Pack, f64_1d, f64_2d, f64_3d, i32_1d, i64_1d, i64_2d
 from .params import ModelParams, load_model
 from .signals import AfferentLayout
 

@@ -17,7 +17,7 @@ Leg load F_s, from the forces and torque moment arms r(phi) of VAS (knee) and SO
 """
 from __future__ import annotations
 
-from flexgait_sim.compiled import kernel
+from flexgait_common.compiled import kernel
 
 PARAMETERS = ("fmch_gain_RF", "fmch_gain_HAM")   # spinal parameters 22-23
 

@@ -6,7 +6,7 @@ muscle (hip, knee, ankle delays); gains are per newton.
 """
 from __future__ import annotations
 
-from flexgait_sim.compiled import kernel
+from flexgait_common.compiled import kernel
 
 PARAMETERS = ("cl_gain_GLU", "cl_gain_VAS", "cl_gain_SOL")   # spinal parameters 12-14
 LATERAL_PARAMETERS = ("cl_lat_gain_HAB",)                     # spinal parameter 15

@@ -33,11 +33,11 @@ import pathlib
 
 import numpy as np
 
-from flexgait_sim.compiled import kernel
+from flexgait_common.compiled import kernel
+from flexgait_common.packed_args import Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
 from flexgait_sim.delays import DelayError, DelayLine, Pathways, gather_delayed
 from flexgait_sim.layout import LEGS, Layout, Named
 from flexgait_sim.muscles import C_EPS, F_MAX, L_OPT, L_SLACK, MuscleSet, mtu_geometry, tendon_force_norm
-from flexgait_sim.packed_args import Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
 from flexgait_sim.params import ModelParams, load_model
 from flexgait_sim.signals import AfferentLayout, DescendingLayout
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from flexgait_sim.compiled import kernel
+from flexgait_common.compiled import kernel
 
 
 def lpf_coefficient(dt_s: float, time_constant_s: float) -> float:

@@ -11,7 +11,7 @@ and the efferent message accept [0.001, 1] only); eq. 13 itself has no upper lim
 """
 from __future__ import annotations
 
-from flexgait_sim.compiled import kernel
+from flexgait_common.compiled import kernel
 
 # The muscles the spinal cord knows, in the order of the basis stimulations p1-p11.
 SPINAL_MUSCLES = ("HAB", "HAD", "HFL", "GLU", "HAM", "RF", "VAS", "BFSH", "GAS", "SOL", "TA")

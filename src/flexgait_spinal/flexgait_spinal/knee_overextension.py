@@ -14,7 +14,7 @@ The signal x differs between the forms:
 """
 from __future__ import annotations
 
-from flexgait_sim.compiled import kernel
+from flexgait_common.compiled import kernel
 
 PARAMETERS = ("pko_gain_HAM", "pko_lBFSH_offset_VAS", "pko_gain_VAS",   # spinal parameters 16-21
               "pko_lBFSH_offset_BFSH", "pko_gain_BFSH", "pko_gain_GAS")

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 
-from flexgait_sim.compiled import kernel
+from flexgait_common.compiled import kernel
 
 PARAMETERS = ("lat_trunk_kp_HAB", "lat_trunk_kd_HAB", "lat_trunk_kp_HAD", "lat_trunk_kd_HAD")  # 24-27
 MIRROR = (-1.0, 1.0)   # factor on phi and phi_dot for the left (0) and right (1) stance leg

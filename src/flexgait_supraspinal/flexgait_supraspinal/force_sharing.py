@@ -32,7 +32,7 @@ import numpy as np
 import quadprog
 from scipy.optimize import nnls
 
-from flexgait_sim.compiled import kernel
+from flexgait_common.compiled import kernel
 from flexgait_sim.muscles import MODEL_CONST, MuscleSet, mtu_geometry
 from flexgait_sim.params import ModelParams
 

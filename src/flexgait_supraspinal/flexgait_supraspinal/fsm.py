@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from flexgait_sim.compiled import kernel
+from flexgait_common.compiled import kernel
 from flexgait_sim.layout import LEFT, RIGHT
 from flexgait_sim.signals import DescendingLayout
 

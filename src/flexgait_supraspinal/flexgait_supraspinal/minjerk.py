@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from flexgait_sim.compiled import kernel
+from flexgait_common.compiled import kernel
 
 FORMS = ("original", "textbook")
 

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from flexgait_sim.compiled import kernel
-from flexgait_sim.packed_args import Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
+from flexgait_common.compiled import kernel
+from flexgait_common.packed_args import Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
 from flexgait_sim.plant import Plant
 
 

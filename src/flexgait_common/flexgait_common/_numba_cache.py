@@ -12,7 +12,7 @@ import importlib.util
 import os
 import pathlib
 
-CORE_PACKAGES = ("flexgait_sim", "flexgait_spinal", "flexgait_supraspinal")
+CORE_PACKAGES = ("flexgait_common", "flexgait_sim", "flexgait_spinal", "flexgait_supraspinal")
 
 
 def _source_hash() -> str:
