@@ -14,7 +14,7 @@
 set -e
 name=$1; root=$(cd "$(dirname "$0")/.." && pwd); src=$root/src; dst=${TMPDIR:-/tmp}/flexgait-ablation/$name
 rm -rf $dst; mkdir -p $dst; cp -r $src $dst/src
-S=$dst/src/flexgait_sim/flexgait_sim; Y=$S/models/human_3d.yaml; PW=$S/config/pathways.yaml
+S=$dst/src/flexgait_sim/flexgait_sim; Y=$S/models/human_3d.yaml; PW=$dst/src/flexgait_common/flexgait_common/config/pathways.yaml
 PL=$dst/src/flexgait_supraspinal/flexgait_supraspinal/config/planner_reference.yaml
 case $name in
   all) ;;
@@ -87,7 +87,7 @@ PY
   push_com) sed -i 's/^    applied_at: trunk_reference/    applied_at: trunk_com/' $Y ;;
   *) echo "unknown variant $name"; exit 2 ;;
 esac
-export PYTHONPATH=$dst/src/flexgait_sim:$dst/src/flexgait_spinal:$dst/src/flexgait_supraspinal:$dst/src/flexgait_bringup:$PYTHONPATH
+export PYTHONPATH=$dst/src/flexgait_common:$dst/src/flexgait_sim:$dst/src/flexgait_spinal:$dst/src/flexgait_supraspinal:$dst/src/flexgait_bringup:$PYTHONPATH
 export FLEXGAIT_NUMBA_CACHE=$dst/.numba_cache
 ref=$(python - <<'PY'
 from flexgait_bringup.inprocess import InProcessRunner

@@ -28,7 +28,7 @@ def codecs():
     from flexgait_sim.params import load_model
     from flexgait_sim.plant import Plant
     from flexgait_sim.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
-    from flexgait_sim.signals import DescendingLayout
+    from flexgait_common.signals import DescendingLayout
 
     p = Plant(load_model("human_3d"))
     dl = DescendingLayout(p.layout)

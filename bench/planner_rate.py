@@ -31,7 +31,7 @@ from flexgait_bringup.optimize.rate_check import CADENCE_TOLERANCE, SPEED_TOLERA
 from flexgait_bringup.optimize.rate_check import mean_se as _mean_se, period_walk
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
-from flexgait_sim.delays import Pathways
+from flexgait_common.delays import Pathways
 
 
 def walk(job):

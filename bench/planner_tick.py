@@ -17,7 +17,7 @@ import numpy as np
 from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.verbs.walk import default_parameter_set
-from flexgait_sim.layout import LEFT
+from flexgait_common.layout import LEFT
 from flexgait_sim.mujoco_native import (MJ_COM_POS, MJ_FULL_M, MJ_INVERSE, MJ_JAC_SITE, MJ_KINEMATICS, MJ_MAKE_M, address,
                                         call_full_m, call_jac_site, call_model_data, function_table)
 

@@ -11,7 +11,7 @@ import pytest
 from flexgait_bringup.inprocess import InProcessRunner
 from flexgait_bringup.inprocess_record import InProcessRecorder
 from flexgait_bringup.recording import BagWriter
-from flexgait_sim.delays import Pathways
+from flexgait_common.delays import Pathways
 
 from conftest import TICK_S, Streams, first_difference, walking_parameters
 

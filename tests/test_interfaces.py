@@ -149,10 +149,14 @@ def test_colcon_lists_the_six_packages_with_their_dependencies():
     info = subprocess.run(["colcon", "info", "flexgait_bringup"], cwd=ROOT, capture_output=True, text=True, timeout=60)
     for dep in ("flexgait_msgs", "flexgait_common", "flexgait_sim", "flexgait_spinal", "flexgait_supraspinal"):
         assert dep in info.stdout
-    # the layered dependencies: spinal needs the plant's layout, the planner needs both
+    # the layered dependencies: every package needs the shared one, which needs none of them;
+    # spinal needs the body's muscle model, the planner both
     sup = subprocess.run(["colcon", "info", "flexgait_supraspinal"], cwd=ROOT, capture_output=True, text=True,
                          timeout=60).stdout
     assert "flexgait_spinal" in sup and "flexgait_sim" in sup and "flexgait_bringup" not in sup.split("dependencies")[1]
+    common = subprocess.run(["colcon", "info", "flexgait_common"], cwd=ROOT, capture_output=True, text=True,
+                            timeout=60).stdout.split("dependencies")[1]
+    assert not any(p in common for p in ("flexgait_sim", "flexgait_spinal", "flexgait_supraspinal", "flexgait_bringup"))
 
 
 def test_a_plain_colcon_install_carries_every_data_file(tmp_path):

@@ -77,10 +77,10 @@ def slope_per_hour(samples: list[tuple[float, int]]) -> float | None:
 
 
 def stream_gaps(bag, tick_s: float) -> dict:
-    from flexgait_sim.layout import Layout
+    from flexgait_common.layout import Layout
     from flexgait_sim.params import load_model
     from flexgait_sim.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
-    from flexgait_sim.signals import AfferentLayout, DescendingLayout
+    from flexgait_common.signals import AfferentLayout, DescendingLayout
 
     lay = Layout.from_params(load_model())
     codecs = {"/afferent": AfferentCodec(AfferentLayout(lay), tick_s), "/efferent": StimulationCodec(lay, tick_s),
@@ -117,7 +117,7 @@ def main() -> int:
     from flexgait_bringup.parameter_set import ParameterSet
     from flexgait_bringup.recording import BagReader
     from flexgait_bringup.verbs.walk import default_parameter_set
-    from flexgait_sim.delays import Pathways
+    from flexgait_common.delays import Pathways
 
     out = pathlib.Path(args.out) if args.out else pathlib.Path(tempfile.mkdtemp(prefix="flexgait-soak-"))
     out.mkdir(parents=True, exist_ok=True)

@@ -24,8 +24,8 @@ import numpy as np
 
 from flexgait_common.atomics import load_acquire, padded_zeros, spin_wait, stamp, store_release, wait_for_tick
 from flexgait_common.compiled import kernel
+from flexgait_common.delays import copy_row, copy_rows
 from flexgait_common.packed_args import Pack, i64_1d
-from flexgait_sim.delays import copy_row, copy_rows
 from flexgait_sim.plant import (B_LAG, B_N, B_OWN, M_SIZE, SA_TRUNK_VEL, claim_shared, muscles_part_own,
                                 publish_shared)
 from flexgait_supraspinal.planner import tick_arrays

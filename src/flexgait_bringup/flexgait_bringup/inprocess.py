@@ -16,11 +16,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from flexgait_sim.delays import DelayLine, Pathways
+from flexgait_common.delays import DelayLine, Pathways
+from flexgait_common.layout import Layout
+from flexgait_common.signals import AfferentLayout
 from flexgait_sim.gait_measures import GaitMeasures
-from flexgait_sim.layout import Layout
 from flexgait_sim.params import ModelParams, load_model
-from flexgait_sim.signals import AfferentLayout
 from flexgait_sim.plant import Plant
 from flexgait_spinal.cord import SpinalCord
 from flexgait_supraspinal.gait_commands import GaitSchedule, ScheduledCommand, apply_tick

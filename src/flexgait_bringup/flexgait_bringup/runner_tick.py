@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from flexgait_common.compiled import kernel
+from flexgait_common.delays import gather_delayed, push_row
 from flexgait_common.packed_args import f64_1d, f64_2d, i64_1d
-from flexgait_sim.delays import gather_delayed, push_row
 from flexgait_sim.gait_measures import quiet_tick
 from flexgait_sim.plant import plant_tick, tick_shared
 from flexgait_spinal.cord import spinal_step

@@ -56,7 +56,7 @@ def warm() -> float:
             ps.planner = ps.planner.with_constants(minjerk_form=tb)
             InProcessRunner(ps).run(0.02)
     from flexgait_bringup.inprocess import two_thread_refusal, usable_cpus
-    from flexgait_sim.delays import Pathways
+    from flexgait_common.delays import Pathways
 
     # the two-thread loop's kernels (threads=2 is refused on one processor and on the shipped
     # table's one-tick spindle afferents: warmed on a table that allows it)

@@ -10,10 +10,10 @@ import pytest
 
 from flexgait_bringup import state_snapshot
 from flexgait_bringup.fused_loop import FusedLoop
-from flexgait_sim.delays import Pathways
-from flexgait_sim.plant import B_LAG, B_N, B_OWN
 from flexgait_bringup.inprocess import InProcessRunner, RunnerSnapshot, usable_cpus
 from flexgait_bringup.parameter_set import ParameterSet
+from flexgait_common.delays import Pathways
+from flexgait_sim.plant import B_LAG, B_N, B_OWN
 from flexgait_supraspinal.gait_commands import ScheduledCommand
 
 

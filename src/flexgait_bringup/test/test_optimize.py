@@ -470,7 +470,7 @@ def test_the_period_check_of_the_optimizer_records_its_verdict():
     # three walks (x 1 and two factors) at the periods the check takes for the set's period: at
     # the shipped one-tick period (no half of it exists) one, two and four ticks
     from flexgait_bringup.optimize.rate_check import check_periods_of
-    from flexgait_sim.delays import Pathways
+    from flexgait_common.delays import Pathways
 
     tick = Pathways.load().tick_s
     periods = check_periods_of(ParameterSet.load("self_selected"))
@@ -498,7 +498,7 @@ def test_the_rate_check_refuses_a_period_the_control_tick_cannot_run():
     # half a control tick: the planner would round it back to a tick. A set with a two-tick period
     # is checked at one, two and four ticks; asked for half a tick explicitly, the check refuses
     from flexgait_bringup.optimize.rate_check import check_periods_of
-    from flexgait_sim.delays import Pathways
+    from flexgait_common.delays import Pathways
 
     tick = Pathways.load().tick_s
     ps = ParameterSet.load("self_selected")

@@ -38,7 +38,7 @@ def body_state_msg(t0: float, period: float, qpos, qvel, act, grf, contact, para
     """One batched BodyState from per-sample rows."""
     from flexgait_msgs.msg import BodyState
 
-    from flexgait_sim.layout import Layout
+    from flexgait_common.layout import Layout
 
     m = BodyState()
     _stamp(m, t0)

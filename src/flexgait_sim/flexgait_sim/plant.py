@@ -23,18 +23,18 @@ import numpy as np
 
 from flexgait_common.atomics import compare_exchange, cycle_count, load_acquire, spin_wait, store_release
 from flexgait_common.compiled import kernel
+from flexgait_common.delays import DelayLine, Pathways
+from flexgait_common.layout import LEFT, RIGHT, Layout
 from flexgait_common.packed_args import SLOT, Pack, f64_1d, f64_2d, f64_3d, i32_1d, i64_1d, i64_2d
+from flexgait_common.signals import AfferentLayout
 
 from . import mjcf
 from .angles import AngleMap
 from .contact import CP_SIZE, contact_forces, contact_parameters
-from .delays import DelayLine, Pathways
-from .layout import LEFT, RIGHT, Layout
 from .mujoco_native import MJ_STEP1, MJ_STEP2, address, call_model_data, function_table, no_stage_timers
 from .muscles import (MuscleSet, initial_ce_length, integrate_muscles, integrate_muscles_range, joint_torques,
                       mtu_geometry, muscle_state_outputs, soft_limit_torques)
 from .params import ModelParams, load_model
-from .signals import AfferentLayout
 
 # indices into the sensor-address table SA
 SA_TRUNK_POS, SA_TRUNK_QUAT, SA_TRUNK_VEL, SA_TRUNK_ANGVEL, SA_COM, SA_COM_VEL = range(6)

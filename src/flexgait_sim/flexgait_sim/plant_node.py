@@ -22,9 +22,9 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from visualization_msgs.msg import MarkerArray
 
+from flexgait_common.delays import Pathways
 from flexgait_msgs.msg import BodyState, GaitEvent, GaitMetrics
 
-from .delays import Pathways
 from .gait_measures import GaitMeasures
 from .node_base import ModelNode, run_node
 from .params import load_model

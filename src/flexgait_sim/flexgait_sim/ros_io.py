@@ -12,9 +12,10 @@ import array
 import numpy as np
 from builtin_interfaces.msg import Time
 
+from flexgait_common.layout import Layout
+from flexgait_common.signals import AfferentLayout, DescendingLayout
+
 from .cdr import BatchCdr
-from .layout import Layout
-from .signals import AfferentLayout, DescendingLayout
 
 TOPICS = {
     "clock": "/clock", "afferent": "/afferent", "efferent": "/efferent", "descending": "/descending",

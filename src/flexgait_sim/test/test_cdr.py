@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 
+from flexgait_common.signals import DescendingLayout
 from flexgait_sim.cdr import CdrReader, CdrWriter
 from flexgait_sim.params import load_model
 from flexgait_sim.plant import Plant
 from flexgait_sim.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
-from flexgait_sim.signals import DescendingLayout
 
 
 @pytest.fixture(scope="module")

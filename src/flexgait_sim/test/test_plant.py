@@ -5,9 +5,9 @@ import mujoco
 import numpy as np
 import pytest
 
+from flexgait_common.layout import Layout
 from flexgait_sim import mjcf
 from flexgait_sim.angles import AngleMap
-from flexgait_sim.layout import Layout
 from flexgait_sim.params import ModelFileError, load_model
 from flexgait_sim.plant import Plant
 from flexgait_sim.standing import load_pattern, reset_standing, standing_posture, standing_time

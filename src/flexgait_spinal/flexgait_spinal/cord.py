@@ -8,7 +8,7 @@
     stim = cord.step(tick)                 # stimulation (22,) generated at `tick`
     cord.ready_until()                     # last tick step() can compute from the inputs pushed
 
-Timing. The cord owns its input delay lines (flexgait_sim.delays.DelayLine): step(t) reads
+Timing. The cord owns its input delay lines (flexgait_common.delays.DelayLine): step(t) reads
 afferent channel c as generated at t - d_c (d from the pathway table: muscle signals by their
 muscle's joint group, joint signals by joint, trunk signals the trunk delay) and the descending
 command as generated at t - d_desc. Stance or swing of a leg is the `phase` field of that
@@ -34,12 +34,12 @@ import pathlib
 import numpy as np
 
 from flexgait_common.compiled import kernel
+from flexgait_common.delays import DelayError, DelayLine, Pathways, gather_delayed
+from flexgait_common.layout import LEGS, Layout, Named
 from flexgait_common.packed_args import Pack, f64_1d, f64_2d, f64_3d, i64_1d, i64_2d
-from flexgait_sim.delays import DelayError, DelayLine, Pathways, gather_delayed
-from flexgait_sim.layout import LEGS, Layout, Named
+from flexgait_common.signals import AfferentLayout, DescendingLayout
 from flexgait_sim.muscles import C_EPS, F_MAX, L_OPT, L_SLACK, MuscleSet, mtu_geometry, tendon_force_norm
 from flexgait_sim.params import ModelParams, load_model
-from flexgait_sim.signals import AfferentLayout, DescendingLayout
 
 from .compliant_hip import compliant_hip, leg_torque, leg_torque_normalized
 from .compliant_leg import compliant_leg, compliant_leg_lateral
@@ -417,10 +417,10 @@ class SpinalCord:
         d = np.asarray(initial_descending, dtype=float)
         if a.shape != (self.afferent_layout.size,):
             raise ValueError(f"initial_afferent: expected an afferent sample of {self.afferent_layout.size} values "
-                             f"(flexgait_sim.signals.AfferentLayout), got shape {a.shape}")
+                             f"(flexgait_common.signals.AfferentLayout), got shape {a.shape}")
         if d.shape != (self.descending_layout.size,):
             raise ValueError(f"initial_descending: expected a descending command of {self.descending_layout.size} "
-                             f"values (flexgait_sim.signals.DescendingLayout), got shape {d.shape}")
+                             f"values (flexgait_common.signals.DescendingLayout), got shape {d.shape}")
         self._check_phase(d[self.descending_layout.phase], "initial_descending")
         self._aff.initial[:] = a
         self._desc.initial[:] = d

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from flexgait_sim.delays import Pathways
+from flexgait_common.delays import Pathways
 from flexgait_sim.node_base import ModelNode, run_node
 from flexgait_sim.params import load_model
 from flexgait_sim.qos import DATA_QOS, LATCHED_QOS

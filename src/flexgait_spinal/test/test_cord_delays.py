@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from flexgait_sim.delays import DelayError
+from flexgait_common.delays import DelayError
 from flexgait_spinal.cord import R_CL, R_FMCH, R_LAT, R_PKO, R_STR
 
 LOOP_S = {"hip": 0.0025, "knee": 0.005, "ankle": 0.010}     # force feedback, sensor to muscle

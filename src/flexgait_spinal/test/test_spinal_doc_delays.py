@@ -2,7 +2,7 @@
 import pathlib
 import re
 
-from flexgait_sim.delays import Pathways
+from flexgait_common.delays import Pathways
 
 DOC = pathlib.Path(__file__).resolve().parents[3] / "docs" / "SPINAL.md"
 

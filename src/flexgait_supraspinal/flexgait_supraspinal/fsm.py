@@ -14,8 +14,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from flexgait_common.compiled import kernel
-from flexgait_sim.layout import LEFT, RIGHT
-from flexgait_sim.signals import DescendingLayout
+from flexgait_common.layout import LEFT, RIGHT
+from flexgait_common.signals import DescendingLayout
 
 S0, S1, S2, S3 = 0, 1, 2, 3
 STATE_NAMES = ("early swing right", "late swing right", "early swing left", "late swing left")

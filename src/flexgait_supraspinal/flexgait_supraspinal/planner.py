@@ -29,14 +29,14 @@ import numpy as np
 
 from flexgait_common.atomics import padded_zeros
 from flexgait_common.compiled import kernel
+from flexgait_common.delays import DelayLine, Pathways, gather_delayed
+from flexgait_common.layout import LEFT, RIGHT, Layout
 from flexgait_common.packed_args import SLOT, Pack, f64_1d, f64_2d, i32_1d, i64_1d
-from flexgait_sim.delays import DelayLine, Pathways, gather_delayed
-from flexgait_sim.layout import LEFT, RIGHT, Layout
+from flexgait_common.signals import AfferentLayout, DescendingLayout
 from flexgait_sim.mujoco_native import (MJ_COM_POS, MJ_FULL_M, MJ_INVERSE, MJ_JAC_SITE, MJ_KINEMATICS, MJ_MAKE_M, address,
                                         call_full_m, call_jac_site, call_model_data, function_table)
 from flexgait_sim.muscles import C_ECC, C_K, C_N, C_RES, C_W, MuscleSet, force_length, force_velocity
 from flexgait_sim.params import ModelParams, load_model
-from flexgait_sim.signals import AfferentLayout, DescendingLayout
 from flexgait_spinal.parameters import SpinalParameters
 from flexgait_spinal.stretch_reflex import threshold_from_stimulation
 

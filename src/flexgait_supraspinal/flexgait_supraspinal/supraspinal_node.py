@@ -23,7 +23,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from flexgait_msgs.msg import ActiveGait, GaitCommand, GaitCommandStatus, GaitSwitch
 
-from flexgait_sim.delays import Pathways
+from flexgait_common.delays import Pathways
 from flexgait_sim.node_base import ModelNode, run_node
 from flexgait_sim.params import load_model
 from flexgait_sim.qos import COMMAND_QOS, DATA_QOS, LATCHED_QOS, STATUS_QOS

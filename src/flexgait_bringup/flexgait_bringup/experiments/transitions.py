@@ -106,7 +106,7 @@ def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> list[dict]
     """One path through the ROS 2 node graph, recorded to ``folder/bags/path<k>``: its rows."""
     import shutil
 
-    from flexgait_sim.delays import Pathways
+    from flexgait_common.delays import Pathways
     from flexgait_sim.gait_measures import GaitMeasures, StepRecord
 
     from ..graph import GraphLauncher

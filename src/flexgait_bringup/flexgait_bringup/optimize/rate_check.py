@@ -112,7 +112,7 @@ def check_periods_of(ps, periods_s=None) -> list[float]:
     period (one and two, and four, where the period is one control tick already and has no half).
     ValueError naming the period if one is not a whole number of control ticks: the planner
     would round it silently, and a "halved" one-tick period would be the default again."""
-    from flexgait_sim.delays import Pathways
+    from flexgait_common.delays import Pathways
 
     default = float(ps.planner.constants["planner_period_s"])
     tick_s = Pathways.load().tick_s

@@ -1,4 +1,4 @@
-"""``flexgait delays``: the conduction-delay table of every pathway (config/pathways.yaml)."""
+"""``flexgait delays``: the conduction-delay table of every pathway (flexgait_common/config/pathways.yaml)."""
 from __future__ import annotations
 
 import json
@@ -11,7 +11,7 @@ def add_arguments(p) -> None:
 
 
 def main(args) -> int:
-    from flexgait_sim.delays import Pathways
+    from flexgait_common.delays import Pathways
 
     pw = Pathways.load(args.file)
     if args.json:

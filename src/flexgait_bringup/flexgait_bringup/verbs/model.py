@@ -10,7 +10,7 @@ def add_arguments(p) -> None:
 
 def main(args) -> int:
     from flexgait_sim import mjcf
-    from flexgait_sim.layout import Layout
+    from flexgait_common.layout import Layout
     from flexgait_sim.params import ModelFileError, load_model
 
     try:

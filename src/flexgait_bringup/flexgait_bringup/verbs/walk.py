@@ -86,7 +86,7 @@ def main(args) -> int:
 
         if usable_cpus() < 2:
             return _fail(f"--threads 2 needs two processors; this process may use {usable_cpus()}")
-        from flexgait_sim.delays import Pathways
+        from flexgait_common.delays import Pathways
 
         from ..inprocess import two_thread_refusal
 

@@ -97,7 +97,7 @@ def fig_joint_angles(run, path: Path, kin: Kinematics | None = None) -> Path:
 
 def fig_activations(run, path: Path) -> Path:
     """Muscle activations over the gait cycle, one panel per muscle type, mean +- SD per leg."""
-    from flexgait_sim.layout import Layout
+    from flexgait_common.layout import Layout
 
     lay = Layout.from_params(run.params)
     act = run.body.activation

@@ -242,7 +242,7 @@ def load_run(bag) -> Run:
     body = _body_timeline(body_msgs, where)
     run_warnings: list[str] = []
     params = model_from_manifest(manifest, body.qpos.shape[1], body.model_digest, run_warnings, where)
-    from flexgait_sim.layout import Layout
+    from flexgait_common.layout import Layout
     layout = Layout.from_params(params)
     if body.activation.shape[1] not in (0, layout.n_muscles):
         raise VisualError(f"{where}: /body_state carries {body.activation.shape[1]} activations per sample, the "

@@ -69,7 +69,7 @@ def _neutral_arm(ms: MuscleSet, i: int, k: int, phi: float) -> float:
 
 def muscle_paths(p, model: mujoco.MjModel) -> list[MusclePath]:
     """Path points of every muscle (channel order) on the segments of ``model``."""
-    from flexgait_sim.layout import Layout
+    from flexgait_common.layout import Layout
 
     ms = MuscleSet(p)
     layout = Layout.from_params(p)
@@ -124,7 +124,7 @@ class Decorator:
     def __init__(self, p, model: mujoco.MjModel):
         self.model = model
         self.paths = muscle_paths(p, model)
-        from flexgait_sim.layout import Layout
+        from flexgait_common.layout import Layout
         self.muscle_index = {n: i for i, n in enumerate(Layout.from_params(p).muscles)}
         self.radius = float(p.section("contact")["sphere_radius_m"])
         self.spheres = []

@@ -76,7 +76,7 @@ class Kinematics:
 
         from flexgait_sim import mjcf
         from flexgait_sim.angles import AngleMap
-        from flexgait_sim.layout import Layout
+        from flexgait_common.layout import Layout
 
         self.model = mjcf.build_model(params)
         self.data = mujoco.MjData(self.model)

@@ -12,8 +12,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .params import ModelParams
-
 LEGS = ("l", "r")
 LEFT, RIGHT = 0, 1
 
@@ -26,7 +24,9 @@ class Layout:
     joint_types: tuple[str, ...]     # hip_flex, hip_abd, knee, ankle
 
     @classmethod
-    def from_params(cls, p: ModelParams) -> "Layout":
+    def from_params(cls, p) -> "Layout":
+        """The layout a model parameter file declares (``p``: flexgait_sim.params.ModelParams; read
+        by its names only, so that this shared package does not depend on the body's)."""
         return cls(muscles=tuple(p.muscle_names), joints=tuple(p.joint_names),
                    muscle_types=tuple(m.name for m in p.muscles), joint_types=tuple(j.name for j in p.joints))
 

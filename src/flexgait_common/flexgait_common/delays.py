@@ -16,8 +16,7 @@ from importlib import resources
 import numpy as np
 import yaml
 
-from flexgait_common.compiled import kernel
-
+from .compiled import kernel
 from .layout import Layout
 from .signals import AfferentLayout
 
@@ -141,7 +140,7 @@ class DelayLine:
 
 # ----------------------------------------------------------------------------- pathway table
 def pathways_path() -> pathlib.Path:
-    return pathlib.Path(str(resources.files("flexgait_sim") / "config" / "pathways.yaml"))
+    return pathlib.Path(str(resources.files("flexgait_common") / "config" / "pathways.yaml"))
 
 
 @dataclass

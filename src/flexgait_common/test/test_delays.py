@@ -1,4 +1,4 @@
-"""The delay lines (flexgait_sim.delays) against a plain record of everything pushed.
+"""The delay lines (flexgait_common.delays) against a plain record of everything pushed.
 
 A sample stamped t takes effect at the receiver at exactly t + delay: reading tick t gives channel
 c as pushed for t - d_c, the initial value before tick 0, and an error where that sample has not
@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from flexgait_sim.delays import DelayError, DelayLine, Pathways, gather_delayed
+from flexgait_common.delays import DelayError, DelayLine, Pathways, gather_delayed
 
 
 def expected_read(pushed: dict, newest: int, capacity: int, delays, initial, tick: int):
@@ -87,9 +87,9 @@ def test_every_named_delay_can_be_set_by_its_name_and_nothing_else_changes():
 
 
 def test_a_group_delay_reaches_the_afferent_channels_of_that_group_only():
-    from flexgait_sim.layout import Layout
+    from flexgait_common.layout import Layout
     from flexgait_sim.params import load_model
-    from flexgait_sim.signals import AfferentLayout
+    from flexgait_common.signals import AfferentLayout
 
     al = AfferentLayout(Layout.from_params(load_model("human_3d")))
     pw = Pathways.load()
