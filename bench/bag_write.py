@@ -127,13 +127,14 @@ def main() -> None:
 
     from rclpy.serialization import serialize_message
 
-    from flexgait_bringup.recording.cdr import cdr_length
+    from flexgait_bringup.recording.definitions import message_class
+    from flexgait_common.cdr import cdr_length
 
     objs = make_messages(args.seconds, args.batch)
     cdr = []
     for topic, log, m in objs:
         raw = serialize_message(m)
-        cdr.append((topic, log, raw[:cdr_length(raw, TYPES[topic])]))
+        cdr.append((topic, log, raw[:cdr_length(raw, TYPES[topic], message_class)]))
     payload = sum(len(d) for _, _, d in cdr)
     n = len(cdr)
     print(f"{n} messages, {payload / 1e6:.1f} MB of CDR ({payload / n:.0f} B/message), "

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """What one message costs the graph: encoding and decoding a signal batch (through rclpy's
-message objects and through flexgait_sim.cdr), and publishing and receiving its bytes between
+message objects and through flexgait_common.cdr), and publishing and receiving its bytes between
 processes with 0 to 3 subscribers.
 
   codecs      CPU us per batch of 3 ticks (the graph's batch), per message type

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from flexgait_common.cdr import cdr_header_stamp_ns
 from flexgait_sim.plant_messages import PlantMessages
-from flexgait_sim.ros_io import (LATCHED_TOPICS, TOPIC_TYPES, TOPICS, DescendingCodec, StimulationCodec,
-                                 cdr_header_stamp_ns, stamp_of_tick)
+from flexgait_sim.ros_io import LATCHED_TOPICS, TOPIC_TYPES, TOPICS, DescendingCodec, StimulationCodec, stamp_of_tick
 
 from .recording import BagWriter
 

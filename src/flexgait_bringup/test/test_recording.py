@@ -19,7 +19,7 @@ import pytest
 import yaml
 
 from flexgait_bringup.recording import BagError, BagReader, BagWriter, definitions, time_to_ns
-from flexgait_bringup.recording.cdr import cdr_length
+from flexgait_common.cdr import cdr_length
 
 # ------------------------------------------------------------------------------------ helpers
 _INT_RANGES = {"int8": 100, "uint8": 200, "int16": 1000, "uint16": 1000, "int32": 10 ** 6,
@@ -177,7 +177,7 @@ def test_cdr_length_of_an_empty_joint_state():
     # 4 (encapsulation) + header: sec 4 + nanosec 4 + frame_id (len 4 + NUL 1) = 13, aligned to
     # 16 for the name count; four empty sequences are 4-byte counts each (no element alignment
     # when empty): 16 + 16 = 32 -> 36 bytes
-    assert cdr_length(raw, "sensor_msgs/msg/JointState") == 36
+    assert cdr_length(raw, "sensor_msgs/msg/JointState", definitions.message_class) == 36
     assert len(raw) >= 36
 
 
@@ -188,11 +188,11 @@ def test_cdr_length_with_bounded_strings_and_sequences():
 
     # SolidPrimitive: type uint8 (1) -> 1; dimensions float64[<=3], empty: aligned count -> 8;
     # polygon.points, empty: count -> 12; plus the 4-byte header = 16
-    assert cdr_length(serialize_message(SolidPrimitive()), "shape_msgs/msg/SolidPrimitive") == 16
+    assert cdr_length(serialize_message(SolidPrimitive()), "shape_msgs/msg/SolidPrimitive", definitions.message_class) == 16
     # string<=256 'a': 4 + 2 -> 6; 'b': aligned to 8, 4 + 2 -> 14; two empty sequences: aligned
     # to 16, 4 + 4 -> 24; plus the header = 28
     raw = serialize_message(NodeEntitiesInfo(node_namespace="a", node_name="b"))
-    assert cdr_length(raw, "rmw_dds_common/msg/NodeEntitiesInfo") == 28
+    assert cdr_length(raw, "rmw_dds_common/msg/NodeEntitiesInfo", definitions.message_class) == 28
 
 
 def test_time_to_ns():

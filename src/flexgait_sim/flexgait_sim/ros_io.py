@@ -12,10 +12,9 @@ import array
 import numpy as np
 from builtin_interfaces.msg import Time
 
+from flexgait_common.cdr import BatchCdr
 from flexgait_common.layout import Layout
 from flexgait_common.signals import AfferentLayout, DescendingLayout
-
-from .cdr import BatchCdr
 
 TOPICS = {
     "clock": "/clock", "afferent": "/afferent", "efferent": "/efferent", "descending": "/descending",
@@ -51,7 +50,7 @@ def _to_array(values: np.ndarray, typecode: str = "d") -> array.array:
 
 class _BatchCodec:
     """What the three signal codecs share: ``encode``/``decode`` through their ``cdr``
-    (flexgait_sim.cdr.BatchCdr), the bytes the nodes publish and take from raw subscriptions."""
+    (flexgait_common.cdr.BatchCdr), the bytes the nodes publish and take from raw subscriptions."""
 
     cdr: BatchCdr
 
@@ -206,13 +205,3 @@ LATCHED_TOPICS = {TOPICS["afferent"] + "/initial", TOPICS["descending"] + "/init
 # topics whose header stamp is simulated time (log time = stamp); the others are logged at the
 # latest /clock time (the command's stamp is the sender's, the heartbeat's wall time)
 SIM_STAMPED = set(TOPIC_TYPES) - {TOPICS["markers"], TOPICS["gait_command"], TOPICS["heartbeat"]}
-
-
-def cdr_header_stamp_ns(data: bytes) -> int:
-    """The stamp at the start of a CDR message whose first field is a Header or a Time:
-    4 bytes of encapsulation, then int32 sec, uint32 nanosec (little endian in Fast DDS)."""
-    import struct
-
-    little = data[1] == 1
-    sec, nsec = struct.unpack_from("<iI" if little else ">iI", data, 4)
-    return sec * 1_000_000_000 + nsec

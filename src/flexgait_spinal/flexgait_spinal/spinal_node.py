@@ -65,7 +65,7 @@ class SpinalNode(ModelNode):
         self.next_tick = 0
         self.pub = self.create_publisher(self.stim.msg_type, TOPICS["efferent"], DATA_QOS)
         self.require_subscribers(self.pub, 1)       # the plant
-        # raw: the signal batches arrive as CDR bytes and are read with numpy (flexgait_sim.cdr)
+        # raw: the signal batches arrive as CDR bytes and are read with numpy (flexgait_common.cdr)
         self.create_subscription(self.aff.msg_type, TOPICS["afferent"] + "/initial", self._on_aff0, LATCHED_QOS, raw=True)
         self.create_subscription(self.desc.msg_type, TOPICS["descending"] + "/initial", self._on_desc0, LATCHED_QOS,
                                  raw=True)

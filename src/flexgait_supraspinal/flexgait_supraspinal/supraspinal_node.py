@@ -89,7 +89,7 @@ class SupraspinalNode(ModelNode):
         self.pub_status = self.create_publisher(GaitCommandStatus, TOPICS["gait_status"], STATUS_QOS)
         self.pub_active = self.create_publisher(ActiveGait, TOPICS["gait_active"], LATCHED_QOS)
         self.pub_switch = self.create_publisher(GaitSwitch, SWITCH_TOPIC, SWITCH_QOS)
-        # raw: the signal batches arrive as CDR bytes and are read with numpy (flexgait_sim.cdr)
+        # raw: the signal batches arrive as CDR bytes and are read with numpy (flexgait_common.cdr)
         self.create_subscription(self.aff.msg_type, TOPICS["afferent"] + "/initial", self._on_aff0, LATCHED_QOS, raw=True)
         self.create_subscription(self.aff.msg_type, TOPICS["afferent"], self._on_aff, DATA_QOS, raw=True)
         self.create_subscription(GaitCommand, TOPICS["gait_command"], self._on_command, COMMAND_QOS)

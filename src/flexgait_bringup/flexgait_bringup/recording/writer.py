@@ -43,8 +43,9 @@ from mcap.opcode import Opcode
 from mcap.records import (Channel, ChunkIndex, DataEnd, Footer, Header, Metadata, MetadataIndex,
                           Schema, Statistics, SummaryOffset)
 
+from flexgait_common.cdr import UnsupportedType, cdr_length
+
 from . import definitions, rosbag2_meta
-from .cdr import UnsupportedType, cdr_length
 from .mcap_format import (MAGIC, MESSAGE_FIXED, MESSAGE_HEAD, PROFILE, TAIL, chunk_record, encode,
                           message_index_record)
 
@@ -325,9 +326,9 @@ class BagWriter:
         from rclpy.serialization import serialize_message
         raw = serialize_message(data)
         try:
-            # serialize_message pads to an estimated size with uninitialized bytes (see cdr.py);
+            # serialize_message pads to an estimated size with uninitialized bytes (see flexgait_common.cdr);
             # keep the data and zero-pad it to 4 bytes, as DDS delivers it to a subscription
-            n = cdr_length(raw, tname)
+            n = cdr_length(raw, tname, definitions.message_class)
         except UnsupportedType:
             return raw
         return raw[:n] + b"\0" * (-n % 4)

@@ -1,21 +1,37 @@
-"""Plain CDR (XCDR1, the encoding rmw_fastrtps uses for ROS 2 messages) for the batched signal
-messages, written and read with numpy instead of through rclpy's message objects.
+"""Plain CDR (XCDR1, the encoding rmw_fastrtps uses for ROS 2 messages), with struct and numpy:
+the project's one CDR module. No ROS import: the caller hands in what needs the message classes.
 
-Why: a node publishes about 330 batches a second per pathway; building an rclpy message, converting
-it to C and serializing it costs about 90 us for an AfferentSignals batch, and the reverse about
-85 us in every subscriber (measured on the 2-core machine, bench/message_cost.py). These writers
-produce the message that ``rclpy.serialization.serialize_message`` produces (test_cdr.py compares
-them), which the node publishes with ``Publisher.publish(bytes)``; subscribers take them with
-``raw=True``. Nothing changes on the wire: the ROS tools see the same typed topics.
+    CdrWriter, CdrReader    primitives in order (the reader takes either byte order)
+    BatchCdr                the batched signal messages, written and read through numpy templates
+    cdr_length              the exact length of any serialized message, walking its fields
+    cdr_header_stamp_ns     the stamp of a message whose first field is a Header or a Time
 
-Layout rules (OMG CDR, as Fast CDR implements them): after a 4-byte encapsulation header
-(0x00 0x01 = little endian plain CDR), every primitive is aligned to its own size relative to
-the end of that header; a string is a uint32 length including the terminating NUL, then the
-bytes; a sequence is a uint32 element count, then the elements (aligned to the element size when
-there is at least one).
+Why BatchCdr: a node publishes about 330 batches a second per pathway; building an rclpy message,
+converting it to C and serializing it costs about 90 us for an AfferentSignals batch, and the
+reverse about 85 us in every subscriber (measured on the 2-core machine, bench/message_cost.py).
+Its writers produce the message that ``rclpy.serialization.serialize_message`` produces
+(test_cdr.py compares them), which the node publishes with ``Publisher.publish(bytes)``;
+subscribers take them with ``raw=True``. Nothing changes on the wire: the ROS tools see the same
+typed topics.
+
+Why cdr_length: with rmw_fastrtps, ``serialize_message`` returns a buffer of the *estimated*
+serialized size, which for messages with empty sequences is larger than the data and ends in
+uninitialized memory (measured: an empty ``sensor_msgs/JointState`` gives 44 bytes, 36 of them
+data; an empty ``AfferentSignals`` 140 bytes, 96 of them data). What a subscription receives is the
+exact data. Strict readers (rosbags) reject the longer form, so the bag writer cuts serialized
+messages to the length cdr_length computes.
+
+Layout rules (OMG CDR, as Fast CDR implements them for ROS 2 Jazzy): after a 4-byte encapsulation
+header (0x00 0x01 = little endian plain CDR), every primitive of size n is aligned to n relative to
+the end of that header; a string is a uint32 length including the terminating NUL, then the bytes;
+a sequence is a uint32 element count, then the elements (aligned to the element size only when
+there is at least one); a fixed array is its elements; a nested message is its fields in order; a
+message without fields is one byte.
 """
 from __future__ import annotations
 
+import functools
+import re
 import struct
 from typing import NamedTuple
 
@@ -255,3 +271,116 @@ class BatchCdr:
             src = (rows + cols[None, :]).ravel()
             out[src] = (r.seq_f64 if kind == "f8" else r.seq_u8)(src.size, name)
         return int(k), out.reshape(n, self.size)
+
+
+def cdr_header_stamp_ns(data: bytes) -> int:
+    """The stamp at the start of a CDR message whose first field is a Header or a Time:
+    4 bytes of encapsulation, then int32 sec, uint32 nanosec (little endian in Fast DDS)."""
+    little = data[1] == 1
+    sec, nsec = struct.unpack_from("<iI" if little else ">iI", data, 4)
+    return sec * 1_000_000_000 + nsec
+
+
+# ----------------------------------------------------------------------------- message length
+_SIZES = {
+    "boolean": 1, "octet": 1, "char": 1, "int8": 1, "uint8": 1, "byte": 1,
+    "int16": 2, "uint16": 2, "int32": 4, "uint32": 4, "float": 4,
+    "int64": 8, "uint64": 8, "double": 8,
+}
+_U32 = struct.Struct("<I")
+_SEQ_RE = re.compile(r"^sequence<(.+?)(?:,\s*\d+)?>$")
+_ARRAY_RE = re.compile(r"^(.+)\[(\d+)\]$")
+
+
+class UnsupportedType(ValueError):
+    """A field type the length walker does not know (the data is then kept as serialized)."""
+
+
+def _align(pos: int, n: int) -> int:
+    return pos + (-pos % n)
+
+
+def _element(type_str: str, message_class):
+    """A function (buf, pos) -> pos that skips one value of ``type_str``."""
+    if type_str in _SIZES:
+        n = _SIZES[type_str]
+        return lambda buf, pos: _align(pos, n) + n
+    if type_str == "string" or type_str.startswith("string<"):  # rclpy spells bounded ones string<N>
+        def skip_string(buf, pos):
+            pos = _align(pos, 4)
+            return pos + 4 + _U32.unpack_from(buf, pos)[0]
+        return skip_string
+    if "/" in type_str:
+        return _struct(type_str, message_class)
+    raise UnsupportedType(f"CDR field type {type_str!r} is not supported")
+
+
+def _field(type_str: str, message_class):
+    m = _SEQ_RE.match(type_str)
+    if m:
+        inner = m.group(1)
+        if inner in _SIZES:
+            n = _SIZES[inner]
+
+            def skip_seq(buf, pos):
+                pos = _align(pos, 4)
+                count = _U32.unpack_from(buf, pos)[0]
+                pos += 4
+                return _align(pos, n) + count * n if count else pos
+            return skip_seq
+        elem = _element(inner, message_class)
+
+        def skip_seq_of(buf, pos):
+            pos = _align(pos, 4)
+            count = _U32.unpack_from(buf, pos)[0]
+            pos += 4
+            for _ in range(count):
+                pos = elem(buf, pos)
+            return pos
+        return skip_seq_of
+    m = _ARRAY_RE.match(type_str)
+    if m:
+        inner, count = m.group(1), int(m.group(2))
+        if inner in _SIZES:
+            n = _SIZES[inner]
+            return lambda buf, pos: _align(pos, n) + count * n
+        elem = _element(inner, message_class)
+
+        def skip_array(buf, pos):
+            for _ in range(count):
+                pos = elem(buf, pos)
+            return pos
+        return skip_array
+    return _element(type_str, message_class)
+
+
+@functools.lru_cache(maxsize=None)
+def _struct(type_name: str, message_class):
+    cls = message_class(type_name)
+    steps = [_field(t, message_class) for t in cls.get_fields_and_field_types().values()]
+    if not steps:
+        return lambda buf, pos: pos + 1  # rosidl's structure_needs_at_least_one_member
+
+    def skip_struct(buf, pos):
+        for step in steps:
+            pos = step(buf, pos)
+        return pos
+    return skip_struct
+
+
+def cdr_length(data: bytes, type_name: str, message_class) -> int:
+    """Bytes of ``data`` (CDR with its 4-byte header) that the message of ``type_name`` occupies.
+
+    ``message_class(type_name)`` gives the generated Python class of a message type, for the
+    field types of the message and of every message nested in it (the recorder passes
+    flexgait_bringup.recording.definitions.message_class). Raises UnsupportedType for field types
+    it does not know and ValueError when ``data`` is shorter than the message it should hold.
+    """
+    skip = _struct(type_name, message_class)
+    try:
+        end = 4 + skip(memoryview(data)[4:], 0)
+    except struct.error:
+        raise ValueError(f"CDR data of {type_name} ends early ({len(data)} bytes)") from None
+    if end > len(data):
+        raise ValueError(f"CDR data of {type_name} ends early ({len(data)} bytes, needs {end})")
+    return end

@@ -1,4 +1,4 @@
-"""The numpy CDR codecs of the signal batches (flexgait_sim.cdr) against rclpy's own serializer.
+"""The numpy CDR codecs of the signal batches (flexgait_common.cdr) against rclpy's own serializer.
 
 rclpy's serializer is the independent reference here: the nodes publish our bytes, so a ROS tool
 (ros2 topic echo, rosbag2, the recorder) must read them as the message that ``to_msg`` builds, and
@@ -9,19 +9,20 @@ import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 
-from flexgait_common.signals import DescendingLayout
-from flexgait_sim.cdr import CdrReader, CdrWriter
+from flexgait_common.cdr import CdrReader, CdrWriter
+from flexgait_common.layout import Layout
+from flexgait_common.signals import AfferentLayout, DescendingLayout
 from flexgait_sim.params import load_model
-from flexgait_sim.plant import Plant
 from flexgait_sim.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
 
 
 @pytest.fixture(scope="module")
 def codecs():
-    plant = Plant(load_model("human_3d"))
-    return {"afferent": (AfferentCodec(plant.afferent_layout, 0.001), plant.afferent_layout.size),
-            "efferent": (StimulationCodec(plant.layout, 0.001), plant.layout.n_muscles),
-            "descending": (DescendingCodec(DescendingLayout(plant.layout), 0.001), DescendingLayout(plant.layout).size)}
+    layout = Layout.from_params(load_model("human_3d"))
+    al, dl = AfferentLayout(layout), DescendingLayout(layout)
+    return {"afferent": (AfferentCodec(al, 0.001), al.size),
+            "efferent": (StimulationCodec(layout, 0.001), layout.n_muscles),
+            "descending": (DescendingCodec(dl, 0.001), dl.size)}
 
 
 def _batch(codec, size, n, rng):
@@ -63,7 +64,7 @@ def test_a_receiver_reads_our_shape_through_the_template(codecs):
     # a receiver has never encoded (so never built a template for) the batch size it receives:
     # the first message makes the template, and messages of our shape then take the template path
     # (the field-by-field reader is not called), with the same samples
-    from flexgait_sim.cdr import CdrReader as Reader
+    from flexgait_common.cdr import CdrReader as Reader
 
     codec, size = codecs["afferent"]
     fresh = type(codec)(codec.al, 0.001)
