@@ -27,7 +27,7 @@ def codecs():
 
     from flexgait_sim.params import load_model
     from flexgait_sim.plant import Plant
-    from flexgait_sim.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
+    from flexgait_common.ros.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
     from flexgait_common.signals import DescendingLayout
 
     p = Plant(load_model("human_3d"))
@@ -57,7 +57,7 @@ def role_sub(seconds: float):
     from rclpy.node import Node
 
     from flexgait_msgs.msg import AfferentSignals
-    from flexgait_sim.qos import DATA_QOS
+    from flexgait_common.ros.qos import DATA_QOS
 
     rclpy.init()
     n = Node(f"cost_sub_{os.getpid()}")
@@ -83,7 +83,7 @@ def role_pub(n_sub: int):
     from rclpy.node import Node
 
     from flexgait_msgs.msg import AfferentSignals
-    from flexgait_sim.qos import DATA_QOS
+    from flexgait_common.ros.qos import DATA_QOS
 
     rclpy.init()
     n = Node(f"cost_pub_{os.getpid()}")

@@ -20,9 +20,9 @@ from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.recording import BagReader
 from flexgait_common.delays import Pathways
 from flexgait_common.layout import Layout
+from flexgait_common.ros.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
 from flexgait_common.signals import AfferentLayout, DescendingLayout
 from flexgait_sim.params import load_model
-from flexgait_sim.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
 
 TICK_S = Pathways.load().tick_s     # the control tick of the shipped delay table
 

@@ -63,8 +63,8 @@ def test_generated_hostile_commands_are_all_answered_and_the_walker_walks_on(gra
 
     import rclpy
     from flexgait_msgs.msg import GaitCommand, GaitCommandStatus
-    from flexgait_sim.qos import COMMAND_QOS, STATUS_QOS
-    from flexgait_sim.ros_io import TOPICS
+    from flexgait_common.ros.qos import COMMAND_QOS, STATUS_QOS
+    from flexgait_common.topics import TOPICS
 
     ctx = rclpy.Context()
     rclpy.init(context=ctx)

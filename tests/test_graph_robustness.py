@@ -23,8 +23,8 @@ FUZZ = r'''
 import math, sys, time, json, random
 import rclpy
 from flexgait_msgs.msg import GaitCommand, GaitCommandStatus, ActiveGait
-from flexgait_sim.qos import COMMAND_QOS, STATUS_QOS, LATCHED_QOS
-from flexgait_sim.ros_io import TOPICS
+from flexgait_common.ros.qos import COMMAND_QOS, LATCHED_QOS, STATUS_QOS
+from flexgait_common.topics import TOPICS
 rng = random.Random(7)
 # invalid for every target: not finite, not positive, or far beyond any human gait
 bad_targets = [float("nan"), float("inf"), -float("inf"), -5.0, 0.0, -1e-9, 1e9, 1e300, 3000.0]

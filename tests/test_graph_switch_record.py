@@ -74,7 +74,7 @@ def test_a_start_up_schedule_longer_than_the_topic_keeps_is_refused_before_any_n
     from flexgait_bringup.graph import GraphLauncher
     from flexgait_bringup.parameter_set import ParameterSet
     from flexgait_bringup.verbs.walk import default_parameter_set
-    from flexgait_sim.qos import COMMAND_DEPTH
+    from flexgait_common.topics import COMMAND_DEPTH
 
     ps = ParameterSet.load(default_parameter_set())
     lib = ps.gait_library()

@@ -118,14 +118,21 @@ def _imports(path: pathlib.Path) -> set[str]:
     return out
 
 
-# the node shells and their shared ROS-side helpers may import rclpy; nothing else in these packages
-NODE_SHELLS = {"plant_node.py", "spinal_node.py", "supraspinal_node.py", "node_base.py", "qos.py"}
+# the node shells (``*_node.py``) and flexgait_common.ros, the ROS side they share, may import
+# rclpy; nothing else in these packages
+ROS_PART = {"flexgait_common": "ros"}
 
 
-@pytest.mark.parametrize("pkg", ["flexgait_sim", "flexgait_spinal", "flexgait_supraspinal"])
-def test_model_cores_never_import_rclpy(pkg):
+def _cores(pkg: str) -> tuple[pathlib.Path, list[pathlib.Path]]:
     src = ROOT / "src" / pkg / pkg
-    cores = [f for f in src.rglob("*.py") if f.name not in NODE_SHELLS]
+    ros = ROS_PART.get(pkg)
+    return src, [f for f in src.rglob("*.py") if not f.name.endswith("_node.py")
+                 and (ros is None or f.relative_to(src).parts[0] != ros)]
+
+
+@pytest.mark.parametrize("pkg", ["flexgait_common", "flexgait_sim", "flexgait_spinal", "flexgait_supraspinal"])
+def test_model_cores_never_import_rclpy(pkg):
+    src, cores = _cores(pkg)
     assert len(cores) >= 5
     offenders = [str(f.relative_to(ROOT)) for f in cores if "rclpy" in _imports(f)]
     assert not offenders, f"core modules import rclpy: {offenders}"
@@ -137,6 +144,24 @@ def test_model_cores_never_import_rclpy(pkg):
     out = subprocess.run(["python", "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.strip().splitlines()[-1] == "False"
+
+
+def test_the_shared_package_keeps_its_ros_part_apart_and_needs_no_other_package():
+    _, cores = _cores("flexgait_common")
+    others = {"flexgait_sim", "flexgait_spinal", "flexgait_supraspinal", "flexgait_bringup"}
+    offenders = []
+    for f in cores:
+        for node in ast.walk(ast.parse(f.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                names = [("." * node.level) + (node.module or "")] + [("." * node.level) + a.name for a in node.names]
+            elif isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            else:
+                continue
+            if any(n in (".ros", "flexgait_common.ros") or n.startswith((".ros.", "flexgait_common.ros."))
+                   or n.split(".")[0] in others for n in names):
+                offenders.append(f"{f.relative_to(ROOT)}:{node.lineno}")
+    assert not offenders, f"ROS-free modules of flexgait_common import its ROS part or another package: {offenders}"
 
 
 def test_colcon_lists_the_six_packages_with_their_dependencies():

@@ -20,8 +20,8 @@ def test_plant_node_publishes_its_topics_at_the_declared_rates(tmp_path):
     from visualization_msgs.msg import MarkerArray
 
     from flexgait_msgs.msg import AfferentSignals, BodyState
-    from flexgait_sim.qos import DATA_QOS, HEARTBEAT_QOS
-    from flexgait_sim.ros_io import TOPICS
+    from flexgait_common.ros.qos import DATA_QOS, HEARTBEAT_QOS
+    from flexgait_common.topics import TOPICS
 
     duration = 1.0
     # standalone: no spinal cord; the body holds a constant stimulation and falls. Declared rates:

@@ -79,7 +79,7 @@ def slope_per_hour(samples: list[tuple[float, int]]) -> float | None:
 def stream_gaps(bag, tick_s: float) -> dict:
     from flexgait_common.layout import Layout
     from flexgait_sim.params import load_model
-    from flexgait_sim.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
+    from flexgait_common.ros.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
     from flexgait_common.signals import AfferentLayout, DescendingLayout
 
     lay = Layout.from_params(load_model())

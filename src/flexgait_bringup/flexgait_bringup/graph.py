@@ -36,7 +36,7 @@ import threading
 import time
 from dataclasses import dataclass, field
 
-from flexgait_sim.shm_hygiene import remove_stale_segments
+from flexgait_common.ros.shm_hygiene import remove_stale_segments
 
 from .parameter_set import ParameterSet
 from .warmup import ensure_warm
@@ -271,7 +271,7 @@ class GraphLauncher:
         so that simulated time starts only when each has been answered: an apply time is never
         passed before its command arrives, whatever discovery takes (on a loaded CI machine a
         burst sent after start arrived 3.2 s of a fast run's simulated time late)."""
-        from flexgait_sim.qos import COMMAND_DEPTH
+        from flexgait_common.topics import COMMAND_DEPTH
 
         self._startup_schedule = list(schedule or [])
         if len(self._startup_schedule) > COMMAND_DEPTH:
@@ -340,8 +340,8 @@ class GraphLauncher:
         import rclpy
 
         from flexgait_msgs.msg import GaitCommand
-        from flexgait_sim.qos import COMMAND_QOS
-        from flexgait_sim.ros_io import TOPICS
+        from flexgait_common.ros.qos import COMMAND_QOS
+        from flexgait_common.topics import TOPICS
         from flexgait_supraspinal.gait_commands import schedule_messages
 
         if not rclpy.ok():

@@ -6,8 +6,9 @@ from __future__ import annotations
 import numpy as np
 
 from flexgait_common.cdr import cdr_header_stamp_ns
+from flexgait_common.ros.ros_io import DescendingCodec, StimulationCodec, stamp_of_tick
+from flexgait_common.topics import LATCHED_TOPICS, TOPIC_TYPES, TOPICS
 from flexgait_sim.plant_messages import PlantMessages
-from flexgait_sim.ros_io import LATCHED_TOPICS, TOPIC_TYPES, TOPICS, DescendingCodec, StimulationCodec, stamp_of_tick
 
 from .recording import BagWriter
 

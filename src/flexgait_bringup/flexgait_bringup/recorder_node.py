@@ -17,10 +17,9 @@ import time
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from flexgait_common.cdr import cdr_header_stamp_ns
-from flexgait_sim.node_base import ModelNode, run_node
-from flexgait_sim.qos import qos_for
-from flexgait_sim.ros_io import LATCHED_TOPICS, SIM_STAMPED, TOPIC_TYPES, TOPICS
-
+from flexgait_common.ros.node_base import ModelNode, run_node
+from flexgait_common.ros.qos import qos_for
+from flexgait_common.topics import LATCHED_TOPICS, SIM_STAMPED, TOPIC_TYPES, TOPICS
 from flexgait_supraspinal.switch_record import SWITCH_DEPTH, SWITCH_TOPIC, SWITCH_TYPE
 
 from .recording import BagWriter

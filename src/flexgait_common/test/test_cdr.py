@@ -11,9 +11,9 @@ from rclpy.serialization import deserialize_message, serialize_message
 
 from flexgait_common.cdr import CdrReader, CdrWriter
 from flexgait_common.layout import Layout
+from flexgait_common.ros.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
 from flexgait_common.signals import AfferentLayout, DescendingLayout
 from flexgait_sim.params import load_model
-from flexgait_sim.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
 
 
 @pytest.fixture(scope="module")

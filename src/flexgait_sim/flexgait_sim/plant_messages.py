@@ -16,9 +16,11 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from flexgait_msgs.msg import BodyState, GaitEvent, GaitMetrics
 
+from flexgait_common.ros.ros_io import AfferentCodec, stamp_of_tick, tick_ns
+from flexgait_common.topics import TOPICS
+
 from .gait_measures import GaitMeasures
 from .plant import Plant
-from .ros_io import TOPICS, AfferentCodec, stamp_of_tick, tick_ns
 
 
 # how often the plant's outputs for people and tools are published, in simulated time

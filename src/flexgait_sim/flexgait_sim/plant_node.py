@@ -22,16 +22,18 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from visualization_msgs.msg import MarkerArray
 
-from flexgait_common.delays import Pathways
 from flexgait_msgs.msg import BodyState, GaitEvent, GaitMetrics
 
+from flexgait_common.delays import Pathways
+from flexgait_common.ros.node_base import ModelNode, run_node
+from flexgait_common.ros.qos import DATA_QOS, LATCHED_QOS
+from flexgait_common.ros.ros_io import AfferentCodec, StimulationCodec, tick_ns
+from flexgait_common.topics import TOPICS
+
 from .gait_measures import GaitMeasures
-from .node_base import ModelNode, run_node
 from .params import load_model
 from .plant import Plant
 from .plant_messages import BODY_PERIOD_S, MARKERS_PERIOD_S, VIZ_PERIOD_S, PlantMessages
-from .qos import DATA_QOS, LATCHED_QOS
-from .ros_io import TOPICS, AfferentCodec, StimulationCodec, tick_ns
 
 
 # seconds of the 10 ms trunk trajectory the node's gait measures keep (gait_measures.GaitMeasures)

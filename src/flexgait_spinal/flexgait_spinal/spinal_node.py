@@ -13,10 +13,11 @@ from __future__ import annotations
 import numpy as np
 
 from flexgait_common.delays import Pathways
-from flexgait_sim.node_base import ModelNode, run_node
+from flexgait_common.ros.node_base import ModelNode, run_node
+from flexgait_common.ros.qos import DATA_QOS, LATCHED_QOS
+from flexgait_common.ros.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
+from flexgait_common.topics import TOPICS
 from flexgait_sim.params import load_model
-from flexgait_sim.qos import DATA_QOS, LATCHED_QOS
-from flexgait_sim.ros_io import TOPICS, AfferentCodec, DescendingCodec, StimulationCodec
 
 from .cord import SpinalCord
 from .parameters import SpinalParameters

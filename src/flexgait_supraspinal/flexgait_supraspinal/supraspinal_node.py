@@ -24,10 +24,11 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from flexgait_msgs.msg import ActiveGait, GaitCommand, GaitCommandStatus, GaitSwitch
 
 from flexgait_common.delays import Pathways
-from flexgait_sim.node_base import ModelNode, run_node
+from flexgait_common.ros.node_base import ModelNode, run_node
+from flexgait_common.ros.qos import COMMAND_QOS, DATA_QOS, LATCHED_QOS, STATUS_QOS
+from flexgait_common.ros.ros_io import AfferentCodec, DescendingCodec, stamp_of_tick
+from flexgait_common.topics import TOPICS
 from flexgait_sim.params import load_model
-from flexgait_sim.qos import COMMAND_QOS, DATA_QOS, LATCHED_QOS, STATUS_QOS
-from flexgait_sim.ros_io import TOPICS, AfferentCodec, DescendingCodec, stamp_of_tick
 from flexgait_spinal.parameters import SpinalParameters
 
 from .control_parameters import ControlParameters, GaitRequestError

@@ -40,9 +40,9 @@ from sensor_msgs.msg import JointState
 from visualization_msgs.msg import MarkerArray
 
 from flexgait_msgs.msg import ActiveGait, BodyState, GaitCommand, GaitCommandStatus, GaitEvent, GaitMetrics
-from flexgait_sim.node_base import ModelNode, run_node
-from flexgait_sim.qos import COMMAND_QOS, LATCHED_QOS, STATUS_QOS
-from flexgait_sim.ros_io import TOPICS
+from flexgait_common.ros.node_base import ModelNode, run_node
+from flexgait_common.ros.qos import COMMAND_QOS, LATCHED_QOS, STATUS_QOS
+from flexgait_common.topics import TOPICS
 
 from . import commands, convert, scene
 

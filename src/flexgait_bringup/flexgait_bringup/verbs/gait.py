@@ -63,8 +63,8 @@ def main(args) -> int:
     import rclpy
 
     from flexgait_msgs.msg import GaitCommand, GaitCommandStatus
-    from flexgait_sim.qos import COMMAND_QOS, STATUS_QOS
-    from flexgait_sim.ros_io import TOPICS
+    from flexgait_common.ros.qos import COMMAND_QOS, STATUS_QOS
+    from flexgait_common.topics import TOPICS
 
     rclpy.init()
     node = rclpy.create_node("flexgait_gait_cli")

@@ -1,4 +1,4 @@
-"""Which Fast DDS shared-memory segments flexgait_sim.shm_hygiene removes: only participant
+"""Which Fast DDS shared-memory segments flexgait_common.ros.shm_hygiene removes: only participant
 segments that no process holds (the lock Fast DDS keeps on ``<segment>_el`` while a participant
 lives is an exclusive flock: /proc/locks shows FLOCK WRITE on it for a running rclpy node) and that
 are older than the age limit. Run on files in a temporary folder, not on /dev/shm."""
@@ -6,7 +6,7 @@ import fcntl
 import os
 import time
 
-from flexgait_sim.shm_hygiene import remove_stale_segments
+from flexgait_common.ros.shm_hygiene import remove_stale_segments
 
 
 def _segment(folder, name, size=4096, age_s=600.0):

@@ -1,5 +1,5 @@
-"""The heartbeat monitor's rules (flexgait_sim.qos.HeartbeatMonitor), on a stand-in node: which
-silences make a peer lost, and when.
+"""The heartbeat monitor's rules (flexgait_common.ros.heartbeat.HeartbeatMonitor), on a stand-in
+node: which silences make a peer lost, and when.
 
 The monitor needs only a node's publisher, subscription, timer, logger and clock; the stand-in
 records the log lines so that the tests read what an operator would read. Time is set by moving
@@ -13,7 +13,7 @@ import time
 import pytest
 
 from flexgait_msgs.msg import Heartbeat
-from flexgait_sim.qos import HeartbeatMonitor, host_id, process_exited
+from flexgait_common.ros.heartbeat import HeartbeatMonitor, host_id, process_exited
 
 
 class _Logger:

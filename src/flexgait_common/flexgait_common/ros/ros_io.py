@@ -1,6 +1,6 @@
-"""Message-side helpers shared by the flexgait nodes and recorders: topic names and types, time
-stamps in ticks, and the codecs of the batched signal messages. It uses the generated message
-classes only, not rclpy (QoS and the heartbeat monitor, which need rclpy, are in flexgait_sim.qos).
+"""Message-side helpers shared by the flexgait nodes and recorders: time stamps in ticks and the
+codecs of the batched signal messages. It uses the generated message classes only, not rclpy
+(topic names and types: flexgait_common.topics; QoS profiles: flexgait_common.ros.qos).
 
 Time: every signal sample belongs to an integer control tick k (t = k * tick_s). Stamps are
 builtin_interfaces/Time of exactly k * tick_ns nanoseconds, so a receiver recovers k exactly.
@@ -15,14 +15,6 @@ from builtin_interfaces.msg import Time
 from flexgait_common.cdr import BatchCdr
 from flexgait_common.layout import Layout
 from flexgait_common.signals import AfferentLayout, DescendingLayout
-
-TOPICS = {
-    "clock": "/clock", "afferent": "/afferent", "efferent": "/efferent", "descending": "/descending",
-    "body_state": "/body_state", "joint_states": "/joint_states", "wrench_left": "/foot_wrench/left",
-    "wrench_right": "/foot_wrench/right", "markers": "/markers", "events": "/gait/events",
-    "metrics": "/gait/metrics", "gait_command": "/gait_command", "gait_status": "/gait_command_status",
-    "gait_active": "/gait/active", "heartbeat": "/flexgait/heartbeat",
-}
 
 
 def tick_ns(tick_s: float) -> int:
@@ -179,29 +171,3 @@ class DescendingCodec(_BatchCodec):
         out[:, dl.hip_ref] = np.frombuffer(m.stance_hip_reference_rad, dtype=np.float64).reshape(n, 2)
         out[:, dl.phase] = np.frombuffer(bytes(m.leg_phase), dtype=np.uint8).reshape(n, 2)
         return tick_of_stamp(m.header.stamp, self.tns), out
-
-
-# every topic of the graph and its type (the recorder records them all)
-TOPIC_TYPES = {
-    TOPICS["clock"]: "rosgraph_msgs/msg/Clock",
-    TOPICS["afferent"]: "flexgait_msgs/msg/AfferentSignals",
-    TOPICS["afferent"] + "/initial": "flexgait_msgs/msg/AfferentSignals",
-    TOPICS["efferent"]: "flexgait_msgs/msg/MuscleStimulation",
-    TOPICS["descending"]: "flexgait_msgs/msg/DescendingCommand",
-    TOPICS["descending"] + "/initial": "flexgait_msgs/msg/DescendingCommand",
-    TOPICS["body_state"]: "flexgait_msgs/msg/BodyState",
-    TOPICS["joint_states"]: "sensor_msgs/msg/JointState",
-    TOPICS["wrench_left"]: "geometry_msgs/msg/WrenchStamped",
-    TOPICS["wrench_right"]: "geometry_msgs/msg/WrenchStamped",
-    TOPICS["markers"]: "visualization_msgs/msg/MarkerArray",
-    TOPICS["events"]: "flexgait_msgs/msg/GaitEvent",
-    TOPICS["metrics"]: "flexgait_msgs/msg/GaitMetrics",
-    TOPICS["gait_command"]: "flexgait_msgs/msg/GaitCommand",
-    TOPICS["gait_status"]: "flexgait_msgs/msg/GaitCommandStatus",
-    TOPICS["gait_active"]: "flexgait_msgs/msg/ActiveGait",
-    TOPICS["heartbeat"]: "flexgait_msgs/msg/Heartbeat",
-}
-LATCHED_TOPICS = {TOPICS["afferent"] + "/initial", TOPICS["descending"] + "/initial", TOPICS["gait_active"]}
-# topics whose header stamp is simulated time (log time = stamp); the others are logged at the
-# latest /clock time (the command's stamp is the sender's, the heartbeat's wall time)
-SIM_STAMPED = set(TOPIC_TYPES) - {TOPICS["markers"], TOPICS["gait_command"], TOPICS["heartbeat"]}

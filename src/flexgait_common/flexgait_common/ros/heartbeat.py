@@ -1,44 +1,13 @@
-"""QoS profiles of the flexgait topics and the nodes' heartbeat monitor (these need rclpy; they
-belong to the node shells and the CLI, never to a model core)."""
+"""The nodes' heartbeat monitor: each node publishes its state at 10 Hz of wall time and watches
+its peers' (on an rclpy node; the QoS is flexgait_common.ros.qos.HEARTBEAT_QOS)."""
 from __future__ import annotations
 
 import os
 import time
 
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from flexgait_common.topics import TOPICS
 
-from .ros_io import LATCHED_TOPICS, TOPICS
-
-# signal streams: nothing may be lost (a gap would stall the receiver's delay line)
-DATA_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_ALL,
-                      durability=DurabilityPolicy.VOLATILE)
-# the active gait: late joiners get the current one
-LATCHED_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=1,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
-# gait commands: a schedule sent at start-up must reach a planner or recorder that joins late
-COMMAND_DEPTH = 200
-COMMAND_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=COMMAND_DEPTH,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
-# the answers to them: kept for late joiners too, or a recorder that subscribes after the planner
-# answered a start-up schedule records none of the answers (a 120 s walk with four --switch-to
-# commands recorded 0 statuses); a client that waits for its own answer filters by command_id
-STATUS_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=200,
-                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
-HEARTBEAT_QOS = QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST, depth=20,
-                           durability=DurabilityPolicy.VOLATILE)
-
-
-def qos_for(topic: str):
-    if topic in LATCHED_TOPICS:
-        return LATCHED_QOS
-    if topic == TOPICS["gait_command"]:
-        return COMMAND_QOS
-    if topic == TOPICS["gait_status"]:
-        return STATUS_QOS
-    if topic == TOPICS["heartbeat"]:
-        return HEARTBEAT_QOS
-    return DATA_QOS
-
+from .qos import HEARTBEAT_QOS
 
 
 def host_id() -> str:

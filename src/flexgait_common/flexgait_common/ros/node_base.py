@@ -17,7 +17,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
-from .qos import HeartbeatMonitor
+from .heartbeat import HeartbeatMonitor
 
 
 def make_executor():
