@@ -22,7 +22,7 @@ MARKER = ".flexgait-warm"
 
 
 def cache_dir() -> pathlib.Path:
-    import flexgait_common  # noqa: F401  (configures NUMBA_CACHE_DIR for this code version)
+    import flexgait_common.compiled  # noqa: F401  (configures NUMBA_CACHE_DIR for this code version)
 
     return pathlib.Path(os.environ["NUMBA_CACHE_DIR"])
 

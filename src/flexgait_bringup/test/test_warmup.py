@@ -1,5 +1,5 @@
 """The warm-up marker: only a finished warm-up makes a cache folder warm."""
-import flexgait_common  # noqa: F401  (sets NUMBA_CACHE_DIR at import: before the test points it elsewhere)
+import flexgait_common.compiled  # noqa: F401  (sets NUMBA_CACHE_DIR at import: before the test points it elsewhere)
 from flexgait_bringup import warmup
 
 

@@ -18,6 +18,12 @@ from __future__ import annotations
 
 import numba as nb
 
+from . import _numba_cache
+
+# the cache folder of this code version, set before any kernel is compiled (every kernel of the
+# project is decorated through this module or imports it first)
+_numba_cache.configure()
+
 _OPTIONS = {"cache": True, "error_model": "numpy"}
 
 

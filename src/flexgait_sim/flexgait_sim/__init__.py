@@ -1,2 +1,2 @@
 """flexgait_sim: the body (MuJoCo skeleton, Hill-type muscles, ground contact, sensors) and the plant node."""
-import flexgait_common  # noqa: F401  (points numba's cache at this code version's folder before any kernel compiles)
+from flexgait_common import compiled  # noqa: F401  (sets numba's cache folder before any kernel compiles)
