@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """What one message costs the graph: encoding and decoding a signal batch (through rclpy's
-message objects and through flexgait_sim.cdr), and publishing and receiving its bytes between
+message objects and through flexgait_common.cdr), and publishing and receiving its bytes between
 processes with 0 to 3 subscribers.
 
   codecs      CPU us per batch of 3 ticks (the graph's batch), per message type
@@ -27,8 +27,8 @@ def codecs():
 
     from flexgait_sim.params import load_model
     from flexgait_sim.plant import Plant
-    from flexgait_sim.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
-    from flexgait_sim.signals import DescendingLayout
+    from flexgait_common.ros.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
+    from flexgait_common.signals import DescendingLayout
 
     p = Plant(load_model("human_3d"))
     dl = DescendingLayout(p.layout)
@@ -57,7 +57,7 @@ def role_sub(seconds: float):
     from rclpy.node import Node
 
     from flexgait_msgs.msg import AfferentSignals
-    from flexgait_sim.qos import DATA_QOS
+    from flexgait_common.ros.qos import DATA_QOS
 
     rclpy.init()
     n = Node(f"cost_sub_{os.getpid()}")
@@ -83,7 +83,7 @@ def role_pub(n_sub: int):
     from rclpy.node import Node
 
     from flexgait_msgs.msg import AfferentSignals
-    from flexgait_sim.qos import DATA_QOS
+    from flexgait_common.ros.qos import DATA_QOS
 
     rclpy.init()
     n = Node(f"cost_pub_{os.getpid()}")

@@ -1,4 +1,2 @@
-"""flexgait_sim: the plant (MuJoCo body, Hill-type muscles, sensors) and the shared model layout."""
-from . import _numba_cache
-
-_numba_cache.configure()
+"""flexgait_sim: the body (MuJoCo skeleton, Hill-type muscles, ground contact, sensors) and the plant node."""
+from flexgait_common import compiled  # noqa: F401  (sets numba's cache folder before any kernel compiles)

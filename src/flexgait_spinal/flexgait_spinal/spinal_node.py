@@ -12,11 +12,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from flexgait_sim.delays import Pathways
-from flexgait_sim.node_base import ModelNode, run_node
+from flexgait_common.delays import Pathways
+from flexgait_common.ros.node_base import ModelNode, run_node
+from flexgait_common.ros.qos import DATA_QOS, LATCHED_QOS
+from flexgait_common.ros.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
+from flexgait_common.topics import TOPICS
 from flexgait_sim.params import load_model
-from flexgait_sim.qos import DATA_QOS, LATCHED_QOS
-from flexgait_sim.ros_io import TOPICS, AfferentCodec, DescendingCodec, StimulationCodec
 
 from .cord import SpinalCord
 from .parameters import SpinalParameters
@@ -65,7 +66,7 @@ class SpinalNode(ModelNode):
         self.next_tick = 0
         self.pub = self.create_publisher(self.stim.msg_type, TOPICS["efferent"], DATA_QOS)
         self.require_subscribers(self.pub, 1)       # the plant
-        # raw: the signal batches arrive as CDR bytes and are read with numpy (flexgait_sim.cdr)
+        # raw: the signal batches arrive as CDR bytes and are read with numpy (flexgait_common.cdr)
         self.create_subscription(self.aff.msg_type, TOPICS["afferent"] + "/initial", self._on_aff0, LATCHED_QOS, raw=True)
         self.create_subscription(self.desc.msg_type, TOPICS["descending"] + "/initial", self._on_desc0, LATCHED_QOS,
                                  raw=True)

@@ -23,11 +23,12 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from flexgait_msgs.msg import ActiveGait, GaitCommand, GaitCommandStatus, GaitSwitch
 
-from flexgait_sim.delays import Pathways
-from flexgait_sim.node_base import ModelNode, run_node
+from flexgait_common.delays import Pathways
+from flexgait_common.ros.node_base import ModelNode, run_node
+from flexgait_common.ros.qos import COMMAND_QOS, DATA_QOS, LATCHED_QOS, STATUS_QOS
+from flexgait_common.ros.ros_io import AfferentCodec, DescendingCodec, stamp_of_tick
+from flexgait_common.topics import TOPICS
 from flexgait_sim.params import load_model
-from flexgait_sim.qos import COMMAND_QOS, DATA_QOS, LATCHED_QOS, STATUS_QOS
-from flexgait_sim.ros_io import TOPICS, AfferentCodec, DescendingCodec, stamp_of_tick
 from flexgait_spinal.parameters import SpinalParameters
 
 from .control_parameters import ControlParameters, GaitRequestError
@@ -89,7 +90,7 @@ class SupraspinalNode(ModelNode):
         self.pub_status = self.create_publisher(GaitCommandStatus, TOPICS["gait_status"], STATUS_QOS)
         self.pub_active = self.create_publisher(ActiveGait, TOPICS["gait_active"], LATCHED_QOS)
         self.pub_switch = self.create_publisher(GaitSwitch, SWITCH_TOPIC, SWITCH_QOS)
-        # raw: the signal batches arrive as CDR bytes and are read with numpy (flexgait_sim.cdr)
+        # raw: the signal batches arrive as CDR bytes and are read with numpy (flexgait_common.cdr)
         self.create_subscription(self.aff.msg_type, TOPICS["afferent"] + "/initial", self._on_aff0, LATCHED_QOS, raw=True)
         self.create_subscription(self.aff.msg_type, TOPICS["afferent"], self._on_aff, DATA_QOS, raw=True)
         self.create_subscription(GaitCommand, TOPICS["gait_command"], self._on_command, COMMAND_QOS)

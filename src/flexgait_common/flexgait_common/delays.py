@@ -140,7 +140,7 @@ class DelayLine:
 
 # ----------------------------------------------------------------------------- pathway table
 def pathways_path() -> pathlib.Path:
-    return pathlib.Path(str(resources.files("flexgait_sim") / "config" / "pathways.yaml"))
+    return pathlib.Path(str(resources.files("flexgait_common") / "config" / "pathways.yaml"))
 
 
 @dataclass
