@@ -81,7 +81,7 @@ def main(argv=None) -> int:
     rtp = {}
     if args.row is not None:
         ps, rtp = basis_gait(ps, args.row)
-    from flexgait_sim.delays import Pathways
+    from flexgait_common.delays import Pathways
 
     runner = InProcessRunner(ps, pathways=Pathways.exact() if args.exact_links else None)
     tick0 = runner.plant.dt

@@ -256,7 +256,7 @@ def run(library: str, rows: str | None, duration_s: float, out: str | None, work
     out_dir = pathlib.Path(out) if out else pathlib.Path("out") / "experiments" / f"transfer-{name}"
     out_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    from flexgait_sim.delays import Pathways
+    from flexgait_common.delays import Pathways
 
     results = transfer_rows(lib, picked, duration_s, workers, Pathways.exact() if exact_links else None)
     wall = time.perf_counter() - t0

@@ -238,7 +238,7 @@ def _run_inprocess(args, ps, model, bag_dir, run_id, manifest, schedule):
     from ..inprocess_record import InProcessRecorder
     from ..recording import BagWriter
 
-    from flexgait_sim.delays import Pathways
+    from flexgait_common.delays import Pathways
 
     runner = InProcessRunner(ps, model, threads=args.threads, pathways=Pathways.exact() if args.exact_links else None)
     writer = None if args.no_record else BagWriter(bag_dir, run_id=run_id, manifest=manifest)
