@@ -16,15 +16,14 @@ from visualization_msgs.msg import Marker, MarkerArray
 from flexgait_bringup.live import commands, convert, scene
 from flexgait_bringup.live.bridge_node import COMMAND_TOPIC, MAX_COMMANDS_PER_S, ClientGate
 from flexgait_bringup.live.page import PageServer, page_config
-from flexgait_msgs.msg import ActiveGait, GaitCommand
+from flexgait_msgs.msg import ActiveGait
 from flexgait_supraspinal.gait_commands import MODE_PARAMETERS, MODE_TARGET, GaitRequest
 
 
 # ---------------------------------------------------------------- commands
 def test_a_target_becomes_the_gait_command_gait_set_would_send():
     cmd = commands.parse(b'{"cadence_steps_per_min": 112, "step_length_m": 0.7, "request_id": "p-1"}')
-    m = GaitCommand()
-    commands.fill_msg(cmd, m, 3_000_000_007, "live:client1")
+    m = commands.to_request(cmd, 3_000_000_007, "live:client1").to_msg()
     req = GaitRequest.from_msg(m)          # what the planner reads
     assert (req.mode, req.cadence_steps_per_min, req.step_length_m) == (MODE_TARGET, 112.0, 0.7)
     assert (req.command_id, req.apply_at_s, req.allow_extrapolation) == (3_000_000_007, 0.0, False)
@@ -33,8 +32,7 @@ def test_a_target_becomes_the_gait_command_gait_set_would_send():
 
 def test_an_explicit_set_becomes_mode_parameters():
     cmd = commands.parse(json.dumps({"parameters": {"swing_duration_s": 0.55}, "apply_at_s": 3}).encode())
-    m = GaitCommand()
-    commands.fill_msg(cmd, m, 1, "t")
+    m = commands.to_request(cmd, 1, "t").to_msg()
     assert m.mode == MODE_PARAMETERS and m.parameters.swing_duration_s == 0.55 and m.apply_at_s == 3.0
 
 

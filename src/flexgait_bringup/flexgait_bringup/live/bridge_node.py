@@ -316,10 +316,9 @@ class LiveNode(ModelNode):
                 client_id, cmd = self.gate.pending.get_nowait()
             except queue.Empty:
                 return
-            m = GaitCommand()
             cid = self.next_id
             self.next_id = COMMAND_ID_BASE + (self.next_id - COMMAND_ID_BASE + 1) % 1_000_000_000
-            commands.fill_msg(cmd, m, cid, source=f"live:client{client_id}")
+            m = commands.to_request(cmd, cid, source=f"live:client{client_id}").to_msg()
             self.owed[cid] = (client_id, cmd.request_id)
             self.publish(self.cmd_pub, m)
 

@@ -108,14 +108,12 @@ def parse(data: bytes) -> ClientCommand:
     return cmd
 
 
-def fill_msg(cmd: ClientCommand, msg, command_id: int, source: str) -> None:
-    """Write ``cmd`` into a GaitCommand message (or anything with its attributes)."""
-    msg.command_id = int(command_id)
-    msg.mode = int(cmd.mode)
-    msg.source = source
-    msg.apply_at_s = float(cmd.apply_at_s)
-    msg.allow_extrapolation = bool(cmd.allow_extrapolation)
-    msg.cadence_steps_per_min = float(cmd.cadence_steps_per_min)
-    msg.step_length_m = float(cmd.step_length_m)
-    for k, v in cmd.parameters.items():
-        setattr(msg.parameters, k, float(v))
+def to_request(cmd: ClientCommand, command_id: int, source: str):
+    """``cmd`` as the GaitRequest it asks for (``.to_msg()`` is the GaitCommand to publish: the one
+    place that builds that message is gait_commands)."""
+    from flexgait_supraspinal.gait_commands import GaitRequest
+
+    return GaitRequest(mode=int(cmd.mode), cadence_steps_per_min=float(cmd.cadence_steps_per_min),
+                       step_length_m=float(cmd.step_length_m), allow_extrapolation=bool(cmd.allow_extrapolation),
+                       parameters={k: float(v) for k, v in cmd.parameters.items()} or None,
+                       apply_at_s=float(cmd.apply_at_s), source=source, command_id=int(command_id))
