@@ -1,6 +1,6 @@
 """How often does a live gait switch keep the model walking?
 
-    python -m flexgait_bringup.experiments.switch_robustness --to switch_in_rest_108_0.67 \\
+    python -m flexgait_bringup.experiments.switch_robustness --to original_row_91 \\
         --times 8:38:2 --transitions 0,2,5,10 [--from self_selected] [--duration 100] [--json]
 
 For each transition time (the planner constant ``gait_transition_s``) and each switch time, one

@@ -20,7 +20,7 @@ def add_arguments(p) -> None:
                    help="at simulated time T [s] switch to this target gait (repeatable)")
     p.add_argument("--switch-to", nargs=2, action="append", default=[], metavar=("T", "SET"),
                    help="at simulated time T [s] switch to the control parameters of a walking parameter set "
-                        "(a shipped name such as switch_in_rest_108_0.67, or a .yaml path; repeatable)")
+                        "(a shipped name such as original_row_91, or a .yaml path; repeatable)")
     p.add_argument("--runner", choices=["graph", "inprocess"], default="graph",
                    help="graph: the ROS 2 node set as separate processes (default); inprocess: one process")
     p.add_argument("--pace", choices=["realtime", "fast"], default="fast", help="graph pacing (default fast)")
