@@ -77,7 +77,7 @@ def test_the_body_answers_joint_torques_as_the_originals_does(posture):
     from flexgait_sim.angles import AngleMap
     from flexgait_sim.mjcf import build_model
     from flexgait_sim.params import load_model
-    from original import JOINT_Q, JOINT_SIGN, JOINT_V
+    from original import JOINT_Q, JOINT_SIGN, JOINT_V, R_SM as R     # R: MuJoCo world -> Simscape world
 
     om = _original()
     p = load_model("human_3d")
@@ -93,7 +93,6 @@ def test_the_body_answers_joint_torques_as_the_originals_does(posture):
     d.qvel[:] = 0.0
     d.qfrc_applied[:] = 0.0
     mujoco.mj_forward(m, d)
-    R = np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]])       # MuJoCo world -> Simscape world
 
     def response(qacc):
         """Joint accelerations (internal angles), trunk angular (trunk frame) and linear (world)

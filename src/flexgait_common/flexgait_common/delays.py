@@ -171,18 +171,11 @@ class Pathways:
         loop one tick, where the node graph's table needs three (every link a tick). The node
         graph cannot run it: a topic between nodes takes a tick."""
         base = cls.load(path)
-        raw = copy.deepcopy(base.raw)
-        pw = raw["pathways"]
-        eff = float(pw["efferent"]["delay_s"])
-        pw["efferent"]["delay_s"] = 0.0
-        pw["descending"]["delay_s"] = 0.0
-        aff = pw["afferent"]["delay_s"]
-        for g in aff:
-            aff[g] = float(aff[g]) + eff
-        raw["zero_link_delays"] = ["efferent", "descending"]
-        obj = cls(raw=raw, tick_s=base.tick_s)
-        obj.validate()
-        return obj
+        zero_ok = cls(raw={**base.raw, "zero_link_delays": ["efferent", "descending"]}, tick_s=base.tick_s)
+        eff = base.efferent_ticks
+        loops = {f"afferent.{g}": (base.ticks(v, f"afferent.{g}") + eff) * base.tick_s
+                 for g, v in base.delay_s("afferent").items()}
+        return zero_ok.with_delays({"efferent": 0.0, "descending": 0.0, **loops})
 
     @property
     def in_process_only(self) -> bool:

@@ -640,10 +640,7 @@ class Plant:
                     if p.sagittal else 2)
             d.qpos[zadr] -= lowest
             mujoco.mj_forward(m, d)
-        if self.par[13]:
-            self._contact_now()
-            mujoco.mj_forward(m, d)      # the initial accelerations with the contact forces in place
-        self._run_kernel(0)
+        self._prepare_first_step()
         return self.sample
 
     def set_state(self, qpos, qvel, activation, ce_length_m, time_s: float) -> None:
@@ -658,9 +655,14 @@ class Plant:
         self.tick_index = int(round(time_s / self.dt))
         self.time = self.tick_index * self.dt
         mujoco.mj_forward(m, d)
+        self._prepare_first_step()
+
+    def _prepare_first_step(self) -> None:
+        """After mj_forward on a state set from outside: the simscape contact's forces and the
+        accelerations with them in place, then the kernel's prepare part (joint torques, limits)."""
         if self.par[13]:
             self._contact_now()
-            mujoco.mj_forward(m, d)
+            mujoco.mj_forward(self.model, self.data)
         self._run_kernel(0)
 
     # the kernels read the push settings from par: v_init (par[4]), push on (par[11]), its end (par[12])
