@@ -1,29 +1,34 @@
-"""The authors' force-sharing network in flexgait's kernel (tools/original_model/authors_network.py
-writes it from the authors' public repository). Skipped where it is not written: the weights are
-the authors' data and the project ships none of it (CI has no copy).
+"""The authors' force-sharing network, the planner's default (data/force_network_authors.npz,
+converted from their public repository by tools/original_model/authors_network.py).
 
+- Provenance: converting the authors' CSV files again gives the shipped file to the bit (where a
+  copy of their repository is at hand: FLEXGAIT_AUTHORS_REPO or the project's mirror).
 - Against the original's own block: fed the inputs the original's network block had in a walk, the
   kernel gives its outputs. The two forms are the same algebra (sigmoid(z) = (1 + tanh(z/2)) / 2);
   what differs is rounding in sums of 1000 terms of float64, about 1e-16 x 1000 x the 1e3-1e4 N
-  magnitudes, so 1e-7 N is a generous bound.
+  magnitudes, so 1e-7 N is a generous bound (needs the original built, tools/original_model).
 - Against the exact quadratic programme (eq. 6) it approximates: the authors trained it by least
   squares, and the original was tuned with its errors, so it is characterized, not corrected. On
   requests the QP meets exactly (hip, knee and ankle torques up to 60 N m in the knee and ankle
   ranges of walking), the torque it realizes is off by 7 % of the request in the median, 16 % at
-  the 95th percentile (measured 2026-12-24); the test bounds the median at 10 %.
+  the 95th percentile (measured 2026-12-24); the test bounds the median at 10 % and the 95th
+  percentile at 25 %.
 """
 from __future__ import annotations
 
+import os
 import pathlib
 import sys
 
 import numpy as np
 import pytest
 
+from flexgait_supraspinal.force_sharing import DEFAULT_NETWORK, SHIPPED_NETWORKS, default_network_path
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-NETWORK = ROOT / ".original_model" / "authors_network.npz"
-pytestmark = pytest.mark.skipif(not NETWORK.exists(),
-                                reason="the authors' network is not written (tools/original_model/authors_network.py)")
+NETWORK = default_network_path("authors")
+AUTHORS_REPO = pathlib.Path(os.environ.get("FLEXGAIT_AUTHORS_REPO",
+                                           "/work/.mirror/Rachidramadan1990+FlexibleGait/repo"))
 sys.path.insert(0, str(ROOT / "tools" / "original_model"))
 
 AUTHORS_TORQUE_SCALE_N_M = 960.0      # their inputs: torques / 960 N m, angles / 3.0543 rad
@@ -74,3 +79,20 @@ def test_the_authors_network_approximates_the_exact_force_sharing():
         net = fs.solve_network(tau, knee, ankle)
         rel.append(np.max(np.abs(R @ net - tau)) / np.max(np.abs(tau)))
     assert np.median(rel) < 0.10, np.percentile(rel, [50, 95])
+    assert np.percentile(rel, 95) < 0.25, np.percentile(rel, [50, 95])
+
+
+def test_the_default_network_is_the_authors():
+    assert DEFAULT_NETWORK == SHIPPED_NETWORKS["authors"] == NETWORK.name
+    assert _sharing().network.hidden == 1000
+
+
+@pytest.mark.skipif(not AUTHORS_REPO.exists(), reason="no copy of the authors' repository (FLEXGAIT_AUTHORS_REPO)")
+def test_the_shipped_file_is_the_conversion_of_the_authors_weights(tmp_path):
+    import authors_network as an
+    W, Z = (an.read_authors_file(AUTHORS_REPO, n) for n in an.FILES)
+    out = an.convert(W, Z, tmp_path / "n.npz")
+    with np.load(out) as a, np.load(NETWORK) as b:
+        assert sorted(a.files) == sorted(b.files)
+        for k in a.files:
+            assert np.array_equal(a[k], b[k]), k

@@ -1,12 +1,13 @@
 """Write the authors' force-sharing network (their public repository's WSL_1000_*.csv and
 ZSL_1000_*.csv: 5 inputs, 1000 sigmoid units, no biases, 9 outputs) as a weight file of
-flexgait's ForceNetwork, for runs and checks against the original. The file stays local (the
-weights are the authors' data; the project ships none of it).
+flexgait's ForceNetwork: the planner's default network, shipped as
+src/flexgait_supraspinal/flexgait_supraspinal/data/force_network_authors.npz (its provenance in
+that folder's README; this script is how it was made and how to make it again).
 
-    python tools/original_model/authors_network.py AUTHORS_REPO [OUT]   # OUT: .original_model/authors_network.npz
+    python tools/original_model/authors_network.py AUTHORS_REPO [OUT]   # OUT: the shipped file
 
-then set the planner constant ``force_network_file: OUT`` (a parameter set's ``planner_constants``,
-or planner_reference.yaml). The conversion is exact algebra: sigmoid(z) = (1 + tanh(z / 2)) / 2, so
+AUTHORS_REPO: a clone or a bare git directory of github.com/Rachidramadan1990/FlexibleGait. The
+conversion is exact algebra: sigmoid(z) = (1 + tanh(z / 2)) / 2, so
 flexgait's tanh layer gets W1 = W / 2 and no bias, its output layer W2 = Z / 2 and b2 = Z's column
 sums / 2; the authors scale the two angles by 1 / 3.0543 rad, flexgait's plain input map by 1 / L
 over [-L, L], here L = 2 x 3.0543 rad, so their rows of W1 are doubled; torques by 1 / 960 N m as
@@ -25,6 +26,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 FILES = ("WSL_1000_Norm_Sigmoid_MSE_cont.csv", "ZSL_1000_Norm_Sigmoid_MSE_cont.csv")
 AUTHORS_ANGLE_SCALE_RAD = 3.0543     # their input map: phi / 3.0543
 TORQUE_SCALE_N_M = 960.0
+SHIPPED = "src/flexgait_supraspinal/flexgait_supraspinal/data/force_network_authors.npz"
 
 
 def read_authors_file(repo: pathlib.Path, name: str) -> np.ndarray:
@@ -62,7 +64,7 @@ def main(argv=None) -> int:
         print(__doc__, file=sys.stderr)
         return 2
     repo = pathlib.Path(argv[0])
-    out = pathlib.Path(argv[1]) if len(argv) > 1 else ROOT / ".original_model" / "authors_network.npz"
+    out = pathlib.Path(argv[1]) if len(argv) > 1 else ROOT / SHIPPED
     W, Z = (read_authors_file(repo, n) for n in FILES)
     print(f"wrote {convert(W, Z, out)}")
     return 0

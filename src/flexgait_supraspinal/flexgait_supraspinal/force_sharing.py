@@ -39,7 +39,11 @@ from flexgait_sim.params import ModelParams
 SAGITTAL_JOINTS = ("hip_flex", "knee", "ankle")
 FRONTAL_JOINT = "hip_abd"
 NETWORK_ANGLE_JOINTS = ("knee", "ankle")  # hip arms are constant, so the hip angle is no input
-DEFAULT_NETWORK = "force_network_h64.npz"
+# The shipped weight files, by name: the authors' network (their public repository's weights, the
+# ones the published parameters were tuned with; data/README.md) and this project's own, trained
+# on the exact QP (train_force_network).
+SHIPPED_NETWORKS = {"authors": "force_network_authors.npz", "own_h64": "force_network_h64.npz"}
+DEFAULT_NETWORK = SHIPPED_NETWORKS["authors"]
 METHODS = ("network", "exact")
 
 # Relative tolerance below which a torque request counts as reached by the QP fallback.
@@ -335,17 +339,20 @@ class ForceNetwork:
         return net
 
 
-def default_network_path() -> pathlib.Path:
-    """The shipped weight file (package data of flexgait_supraspinal)."""
-    return pathlib.Path(str(resources.files("flexgait_supraspinal") / "data" / DEFAULT_NETWORK))
+def default_network_path(name: str = "authors") -> pathlib.Path:
+    """A shipped weight file by its name in SHIPPED_NETWORKS (package data of flexgait_supraspinal);
+    the default is the authors' network."""
+    if name not in SHIPPED_NETWORKS:
+        raise ForceSharingError(f"no shipped force network {name!r}; shipped: {sorted(SHIPPED_NETWORKS)}")
+    return pathlib.Path(str(resources.files("flexgait_supraspinal") / "data" / SHIPPED_NETWORKS[name]))
 
 
 # ----------------------------------------------------------------------------- force sharing
 class ForceSharing:
     """Torque-to-force distribution for one leg (both legs share it; angles are internal).
 
-    ``network``: a ForceNetwork, a path to a weight file, ``"default"`` (the shipped file) or
-    None (exact solver only).
+    ``network``: a ForceNetwork, a path to a weight file, ``"default"`` (the authors' network), a
+    name of SHIPPED_NETWORKS or None (exact solver only).
     """
 
     def __init__(self, params: ModelParams, network="default"):
@@ -438,6 +445,8 @@ class ForceSharing:
         """Attach the appendix-A1 network, refusing weights trained for another model."""
         if isinstance(network, str) and network == "default":
             network = default_network_path()
+        elif isinstance(network, str) and network in SHIPPED_NETWORKS:
+            network = default_network_path(network)
         if not isinstance(network, ForceNetwork):
             network = ForceNetwork.load(network)
         if network.muscles != self.sagittal_muscles:

@@ -10,6 +10,8 @@ from importlib import resources
 import numpy as np
 import yaml
 
+from .force_sharing import SHIPPED_NETWORKS
+
 DEFAULT_SET = "planner_reference"
 GAIN_NAMES = ("cd_early", "cv_early", "cd_lat_early", "cv_lat_early", "cd_late", "cv_late", "cd_lat_late",
               "cv_lat_late")
@@ -71,9 +73,10 @@ class PlannerParameters:
         if c.get("force_sharing") not in ("network", "exact"):
             raise PlannerParameterError(f"force_sharing: '{c.get('force_sharing')}' is not one of network, exact")
         net = c.get("force_network_file", "")
-        if not isinstance(net, str) or (net and not pathlib.Path(net).is_file()):
-            raise PlannerParameterError(f"force_network_file: {net!r} is not a weight file; allowed: '' (the shipped "
-                                        "network) or the path of a file ForceNetwork.load reads")
+        if not isinstance(net, str) or (net and net not in SHIPPED_NETWORKS and not pathlib.Path(net).is_file()):
+            raise PlannerParameterError(f"force_network_file: {net!r} is not a weight file; allowed: '' (the "
+                                        f"authors' network), a shipped network {sorted(SHIPPED_NETWORKS)} or the "
+                                        "path of a file ForceNetwork.load reads")
         p = float(c.get("planner_period_s", 0))
         if not (0.0 < p <= 0.02):
             raise PlannerParameterError(f"planner_period_s: {p} is not in (0, 0.02] s")

@@ -20,7 +20,9 @@ def params():
 
 @pytest.fixture(scope="module")
 def fs(params):
-    return ForceSharing(params, network="default")
+    # this project's own network: the properties below (zero at zero torque, its stated accuracy)
+    # are its own; the default, the authors' network, is tested in tests/test_authors_network.py
+    return ForceSharing(params, network="own_h64")
 
 
 def _pair(params, muscle, joint):
@@ -207,7 +209,7 @@ def test_network_kernel_matches_batch_form_and_is_zero_at_zero_torque(fs, params
     np.testing.assert_allclose(F[fs.frontal_index], fs.frontal(-20.0), rtol=1e-12)
 
 
-# Stated accuracy of the shipped network (docs/FORCE_SHARING.md): on its 20000-request
+# Stated accuracy of the own network (docs/FORCE_SHARING.md): on its 20000-request
 # held-out set within the soft limits (force_network_h64.json, "soft_limits") the 99th
 # percentile force error is 0.045 F_max, the per-joint torque error p99 <= 9.2 N m and the
 # median relative torque error 1.1 %. The bounds below are those plus about 50 % for the
@@ -218,8 +220,8 @@ NETWORK_TORQUE_P99_NM = 14.0
 NETWORK_REL_TORQUE_MEDIAN = 0.016
 
 
-def test_shipped_network_stays_close_to_the_exact_solution(fs, params):
-    assert default_network_path().stat().st_size < 1_000_000
+def test_own_network_stays_close_to_the_exact_solution(fs, params):
+    assert default_network_path("own_h64").stat().st_size < 1_000_000
     lo, hi = tfn.angle_domain(params, widen=False)
     tau, pk, pa, R = tfn.sample_requests(fs, 400, np.random.default_rng(424242), lo, hi)
     F_exact, infeasible = tfn.solve_requests(R, tau)

@@ -43,4 +43,4 @@ constants:
   propulsion_torque_limit_n_m: 150.0
   hill_floor: 5.0e-5                   # f_l and f_v floors of the Hill inversion (eq. 7)
   force_sharing: network               # network | exact (quadprog QP)
-  force_network_file: ""               # "" = the shipped network; else a weight file (e.g. the authors', tools/original_model/authors_network.py)
+  force_network_file: ""               # "" = the authors' network (shipped); own_h64 = this project's own; else a weight file
