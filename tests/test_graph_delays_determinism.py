@@ -141,14 +141,14 @@ def test_ascending_delay(graph, baseline):
 
 
 def test_descending_delay(graph, baseline):
-    """A step in the stretch-reflex threshold of the stance GLU changes the spinal cord's output
+    """A step in the stretch-reflex threshold of the stance SOL changes the spinal cord's output
     one descending delay later. The channel must be one whose reflex is active at T0: in the
-    shipped walking set the stance GLU's is (a threshold 0.05 m higher or lower both change its
-    stimulation at T0 + 1, in-process), the stance VAS's is not (its stimulation changes only at
-    tick 78, when the reflex engages)."""
+    shipped walking set the stance SOL's is (a threshold 0.05 m higher or lower both change its
+    stimulation at T0 + 1, in-process), the stance GLU's is not (only a lower threshold changes it
+    at T0 + 1, a higher one at T0 + 2, through the threshold's filtered rate)."""
     pw = Pathways.load()
     base = Streams(baseline[0].bag)
-    idx = base.dl.threshold.start + base.dl.layout.muscle("GLU_l")
+    idx = base.dl.threshold.start + base.dl.layout.muscle("SOL_l")
     pert = _perturbed(graph, "desc", "supraspinal", idx, +0.05)
     assert first_difference(base.array("/descending"), pert.array("/descending")) == T0
     de = first_difference(base.array("/efferent"), pert.array("/efferent"))

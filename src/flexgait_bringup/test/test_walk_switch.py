@@ -191,11 +191,12 @@ def test_library_targets_walks_what_the_interpolation_gives():
 def test_library_targets_lists_a_target_outside_the_region_as_refused(capsys):
     from flexgait_bringup.experiments.library_targets import main
 
-    # 100 steps/min with 0.70 m steps (short and slow) lies outside the shipped library, whose
-    # gaits at 100 steps/min step 0.80-0.89 m: refused with the library's message, not walked
-    assert main(["--targets", "100:0.70", "--json", "--workers", "1"]) == 0
+    # 100 steps/min with 0.60 m steps (short and slow) lies outside the shipped library, whose
+    # gaits at 95-106 steps/min step 0.83-0.97 m but one (0.61 m at 104.6): refused with the
+    # library's message, not walked
+    assert main(["--targets", "100:0.60", "--json", "--workers", "1"]) == 0
     row = json.loads(capsys.readouterr().out)["rows"][0]
-    assert (row["cadence_target"], row["step_length_target"]) == (100.0, 0.70)
+    assert (row["cadence_target"], row["step_length_target"]) == (100.0, 0.60)
     assert "outside the region" in row["refused"] and "rest_fell" not in row
 
 

@@ -14,35 +14,70 @@ provenance:
     self_selected.library.csv: row 91 walks 100 s'
   - 'its initial speed x (1 -0.5 %, -0.3 %, -0.1 %, +0.1 %, +0.3 %, +0.5 %): 6 of
     6 walk 100 s'
+  - '2026-12-24, with the authors'' force-sharing network as the default: row 91 walks
+    100 s in the transfer again, and 7 of 7 starts (initial speed x 1, 0.995-1.005)
+    walk 100 s (python -m flexgait_bringup.experiments.start_ensemble original_row_91 --duration
+    100 --members 7 --low 0.995)'
   stage: self-selected
   source_row: 91
   written: '2026-12-24T20:56:01.080348+00:00'
   measures_20s:
-    cost: 501.1739222092443
+    cost: 501.2739870558026
     fell: false
     fall_time_s: .nan
-    x_fall_m: 28.501868154706553
-    speed_m_s: 1.4428819396703403
-    cadence_steps_per_min: 109.30893899029037
-    step_length_m: 0.7920021654213519
-    d_steady: 1.1739222092443353
+    x_fall_m: 27.94290341430922
+    speed_m_s: 1.4274123344701337
+    cadence_steps_per_min: 109.23064532596752
+    step_length_m: 0.7840724534092596
+    d_steady: 1.2739870558025697
     sim_s: 20.0
     error: ''
-    max_turn_deg: 1.4224732386180419
+    max_turn_deg: 3.8052348675337346
     switch_at_s: .nan
   check:
-    cost: 501.2150075343503
+    cost: 502.0823257182913
     fell: false
     fall_time_s: .nan
-    x_fall_m: 143.72393044335865
-    speed_m_s: 1.4508703866892614
-    cadence_steps_per_min: 109.42093354367682
-    step_length_m: 0.7955719292653232
-    d_steady: 1.2150075343503475
+    x_fall_m: 138.75519135681535
+    speed_m_s: 1.43203638404852
+    cadence_steps_per_min: 108.92200002394095
+    step_length_m: 0.7888414004886578
+    d_steady: 2.08232571829133
     sim_s: 100.0
     error: ''
-    max_turn_deg: 11.42415948519524
+    max_turn_deg: 19.945322333916497
     switch_at_s: .nan
+  rechecked:
+  - date: '2026-12-24'
+    why: the planner's default force-sharing network is now the authors' (their published
+      weights, with which the original was tuned; docs/FIDELITY.md)
+    code_version: f9170de-dirty
+    previous_measures_20s:
+      cost: 501.1739222092443
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 28.501868154706553
+      speed_m_s: 1.4428819396703403
+      cadence_steps_per_min: 109.30893899029037
+      step_length_m: 0.7920021654213519
+      d_steady: 1.1739222092443353
+      sim_s: 20.0
+      error: ''
+      max_turn_deg: 1.4224732386180419
+      switch_at_s: .nan
+    previous_check:
+      cost: 501.2150075343503
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 143.72393044335865
+      speed_m_s: 1.4508703866892614
+      cadence_steps_per_min: 109.42093354367682
+      step_length_m: 0.7955719292653232
+      d_steady: 1.2150075343503475
+      sim_s: 100.0
+      error: ''
+      max_turn_deg: 11.42415948519524
+      switch_at_s: .nan
 spinal:
   basis_stim_HAB: 0.008598263637539
   basis_stim_HAD: 0.002560374076028

@@ -14,35 +14,70 @@ provenance:
     self_selected.library.csv: row 66 walks 100 s'
   - 'its initial speed x (1 -0.5 %, -0.3 %, -0.1 %, +0.1 %, +0.3 %, +0.5 %): 6 of
     6 walk 100 s'
+  - '2026-12-24, with the authors'' force-sharing network as the default: row 66 walks
+    100 s in the transfer again, and 7 of 7 starts (initial speed x 1, 0.995-1.005)
+    walk 100 s (python -m flexgait_bringup.experiments.start_ensemble self_selected --duration
+    100 --members 7 --low 0.995)'
   stage: self-selected
   source_row: 66
   written: '2026-12-24T20:56:01.046968+00:00'
   measures_20s:
-    cost: 502.4608595523148
+    cost: 502.59578597428305
     fell: false
     fall_time_s: .nan
-    x_fall_m: 29.019951137223032
-    speed_m_s: 1.45202390373604
-    cadence_steps_per_min: 103.15459713232384
-    step_length_m: 0.8445715134964412
-    d_steady: 2.4608595523147807
+    x_fall_m: 29.38204990767415
+    speed_m_s: 1.4615315177775483
+    cadence_steps_per_min: 102.75047206654571
+    step_length_m: 0.8534451404744864
+    d_steady: 2.5957859742830256
     sim_s: 20.0
     error: ''
-    max_turn_deg: 8.341975400416477
+    max_turn_deg: 5.554608818102891
     switch_at_s: .nan
   check:
-    cost: 502.92867973429196
+    cost: 501.3763303038522
     fell: false
     fall_time_s: .nan
-    x_fall_m: 142.89691766357348
-    speed_m_s: 1.441498948013504
-    cadence_steps_per_min: 102.8699605982496
-    step_length_m: 0.8407696122154626
-    d_steady: 2.9286797342919892
+    x_fall_m: 144.39650620510432
+    speed_m_s: 1.4647994266921995
+    cadence_steps_per_min: 102.75415224697146
+    step_length_m: 0.8553227648678533
+    d_steady: 1.376330303852241
     sim_s: 100.0
     error: ''
-    max_turn_deg: 21.121420143852063
+    max_turn_deg: 15.445444951579557
     switch_at_s: .nan
+  rechecked:
+  - date: '2026-12-24'
+    why: the planner's default force-sharing network is now the authors' (their published
+      weights, with which the original was tuned; docs/FIDELITY.md)
+    code_version: f9170de-dirty
+    previous_measures_20s:
+      cost: 502.4608595523148
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 29.019951137223032
+      speed_m_s: 1.45202390373604
+      cadence_steps_per_min: 103.15459713232384
+      step_length_m: 0.8445715134964412
+      d_steady: 2.4608595523147807
+      sim_s: 20.0
+      error: ''
+      max_turn_deg: 8.341975400416477
+      switch_at_s: .nan
+    previous_check:
+      cost: 502.92867973429196
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 142.89691766357348
+      speed_m_s: 1.441498948013504
+      cadence_steps_per_min: 102.8699605982496
+      step_length_m: 0.8407696122154626
+      d_steady: 2.9286797342919892
+      sim_s: 100.0
+      error: ''
+      max_turn_deg: 21.121420143852063
+      switch_at_s: .nan
 spinal:
   basis_stim_HAB: 0.008598263637539
   basis_stim_HAD: 0.002560374076028
