@@ -12,9 +12,10 @@ import json
 import math
 import pathlib
 from dataclasses import dataclass, field
-from importlib import resources
 
 import yaml
+
+from flexgait_common.files import parameter_file
 
 DEFAULT_MODEL = "human_3d"
 
@@ -25,17 +26,8 @@ class ModelFileError(ValueError):
 
 def model_path(name_or_path: str | pathlib.Path = DEFAULT_MODEL) -> pathlib.Path:
     """Resolve a model name (``human_3d``) or a path to a parameter file."""
-    p = pathlib.Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or p.exists():
-        if not p.exists():
-            raise ModelFileError(f"model parameter file not found: {p}")
-        return p
-    candidate = resources.files("flexgait_sim") / "models" / f"{name_or_path}.yaml"
-    path = pathlib.Path(str(candidate))
-    if not path.exists():
-        known = sorted(q.stem for q in pathlib.Path(str(resources.files("flexgait_sim") / "models")).glob("*.yaml"))
-        raise ModelFileError(f"unknown model '{name_or_path}': expected a .yaml path or one of {known}")
-    return path
+    return parameter_file(name_or_path, "flexgait_sim", "models", error=ModelFileError,
+                          file_kind="model parameter file", set_kind="model")
 
 
 def _require(d: dict, key: str, where: str):

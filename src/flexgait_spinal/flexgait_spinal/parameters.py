@@ -17,10 +17,11 @@ from __future__ import annotations
 import math
 import pathlib
 from dataclasses import dataclass
-from importlib import resources
 
 import numpy as np
 import yaml
+
+from flexgait_common.files import parameter_file
 
 from . import compliant_hip, compliant_leg, integration, knee_overextension, lateral_balance
 
@@ -52,18 +53,8 @@ class SpinalParameterError(ValueError):
 
 def parameter_set_path(name_or_path: str | pathlib.Path = DEFAULT_SET) -> pathlib.Path:
     """Resolve a set name (``reference`` -> config/spinal_reference.yaml) or a path to a file."""
-    p = pathlib.Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or p.exists():
-        if not p.is_file():
-            raise SpinalParameterError(f"spinal parameter file not found: {p}")
-        return p
-    config = pathlib.Path(str(resources.files("flexgait_spinal") / "config"))
-    path = config / f"spinal_{name_or_path}.yaml"
-    if not path.is_file():
-        known = sorted(q.stem[len("spinal_"):] for q in config.glob("spinal_*.yaml"))
-        raise SpinalParameterError(f"unknown spinal parameter set '{name_or_path}': expected a .yaml path "
-                                   f"or one of {known}")
-    return path
+    return parameter_file(name_or_path, "flexgait_spinal", "config", prefix="spinal_", error=SpinalParameterError,
+                          file_kind="spinal parameter file", set_kind="spinal parameter set")
 
 
 def _number(value, where: str, *, positive: bool = False, nonneg: bool = False) -> float:

@@ -303,12 +303,10 @@ class ForceNetwork:
     @classmethod
     def load(cls, path) -> "ForceNetwork":
         """Read a weight file written by ``train_force_network`` (an .npz, no pickles)."""
+        from flexgait_common.files import read_npz
+
         path = pathlib.Path(path)
-        try:
-            with np.load(path, allow_pickle=False) as z:
-                d = {k: z[k] for k in z.files}
-        except (OSError, ValueError) as exc:
-            raise ForceSharingError(f"cannot read force-network weight file {path}: {exc}") from exc
+        d = read_npz(path, ForceSharingError, "force-network weight file")
         need = ("W1", "b1", "W2", "b2", "muscles", "tau_scale_nm", "angle_lo_rad", "angle_hi_rad",
                 "input_map", "fingerprint")
         missing = [k for k in need if k not in d]

@@ -37,6 +37,7 @@ import time
 
 import numpy as np
 
+from flexgait_common.files import read_npz
 from flexgait_sim.params import load_model
 
 from .force_sharing import (NETWORK_ANGLE_JOINTS, ForceNetwork, ForceSharing, ForceSharingError,
@@ -119,11 +120,7 @@ def load_walking_samples(path, fs: ForceSharing, lo, hi):
     phi_knee_rad (N,), phi_ankle_rad (N,): internal convention. Angles are clipped to [lo, hi]
     (the network clips its inputs the same way)."""
     path = pathlib.Path(path)
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            d = {k: z[k] for k in z.files}
-    except (OSError, ValueError) as exc:
-        raise ForceSharingError(f"cannot read walking samples {path}: {exc}") from exc
+    d = read_npz(path, ForceSharingError, "walking samples")
     need = ("tau_sagittal_nm", "phi_knee_rad", "phi_ankle_rad")
     if any(k not in d for k in need):
         raise ForceSharingError(f"{path}: walking samples need arrays {need} (internal convention, "
