@@ -36,6 +36,18 @@ def _options(p: ModelParams) -> str:
     return f'<option timestep="0.001" gravity="0 0 {-g:.10g}" integrator="Euler"/>'
 
 
+def _leg_model(xml: str, p: ModelParams, li: int):
+    """The model and data of ``xml``, and the plant's hinge sign and offset (AngleMap) of leg
+    ``li``'s joints in LEG_JOINTS order: what both internal models need to turn internal angles
+    into their hinge coordinates."""
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    no_stage_timers()
+    am = AngleMap(p)
+    sl = slice(4 * li, 4 * li + 4)
+    return model, data, am.sign[sl].copy(), am.offset[sl].copy()
+
+
 class SwingModel:
     """Floating trunk + one leg, from the plant's own MJCF pieces."""
 
@@ -57,13 +69,7 @@ class SwingModel:
     </body>
   </worldbody>
 </mujoco>"""
-        self.model = mujoco.MjModel.from_xml_string(xml)
-        self.data = mujoco.MjData(self.model)
-        no_stage_timers()
-        am = AngleMap(p)
-        sl = slice(4 * self.li, 4 * self.li + 4)
-        self.sign = am.sign[sl].copy()
-        self.offset = am.offset[sl].copy()
+        self.model, self.data, self.sign, self.offset = _leg_model(xml, p, self.li)
         m = self.model
         self.qadr = np.array([m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, f"{j}_{leg}")]
                               for j in LEG_JOINTS])
@@ -167,13 +173,7 @@ class StanceChain:
     </body>
   </worldbody>
 </mujoco>"""
-        self.model = mujoco.MjModel.from_xml_string(xml)
-        self.data = mujoco.MjData(self.model)
-        no_stage_timers()
-        am = AngleMap(p)
-        sl = slice(4 * self.li, 4 * self.li + 4)
-        self.sign = am.sign[sl].copy()      # hip_flex, hip_abd, knee, ankle
-        self.offset = am.offset[sl].copy()
+        self.model, self.data, self.sign, self.offset = _leg_model(xml, p, self.li)
         m = self.model
         if m.ntendon or m.nflex or m.ncam or m.nlight:
             raise ValueError("the stance chain must have no tendons, flexes, cameras or lights: configure() "
