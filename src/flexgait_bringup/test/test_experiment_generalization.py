@@ -1,12 +1,9 @@
 """`flexgait experiment generalization`: its lattice, success rule and error bookkeeping."""
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
-
 import pytest
 
+from experiment_cli import walk_then_refuse
 from flexgait_bringup.experiments.generalization import GeneralizationInputError, summarize, targets
 
 
@@ -38,13 +35,7 @@ def test_success_and_errors_are_counted_as_the_paper_does():
 
 
 def test_the_command_walks_the_coarse_grid_and_writes_its_results(tmp_path):
-    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "experiment", "generalization", "--grid", "coarse",
-           "--duration", "0.5", "--out", str(tmp_path)]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-    assert p.returncode == 0, p.stderr
-    s = json.loads((tmp_path / "summary.json").read_text())
+    p, s = walk_then_refuse("generalization", ["--grid", "coarse", "--duration", "0.5"], tmp_path,
+                            ["--duration", "-5"], "--duration -5")
     assert s["targets"] == 19 and 0 <= s["stable"] <= 19 and "of 19 stable" in p.stdout
     assert (tmp_path / "generalization.csv").read_text().count("\n") == 20
-    bad = subprocess.run(cmd[:-2] + ["--duration", "-5", "--out", str(tmp_path / "x")], capture_output=True,
-                         text=True, timeout=120)
-    assert bad.returncode == 2 and "--duration -5" in bad.stderr and not (tmp_path / "x").exists()

@@ -1,13 +1,10 @@
 """`flexgait experiment pca`: the explained variance of a library's control parameters."""
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
+from experiment_cli import walk_then_refuse
 from flexgait_bringup.experiments.pca import PcaInputError, control_matrix, explained_variance
 from flexgait_supraspinal.library import load_library
 
@@ -48,16 +45,10 @@ def test_refusals_name_what_is_wrong():
 
 
 def test_the_command_writes_its_table_figure_and_summary(tmp_path):
-    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "experiment", "pca", "--library", "original",
-           "--out", str(tmp_path)]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    assert p.returncode == 0, p.stderr
+    p, s = walk_then_refuse("pca", ["--library", "original"], tmp_path, ["--normalize", "nope"], "--normalize 'nope'",
+                            timeout=120)
     assert "two components" in p.stdout and "paper: two below 65 %" in p.stdout
-    s = json.loads((tmp_path / "summary.json").read_text())
     for n in ("raw", "range", "zscore"):
         c = s["cumulative"][n]
         assert len(c) == 8 and c[-1] == pytest.approx(1.0) and all(a <= b + 1e-12 for a, b in zip(c, c[1:]))
     assert (tmp_path / "pca.png").stat().st_size > 1000 and (tmp_path / "pca.csv").read_text().count("\n") == 9
-    bad = subprocess.run(cmd[:-2] + ["--normalize", "nope", "--out", str(tmp_path / "x")], capture_output=True,
-                         text=True, timeout=120)
-    assert bad.returncode == 2 and "--normalize 'nope'" in bad.stderr

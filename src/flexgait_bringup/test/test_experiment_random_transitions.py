@@ -1,13 +1,10 @@
 """`flexgait experiment random-transitions`: start points, target draws and success counting."""
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
+from experiment_cli import walk_then_refuse
 from flexgait_bringup.experiments.random_transitions import (RandomTransitionsInputError, schedule, start_rows,
                                                              summarize)
 from flexgait_supraspinal.library import load_library
@@ -42,15 +39,9 @@ def test_success_is_counted_per_interval():
 
 
 def test_the_command_runs_and_refuses_bad_counts(tmp_path):
-    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "experiment", "random-transitions", "--walks", "1",
-           "--duration", "1", "--workers", "1", "--out", str(tmp_path)]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-    assert p.returncode == 0, p.stderr
-    s = json.loads((tmp_path / "summary.json").read_text())
+    _, s = walk_then_refuse("random-transitions", ["--walks", "1", "--duration", "1", "--workers", "1"], tmp_path,
+                            ["--walks", "0"], "--walks 0")
     assert s["walks"] == 15 and set(s["success_rate"]) == {"1", "3", "5", "7.5", "10"}
-    bad = subprocess.run(cmd[:5] + ["--walks", "0", "--out", str(tmp_path / "x")], capture_output=True, text=True,
-                         timeout=120)
-    assert bad.returncode == 2 and "--walks 0" in bad.stderr and not (tmp_path / "x").exists()
     with pytest.raises(RandomTransitionsInputError, match="1000 draws"):
         # a one-point library covers nothing around its point: no draw can land inside
         class Tiny:

@@ -1,12 +1,9 @@
 """`flexgait experiment transitions`: its paths, per-segment bookkeeping and summary."""
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
-
 import pytest
 
+from experiment_cli import walk_then_refuse
 from flexgait_bringup.experiments.transitions import paths, summarize
 from flexgait_supraspinal.library import load_library
 
@@ -42,14 +39,8 @@ def test_the_summary_counts_falls_per_path_and_the_papers_mean_and_max_errors():
 
 
 def test_the_command_walks_the_paths_and_writes_its_results(tmp_path):
-    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "experiment", "transitions", "--segment", "0.5",
-           "--workers", "1", "--out", str(tmp_path)]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-    assert p.returncode == 0, p.stderr
-    s = json.loads((tmp_path / "summary.json").read_text())
+    p, s = walk_then_refuse("transitions", ["--segment", "0.5", "--workers", "1"], tmp_path,
+                            ["--segment", "nan"], "--segment nan")
     assert s["paths"] == 6 and len(s["targets"]) == 6 and "paths without a fall" in p.stdout
     lines = (tmp_path / "transitions.csv").read_text().splitlines()
     assert lines[0].startswith("path,kind,segment") and len(lines) >= 7      # at least one segment a path
-    bad = subprocess.run(cmd[:-2] + ["--segment", "nan", "--out", str(tmp_path / "x")], capture_output=True,
-                         text=True, timeout=120)
-    assert bad.returncode == 2 and "--segment nan" in bad.stderr and not (tmp_path / "x").exists()
