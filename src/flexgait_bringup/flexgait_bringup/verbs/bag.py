@@ -11,21 +11,27 @@ import sys
 import time
 
 
+def _action(sub, name: str, **texts):
+    """The parser of the action ``name`` (``texts``: its help and description); every action reads
+    one bag, given as PATH."""
+    p = sub.add_parser(name, **texts)
+    p.add_argument("path", metavar="PATH", help="bag directory or .mcap file")
+    return p
+
+
 def add_arguments(p) -> None:
     sub = p.add_subparsers(dest="bag_action", metavar="ACTION", required=True)
-    info = sub.add_parser("info", help="what a bag holds: duration, topics, counts, run manifest",
-                          description="Print what a bag holds, like `ros2 bag info`: duration, start and "
-                          "end (log time = simulated time), message count, each topic's type and count, "
-                          "and the run id, seed and code version of the run manifest.")
-    info.add_argument("path", metavar="PATH", help="bag directory or .mcap file")
+    info = _action(sub, "info", help="what a bag holds: duration, topics, counts, run manifest",
+                   description="Print what a bag holds, like `ros2 bag info`: duration, start and "
+                   "end (log time = simulated time), message count, each topic's type and count, "
+                   "and the run id, seed and code version of the run manifest.")
     info.add_argument("--json", action="store_true", help="print one JSON object instead of text")
 
-    play = sub.add_parser("play", help="republish a bag's messages, paced by their recorded times",
-                          description="Republish the recorded CDR messages on publishers of the recorded "
-                          "types, spaced by their log-time differences divided by --rate, with /clock "
-                          "(rosgraph_msgs/Clock) carrying the recorded time. Latched topics are offered "
-                          "transient-local. Ctrl-C stops cleanly.")
-    play.add_argument("path", metavar="PATH", help="bag directory or .mcap file")
+    play = _action(sub, "play", help="republish a bag's messages, paced by their recorded times",
+                   description="Republish the recorded CDR messages on publishers of the recorded "
+                   "types, spaced by their log-time differences divided by --rate, with /clock "
+                   "(rosgraph_msgs/Clock) carrying the recorded time. Latched topics are offered "
+                   "transient-local. Ctrl-C stops cleanly.")
     play.add_argument("--rate", type=float, default=1.0, help="playback speed factor (default 1.0)")
     play.add_argument("--topics", nargs="+", metavar="T", help="republish only these topics")
     play.add_argument("--loop", action="store_true", help="start over at the end until stopped")
@@ -38,12 +44,11 @@ def add_arguments(p) -> None:
                       "match (default 0.5)")
     play.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
-    export = sub.add_parser("export", help="one CSV per topic (flattened fields, a stamp column in s)",
-                            description="Write one CSV per topic: a header row of flattened field names, "
-                            "stamp_s (header stamp) and log_time_s columns, arrays as indexed columns; "
-                            "batched flexgait messages (n_samples) give one row per sample. See "
-                            "docs/RECORDING.md for the full rule.")
-    export.add_argument("path", metavar="PATH", help="bag directory or .mcap file")
+    export = _action(sub, "export", help="one CSV per topic (flattened fields, a stamp column in s)",
+                     description="Write one CSV per topic: a header row of flattened field names, "
+                     "stamp_s (header stamp) and log_time_s columns, arrays as indexed columns; "
+                     "batched flexgait messages (n_samples) give one row per sample. See "
+                     "docs/RECORDING.md for the full rule.")
     export.add_argument("--out", required=True, metavar="DIR", help="directory for the CSV files")
     export.add_argument("--topics", nargs="+", metavar="T", help="export only these topics")
     export.add_argument("--force", action="store_true", help="replace CSV files that already exist")
