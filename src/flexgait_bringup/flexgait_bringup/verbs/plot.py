@@ -1,16 +1,19 @@
-"""``flexgait plot``: the standard figures of a recorded run as PNG files."""
+"""``flexgait plot``: the standard figures of a recorded run as PNG files.
+
+Write the standard figures of a recorded run: joint angles and muscle activations per stride
+(mean +- SD, left and right), ground reaction forces over time, cadence and step length per step
+against time with the commanded targets, and the gait in the cadence-step-length plane over the
+normal human walking region. Needs /body_state in the bag.
+"""
 from __future__ import annotations
 
 import sys
 
+from . import add_recorded_run
+
 
 def add_arguments(p) -> None:
-    p.description = ("Write the standard figures of a recorded run: joint angles and muscle activations per stride "
-                     "(mean +- SD, left and right), ground reaction forces over time, cadence and step length per "
-                     "step against time with the commanded targets, and the gait in the cadence-step-length plane "
-                     "over the normal human walking region. Needs /body_state in the bag.")
-    p.add_argument("bag", metavar="BAG", help="bag directory (or its .mcap file)")
-    p.add_argument("--out", metavar="DIR", help="directory for the PNG files (default: <bag>/figures)")
+    add_recorded_run(p, __doc__, "DIR", "directory for the PNG files (default: <bag>/figures)")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
 

@@ -1,16 +1,19 @@
-"""``flexgait render``: a recorded run as a video (MP4 or GIF), replayed into the run's own model."""
+"""``flexgait render``: a recorded run as a video (MP4 or GIF), replayed into the run's own model.
+
+Replay the recorded /body_state of a bag into the MuJoCo model generated from the bag's own
+parameter file (manifest.json) and render it offscreen (MUJOCO_GL=egl): muscles coloured by
+activation (blue 0 to red 1), foot contacts, ground reaction forces (1 m per 1000 N), and the
+time, gait command and last step's cadence and step length as text.
+"""
 from __future__ import annotations
 
 import sys
 
+from . import add_recorded_run
+
 
 def add_arguments(p) -> None:
-    p.description = ("Replay the recorded /body_state of a bag into the MuJoCo model generated from the bag's own "
-                     "parameter file (manifest.json) and render it offscreen (MUJOCO_GL=egl): muscles coloured by "
-                     "activation (blue 0 to red 1), foot contacts, ground reaction forces (1 m per 1000 N), and "
-                     "the time, gait command and last step's cadence and step length as text.")
-    p.add_argument("bag", metavar="BAG", help="bag directory (or its .mcap file)")
-    p.add_argument("--out", metavar="FILE", help="output .mp4 (H.264) or .gif (default: <bag>/<run-id>.mp4)")
+    add_recorded_run(p, __doc__, "FILE", "output .mp4 (H.264) or .gif (default: <bag>/<run-id>.mp4)")
     p.add_argument("--fps", type=float, default=30.0, help="frames per second of bag time (default 30)")
     p.add_argument("--width", type=int, default=640, help="frame width in pixels (default 640)")
     p.add_argument("--height", type=int, default=480, help="frame height in pixels (default 480)")
