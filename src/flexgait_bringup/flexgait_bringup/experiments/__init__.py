@@ -1,11 +1,24 @@
 """Experiments: scripted studies on the in-process runner (each module runs with ``python -m``)."""
 from __future__ import annotations
 
+import argparse
 import concurrent.futures as cf
 import csv
 import json
 import pathlib
 import sys
+
+
+def experiment_parser(module: str, doc: str) -> argparse.ArgumentParser:
+    """The argument parser of the experiment run as ``python -m flexgait_bringup.experiments.<module>``:
+    the first paragraph of its docstring ``doc`` is the description."""
+    return argparse.ArgumentParser(prog=f"python -m flexgait_bringup.experiments.{module}",
+                                   description=doc.split("\n\n")[0])
+
+
+def markdown_head(*columns: str) -> str:
+    """The two lines that start a Markdown table of ``columns``: their names and the rule below."""
+    return "| " + " | ".join(columns) + " |\n" + "|---" * len(columns) + "|"
 
 
 def map_jobs(fn, jobs, workers: int) -> list:

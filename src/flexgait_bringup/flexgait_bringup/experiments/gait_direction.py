@@ -25,7 +25,7 @@ from flexgait_supraspinal.control_parameters import ControlParameters
 
 from ..inprocess import InProcessRunner
 from ..parameter_set import ParameterSet
-from . import map_jobs
+from . import experiment_parser, map_jobs, markdown_head
 
 AXES = {"cadence": 10.0, "step_length": 0.1}     # the unit of each direction [steps/min, m]
 
@@ -84,8 +84,7 @@ def _alphas(text: str) -> list[float]:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m flexgait_bringup.experiments.gait_direction",
-                                 description=__doc__.split("\n\n")[0])
+    ap = experiment_parser("gait_direction", __doc__)
     ap.add_argument("sets", nargs="+")
     ap.add_argument("--along", choices=sorted(AXES), default="cadence")
     ap.add_argument("--alphas", type=_alphas, default=[-0.5, 0.5],
@@ -113,8 +112,7 @@ def main(argv=None) -> int:
     unit = "10 steps/min" if a.along == "cadence" else "0.1 m"
     print(f"direction per {unit} of the original library's fit: "
           + ", ".join(f"{n} {v:+.4g}" for n, v in d.items() if v != 0.0))
-    print("| set | alpha | result | cadence [steps/min] | step length [m] | speed [m/s] |")
-    print("|---|---|---|---|---|---|")
+    print(markdown_head("set", "alpha", "result", "cadence [steps/min]", "step length [m]", "speed [m/s]"))
     for r in rows:
         if "refused" in r:
             print(f"| {r['set']} | {r['alpha']:+g} | refused: {r['refused']} | | | |")

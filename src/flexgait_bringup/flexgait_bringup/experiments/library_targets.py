@@ -14,14 +14,13 @@ Deterministic: the same arguments print the same table.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
 
 from ..inprocess import InProcessRunner
 from ..parameter_set import ParameterSet, ParameterSetError
-from . import switch_robustness
+from . import experiment_parser, markdown_head, switch_robustness
 
 
 def _targets(text: str) -> list[tuple[float, float]]:
@@ -52,8 +51,7 @@ def evaluate(base: ParameterSet, library, cadence: float, step_length: float, ti
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m flexgait_bringup.experiments.library_targets",
-                                description=__doc__.split("\n\n")[0])
+    p = experiment_parser("library_targets", __doc__)
     p.add_argument("--library", default=None, help="library CSV (default: the one --set names)")
     p.add_argument("--set", dest="base", default="self_selected")
     p.add_argument("--targets", required=True, help="CADENCE:STEP_LENGTH,... (steps/min : m)")
@@ -84,8 +82,7 @@ def main(argv=None) -> int:
         print(json.dumps({"library": str(library.path), "rows": rows}))
         return 0
     print(f"library {library.path} ({len(library)} points), set {base.name}")
-    print("| target | from rest | last 10 s: cadence, step length, speed | switches that walk on |")
-    print("|---|---|---|---|")
+    print(markdown_head("target", "from rest", "last 10 s: cadence, step length, speed", "switches that walk on"))
     for r in rows:
         if "refused" in r:
             print(f"| {r['cadence_target']:g}, {r['step_length_target']:g} | outside the library's region | - | - |")

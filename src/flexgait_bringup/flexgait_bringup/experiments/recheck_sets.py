@@ -15,7 +15,6 @@ not rewritten (it must be re-optimized or retired), and the command then exits 1
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
@@ -24,7 +23,7 @@ import yaml
 
 from ..optimize.evaluation import EvalConfig, evaluate
 from ..parameter_set import ParameterSet, shipped_path
-from . import map_jobs
+from . import experiment_parser, map_jobs, markdown_head
 
 KEYS = ("cost", "x_fall_m", "speed_m_s", "cadence_steps_per_min", "step_length_m", "d_steady")
 
@@ -69,8 +68,7 @@ def _one(name: str, check_s: float) -> dict:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m flexgait_bringup.experiments.recheck_sets",
-                                 description=__doc__.split("\n\n")[0])
+    ap = experiment_parser("recheck_sets", __doc__)
     ap.add_argument("--sets", default="", help="comma-separated set names (default: every shipped set)")
     ap.add_argument("--check-duration", type=float, default=100.0)
     ap.add_argument("--workers", type=int, default=1)
@@ -92,9 +90,8 @@ def main(argv=None) -> int:
     if args.json:
         print(json.dumps(rows, indent=1, default=float))
     else:
-        print("| set | 20 s cost: recorded -> now | speed [m/s] | cadence [steps/min] | step length [m] | "
-              f"{args.check_duration:g} s check |")
-        print("|---|---|---|---|---|---|")
+        print(markdown_head("set", "20 s cost: recorded -> now", "speed [m/s]", "cadence [steps/min]",
+                            "step length [m]", f"{args.check_duration:g} s check"))
         for r in rows:
             a, b, c = r["recorded"], r["now"], r["check"]
             verdict = (f"falls at {c['fall_time_s']:.1f} s" if c["fell"] else

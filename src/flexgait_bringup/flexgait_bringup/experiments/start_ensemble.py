@@ -11,7 +11,6 @@ spread evenly over [low, 2 - low]. Deterministic: the same arguments print the s
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 
@@ -19,7 +18,7 @@ import numpy as np
 
 from ..inprocess import InProcessRunner
 from ..parameter_set import ParameterSet
-from . import map_jobs
+from . import experiment_parser, map_jobs
 
 
 def factors(members: int, low: float) -> list[float]:
@@ -41,8 +40,7 @@ def walk(job) -> dict:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m flexgait_bringup.experiments.start_ensemble",
-                                 description=__doc__.split("\n\n")[0])
+    ap = experiment_parser("start_ensemble", __doc__)
     ap.add_argument("sets", nargs="+")
     ap.add_argument("--duration", type=float, default=100.0)
     ap.add_argument("--members", type=int, default=17)

@@ -13,7 +13,6 @@ walking it again, test_runner_snapshot).
 """
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
@@ -25,6 +24,7 @@ from flexgait_supraspinal.gait_commands import ScheduledCommand
 
 from ..inprocess import InProcessRunner
 from ..parameter_set import ParameterSet, ParameterSetError
+from . import experiment_parser
 
 
 def parse_times(text: str) -> list[float]:
@@ -72,8 +72,7 @@ def run(start: ParameterSet, target: ParameterSet, times, transitions, duration_
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="python -m flexgait_bringup.experiments.switch_robustness",
-                                description=__doc__.split("\n\n")[0])
+    p = experiment_parser("switch_robustness", __doc__)
     p.add_argument("--from", dest="start", default="self_selected")
     p.add_argument("--to", dest="target", required=True)
     p.add_argument("--times", default="8:38:2", help="switch times [s]: A:B:STEP or a comma list")

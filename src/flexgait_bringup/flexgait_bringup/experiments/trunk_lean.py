@@ -8,13 +8,13 @@ the ticks from ``--from-s`` to the end of the walk.
 """
 from __future__ import annotations
 
-import argparse
 import math
 
 import numpy as np
 
 from ..inprocess import InProcessRunner
 from ..parameter_set import ParameterSet
+from . import experiment_parser
 
 
 def trunk_pitch_deg(quat_wxyz) -> float:
@@ -26,8 +26,7 @@ def trunk_pitch_deg(quat_wxyz) -> float:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m flexgait_bringup.experiments.trunk_lean",
-                                 description=__doc__.split("\n\n")[0])
+    ap = experiment_parser("trunk_lean", __doc__)
     ap.add_argument("sets", nargs="+")
     ap.add_argument("--duration", type=float, default=20.0)
     ap.add_argument("--from-s", type=float, default=10.0)
