@@ -27,6 +27,20 @@ def quat_wxyz(rot: Rotation):
     return w, x, y, z
 
 
+def quiet_cord(make_cord, rig, form, **kw):
+    """A cord of ``form`` (``kw``: make_cord's other options), its rig and the rig's quiet afferent
+    sample (Rig.afferent), for a test to set its inputs in."""
+    cord = make_cord(form, **kw)
+    r = rig(cord)
+    return cord, r, r.afferent()
+
+
+def load_vas_sol(r, a):
+    """Tendon forces F_VAS = 1000 N and F_SOL = 2000 N on the right leg at the angles of ``a``."""
+    r.set_tendon_force(a, "VAS_r", 1000.0)     # force afferent and the l_ce whose tendon carries it
+    r.set_tendon_force(a, "SOL_r", 2000.0)
+
+
 def run_constant(rig, cord, afferent, command, ticks=40):
     # 40 ticks: past the longest of the cord's own transport delays (trunk roll, 17.5 ms = 35 ticks),
     # which output 0 until their delay has elapsed (MODEL_REFERENCE 13 item 3)
@@ -105,9 +119,7 @@ def test_trunk_roll_rate_matches_finite_differences():
 # ----------------------------------------------------------------------------- inside the cord
 @pytest.mark.parametrize("form", FORMS)
 def test_compliant_leg_gains_in_stance(make_cord, rig, form):
-    cord = make_cord(form)
-    r = rig(cord)
-    a = r.afferent()
+    cord, r, a = quiet_cord(make_cord, rig, form)
     forces = {"GLU": 100.0, "VAS": 200.0, "SOL": 300.0, "HAB": 400.0}
     for leg in "lr":
         for m, f in forces.items():
@@ -124,9 +136,7 @@ def test_compliant_leg_gains_in_stance(make_cord, rig, form):
 
 @pytest.mark.parametrize("form", FORMS)
 def test_knee_overextension_in_stance(make_cord, rig, form):
-    cord = make_cord(form)
-    r = rig(cord)
-    a = r.afferent()
+    cord, r, a = quiet_cord(make_cord, rig, form)
     a[r.force("HAM_r")], a[r.force("GAS_r")] = 500.0, 400.0
     a[r.phi("knee_r")] = 3.0                        # rad, 171.9 deg: extended beyond 2.8703 rad
     a[r.lce("BFSH_r")] = 1.0 * r.lopt("BFSH")       # normalized BFSH length 1
@@ -147,9 +157,8 @@ def test_knee_overextension_in_stance(make_cord, rig, form):
 def test_knee_overextension_length_paths_fire_with_low_thresholds(make_cord, rig, form):
     # thresholds lowered to 0.9 (original: normalized length) resp. 2.9 rad (paper: knee angle)
     thr = 0.9 if form == "original" else 2.9
-    cord = make_cord(form, parameters=P.replace(pko_lBFSH_offset_VAS=thr, pko_lBFSH_offset_BFSH=thr))
-    r = rig(cord)
-    a = r.afferent()
+    cord, r, a = quiet_cord(make_cord, rig, form,
+                            parameters=P.replace(pko_lBFSH_offset_VAS=thr, pko_lBFSH_offset_BFSH=thr))
     a[r.lce("BFSH_r")] = r.lopt("BFSH")              # x = 1 in the original form
     a[r.phi("knee_r")] = 3.0                          # x = 3.0 rad in the paper form
     out, _, _ = run_constant(rig, cord, a, r.command(RIGHT_STANCE))
@@ -163,8 +172,7 @@ def _leg_load_case(rig, cord):
     phi_max of the variable-arm model, where r = r_max - c0 (phi - phi_max)^2 = r_max)."""
     r = rig(cord)
     a = r.afferent()
-    r.set_tendon_force(a, "VAS_r", 1000.0)     # force afferent and the l_ce whose tendon carries it
-    r.set_tendon_force(a, "SOL_r", 2000.0)
+    load_vas_sol(r, a)
     rv, rs = r.arm("VAS").r_max, r.arm("SOL").r_max
     torque = 1000.0 * rv + 2000.0 * rs
     if cord.form == "original":
@@ -188,12 +196,9 @@ def test_leg_load_signal(make_cord, rig, form):
 @pytest.mark.parametrize("form", FORMS)
 def test_leg_load_uses_the_moment_arms_at_the_delayed_angles(make_cord, rig, form):
     # away from phi_max: r = r_max - c0 (phi - phi_max)^2, c0 = (r_max - r_min) / (phi_min - phi_max)^2
-    cord = make_cord(form)
-    r = rig(cord)
-    a = r.afferent()
+    cord, r, a = quiet_cord(make_cord, rig, form)
     a[r.phi("knee_r")], a[r.phi("ankle_r")] = 2.0, 1.8
-    r.set_tendon_force(a, "VAS_r", 1000.0)
-    r.set_tendon_force(a, "SOL_r", 2000.0)
+    load_vas_sol(r, a)
 
     def arm(j, phi):
         c0 = (j.r_max - j.r_min) / (j.phi_min - j.phi_max) ** 2
@@ -232,9 +237,7 @@ def test_fmch_sign(make_cord, rig, form, offset):
 @pytest.mark.parametrize("roll", [-0.02, +0.02])
 @pytest.mark.parametrize("stance_leg", ["l", "r"])
 def test_lateral_balance_signs(make_cord, rig, form, roll, stance_leg):
-    cord = make_cord(form)
-    r = rig(cord)
-    a = r.afferent()
+    cord, r, a = quiet_cord(make_cord, rig, form)
     a[cord.afferent_layout.trunk_quat] = quat_wxyz(Rotation.from_euler("x", roll))
     out, sig, _ = run_constant(rig, cord, a, r.command(LEFT_STANCE if stance_leg == "l" else RIGHT_STANCE))
     hab, had = out[R_LAT, r.m(f"HAB_{stance_leg}")], out[R_LAT, r.m(f"HAD_{stance_leg}")]
@@ -254,9 +257,7 @@ def test_lateral_balance_signs(make_cord, rig, form, roll, stance_leg):
 def test_lateral_balance_rate_paper_form(make_cord, rig, stance_leg):
     # paper form: phi_dot from the (delayed) angular velocity; upright trunk rolling at +0.1 rad/s
     # (right hip going down): right stance -> HAD_r = kd_HAD * 0.1; left stance (mirrored) -> HAB_l = kd_HAB * 0.1
-    cord = make_cord("paper")
-    r = rig(cord)
-    a = r.afferent()
+    cord, r, a = quiet_cord(make_cord, rig, "paper")
     a[cord.afferent_layout.trunk_angvel] = (0.1, 0.0, 0.0)
     out, _, _ = run_constant(rig, cord, a, r.command(LEFT_STANCE if stance_leg == "l" else RIGHT_STANCE))
     if stance_leg == "r":
@@ -298,9 +299,7 @@ def test_lateral_balance_rate_original_form_is_a_filtered_derivative(make_cord, 
 
 
 def test_named_outputs_and_parameter_swap(make_cord, rig):
-    cord = make_cord("original")
-    r = rig(cord)
-    a = r.afferent()
+    cord, r, a = quiet_cord(make_cord, rig, "original")
     a[r.force("VAS_r")] = 200.0
     d = r.command(RIGHT_STANCE)
     cord.reset(a, d)
