@@ -19,16 +19,8 @@ from flexgait_msgs.msg import ActiveGait, GaitCommandStatus
 from flexgait_sim.params import load_model
 from flexgait_sim.plant import Plant
 from flexgait_supraspinal.control_parameters import FIELD_NAMES, FIELDS, GaitRequestError
-from flexgait_supraspinal.gait_commands import (
-    COMMAND_FIELDS,
-    MAX_APPLY_AT_S,
-    MODE_PARAMETERS,
-    MODE_TARGET,
-    GaitRequest,
-    GaitSchedule,
-    ScheduledCommand,
-    resolve,
-)
+from flexgait_supraspinal.gait_commands import (COMMAND_FIELDS, MAX_APPLY_AT_S, MODE_PARAMETERS, MODE_TARGET,
+                                                GaitRequest, GaitSchedule, ScheduledCommand, resolve)
 from flexgait_supraspinal.library import TARGET_LIMITS, load_library
 from flexgait_supraspinal.planner import Supraspinal
 from flexgait_supraspinal.planner_parameters import PlannerParameters

@@ -1,25 +1,11 @@
 """The gait-command path of the supraspinal node, in-process: the defects of issue 25."""
 import pytest
 
-from flexgait_supraspinal.control_parameters import (
-    ControlParameterError,
-    ControlParameters,
-    GaitRequestError,
-    check_value,
-    format_value,
-)
-from flexgait_supraspinal.gait_commands import (
-    MAX_APPLY_AT_S,
-    MODE_PARAMETERS,
-    MODE_TARGET,
-    GaitRequest,
-    GaitSchedule,
-    ScheduledCommand,
-    apply_tick,
-    check_apply_at,
-    resolve,
-    schedule_messages,
-)
+from flexgait_supraspinal.control_parameters import (ControlParameterError, ControlParameters, GaitRequestError,
+                                                     check_value, format_value)
+from flexgait_supraspinal.gait_commands import (MAX_APPLY_AT_S, MODE_PARAMETERS, MODE_TARGET, GaitRequest, GaitSchedule,
+                                                ScheduledCommand, apply_tick, check_apply_at, resolve,
+                                                schedule_messages)
 from flexgait_supraspinal.library import GaitTargetError, check_target, load_library
 
 TICK_S = 0.001
