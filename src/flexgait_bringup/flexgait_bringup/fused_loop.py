@@ -42,6 +42,18 @@ S_SIZE = 16
 REBALANCE_TICKS = 50  # ticks of a fused call with both halves worked on, before the split may move
 
 
+@kernel(inline="always")
+def _await_other_side(S, done, end, k, trace, column):
+    """Wait until the other side has done tick k - 1 (its counters S[done], S[end]: wait_for_tick),
+    stamped in ``trace`` columns ``column`` (before) and ``column`` + 1 (after); False if it stops
+    before. Both sides start each tick so."""
+    stamp(trace, k, column)
+    if not wait_for_tick(S, done, end, k):
+        return False
+    stamp(trace, k, column + 1)
+    return True
+
+
 @kernel(nogil=True)
 def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, T, L, IA, S, M, plant_P, split, own, trace):
     """The planner's and the cord's part of ticks k0 ... < k_end beside ``_body_ticks``: tick k
@@ -51,10 +63,8 @@ def _nervous_ticks(k0, k_end, fn, spinal_P, heavy_l, heavy_r, T, L, IA, S, M, pl
     pa, form = tick_arrays(T), int(C[C_FORM])
     IA[I_STOP], IA[I_ERR], IA[I_LAST_TICK] = STOP_END, 0, k0 - 1
     for k in range(k0, k_end):
-        stamp(trace, k, 0)
-        if not wait_for_tick(S, S_BODY_DONE, S_BODY_END, k):
+        if not _await_other_side(S, S_BODY_DONE, S_BODY_END, k, trace, 0):
             return
-        stamp(trace, k, 1)
         # the body's sample of k - 1 into the cord's afferent line (it reads k - 2 and older):
         # here, where there is time to spare, so the body, the slower side, writes one ring a tick
         if k >= 1:
@@ -84,10 +94,8 @@ def _body_ticks(k0, k_end, plant_P, L, S, M, split, phi_buf, trace):
     I = i64_1d(L, L_I)
     I[I_STOP], I[I_ERR], I[I_LAST_TICK] = STOP_END, 0, k0 - 1
     for k in range(k0, k_end):
-        stamp(trace, k, 5)
-        if not wait_for_tick(S, S_NERVOUS_DONE, S_NERVOUS_END, k):
+        if not _await_other_side(S, S_NERVOUS_DONE, S_NERVOUS_END, k, trace, 5):
             return
-        stamp(trace, k, 6)
         stop = body_tick(k, plant_P, body, False, M, split, phi_buf)
         if stop != 0:
             I[I_STOP] = stop
