@@ -41,10 +41,27 @@ def _to_array(values: np.ndarray, typecode: str = "d") -> array.array:
 
 
 class _BatchCodec:
-    """What the three signal codecs share: ``encode``/``decode`` through their ``cdr``
-    (flexgait_common.cdr.BatchCdr), the bytes the nodes publish and take from raw subscriptions."""
+    """What the three signal codecs share: their message type, tick and layout id, the batch header
+    of their messages, and ``encode``/``decode`` through their ``cdr`` (flexgait_common.cdr.BatchCdr),
+    the bytes the nodes publish and take from raw subscriptions."""
 
     cdr: BatchCdr
+
+    def __init__(self, msg_type, layout: Layout, tick_s: float):
+        self.msg_type = msg_type
+        self.tick_s = tick_s
+        self.tns = tick_ns(tick_s)
+        self.layout_id = layout.layout_id
+
+    def _new_msg(self, first_tick: int, n_samples: int):
+        """A message of ``n_samples`` samples from ``first_tick`` on, with its header and batch
+        fields (stamp, layout id, sample period, count) set; the caller fills the signals."""
+        m = self.msg_type()
+        m.header.stamp = stamp_of_tick(first_tick, self.tns)
+        m.layout_id = self.layout_id
+        m.sample_period_s = self.tick_s
+        m.n_samples = n_samples
+        return m
 
     def encode(self, first_tick: int, samples: np.ndarray) -> bytes:
         """The CDR bytes of ``to_msg(first_tick, samples)``, without building the message."""
@@ -72,11 +89,8 @@ class AfferentCodec(_BatchCodec):
     def __init__(self, al: AfferentLayout, tick_s: float):
         from flexgait_msgs.msg import AfferentSignals
 
+        super().__init__(AfferentSignals, al.layout, tick_s)
         self.al = al
-        self.msg_type = AfferentSignals
-        self.tick_s = tick_s
-        self.tns = tick_ns(tick_s)
-        self.layout_id = al.layout.layout_id
         fields = [(f, "f8", _columns(al.fields[c])) for f, c in self.FIELDS[:6]]
         fields += [("foot_contact", "bool", _columns(al.contact))]
         fields += [(f, "f8", _columns(al.fields[c])) for f, c in self.FIELDS[6:]]
@@ -84,11 +98,7 @@ class AfferentCodec(_BatchCodec):
 
     def to_msg(self, first_tick: int, samples: np.ndarray):
         samples = np.atleast_2d(samples)
-        m = self.msg_type()
-        m.header.stamp = stamp_of_tick(first_tick, self.tns)
-        m.layout_id = self.layout_id
-        m.sample_period_s = self.tick_s
-        m.n_samples = samples.shape[0]
+        m = self._new_msg(first_tick, samples.shape[0])
         for fname, field in self.FIELDS:
             setattr(m, fname, _to_array(samples[:, self.al.fields[field]].ravel()))
         m.foot_contact = _to_array(samples[:, self.al.contact].ravel() > 0.5, "B")
@@ -109,20 +119,14 @@ class StimulationCodec(_BatchCodec):
     def __init__(self, layout: Layout, tick_s: float):
         from flexgait_msgs.msg import MuscleStimulation
 
-        self.msg_type = MuscleStimulation
+        super().__init__(MuscleStimulation, layout, tick_s)
         self.layout = layout
-        self.tick_s = tick_s
-        self.tns = tick_ns(tick_s)
         self.cdr = BatchCdr("MuscleStimulation", layout, tick_s, self.tns,
                             [("stimulation", "f8", range(layout.n_muscles))], layout.n_muscles)
 
     def to_msg(self, first_tick: int, samples: np.ndarray):
         samples = np.atleast_2d(samples)
-        m = self.msg_type()
-        m.header.stamp = stamp_of_tick(first_tick, self.tns)
-        m.layout_id = self.layout.layout_id
-        m.sample_period_s = self.tick_s
-        m.n_samples = samples.shape[0]
+        m = self._new_msg(first_tick, samples.shape[0])
         m.stimulation = _to_array(samples.ravel())
         return m
 
@@ -136,10 +140,8 @@ class DescendingCodec(_BatchCodec):
     def __init__(self, dl: DescendingLayout, tick_s: float):
         from flexgait_msgs.msg import DescendingCommand
 
-        self.msg_type = DescendingCommand
+        super().__init__(DescendingCommand, dl.layout, tick_s)
         self.dl = dl
-        self.tick_s = tick_s
-        self.tns = tick_ns(tick_s)
         self.cdr = BatchCdr("DescendingCommand", dl.layout, tick_s, self.tns,
                             [("threshold_m", "f8", _columns(dl.threshold)),
                              ("threshold_rate_m_s", "f8", _columns(dl.threshold_rate)),
@@ -150,11 +152,7 @@ class DescendingCodec(_BatchCodec):
     def to_msg(self, first_tick: int, samples: np.ndarray):
         samples = np.atleast_2d(samples)
         dl = self.dl
-        m = self.msg_type()
-        m.header.stamp = stamp_of_tick(first_tick, self.tns)
-        m.layout_id = dl.layout.layout_id
-        m.sample_period_s = self.tick_s
-        m.n_samples = samples.shape[0]
+        m = self._new_msg(first_tick, samples.shape[0])
         m.threshold_m = _to_array(samples[:, dl.threshold].ravel())
         m.threshold_rate_m_s = _to_array(samples[:, dl.threshold_rate].ravel())
         m.stance_hip_reference_rad = _to_array(samples[:, dl.hip_ref].ravel())
