@@ -44,8 +44,6 @@ class PlantNode(ModelNode):
     def __init__(self):
         super().__init__("plant")
         dp = self.declare_parameter
-        dp("model", "human_3d")
-        dp("sagittal", False)
         dp("initial_speed_m_s", -1.0)
         dp("pace", "fast")
         dp("realtime_rate", 1.0)
@@ -63,7 +61,7 @@ class PlantNode(ModelNode):
         dp("standalone_stimulation", -1.0)   # >= 0: no spinal cord; hold this stimulation on every muscle
         dp("afferent_subscribers", -1)       # subscribers /afferent needs before the run starts (-1: 2, or 0 standalone)
         g = lambda n: self.get_parameter(n).value  # noqa: E731
-        self.params = load_model(g("model"), sagittal=bool(g("sagittal")))
+        self.params = load_model(**self.declare_model())
         over = {} if g("efferent_delay_s") < 0 else {"efferent": float(g("efferent_delay_s"))}
         self.pathways = Pathways.load(overrides=over)
         # the plant's efferent delay line holds the batches of messages in flight

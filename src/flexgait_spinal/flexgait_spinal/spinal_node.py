@@ -10,10 +10,8 @@ the delayed inputs of that tick are there. Before t = 0 its delay lines return t
 """
 from __future__ import annotations
 
-import numpy as np
-
 from flexgait_common.delays import Pathways
-from flexgait_common.ros.node_base import ModelNode, run_node
+from flexgait_common.ros.node_base import BatchingNode, run_node
 from flexgait_common.ros.qos import DATA_QOS, LATCHED_QOS
 from flexgait_common.ros.ros_io import AfferentCodec, DescendingCodec, StimulationCodec
 from flexgait_common.topics import TOPICS
@@ -23,12 +21,10 @@ from .cord import SpinalCord
 from .parameters import SpinalParameters
 
 
-class SpinalNode(ModelNode):
+class SpinalNode(BatchingNode):
     def __init__(self):
         super().__init__("spinal_cord")
         dp = self.declare_parameter
-        dp("model", "human_3d")
-        dp("sagittal", False)
         dp("parameters", "reference")
         dp("form", "original")
         dp("max_batch_ticks", 50)
@@ -44,7 +40,7 @@ class SpinalNode(ModelNode):
         g = lambda n: self.get_parameter(n).value  # noqa: E731
         pw = pw.with_delays({name: float(g(param)) for param, name in inputs.items()})
         self.pathways = pw
-        self.params = load_model(g("model"), sagittal=bool(g("sagittal")))
+        self.params = load_model(**self.declare_model())
         sp = SpinalParameters.load(g("parameters"))
         self.cord = SpinalCord(self.params, sp, pw, form=str(g("form")))
         self.tick_s = pw.tick_s
@@ -60,6 +56,7 @@ class SpinalNode(ModelNode):
         self.aff = AfferentCodec(self.cord.afferent_layout, self.tick_s)
         self.desc = DescendingCodec(self.cord.descending_layout, self.tick_s)
         self.stim = StimulationCodec(self.aff.al.layout, self.tick_s)
+        self.out_codec, self.out_width = self.stim, self.aff.al.layout.n_muscles
         self.initial_aff = None
         self.initial_desc = None
         self.started = False
@@ -89,49 +86,23 @@ class SpinalNode(ModelNode):
         self.cord.reset(self.initial_aff, self.initial_desc)
         self.started = True
         for k0, x in self._pending_aff:
-            self._push_aff(k0, x)
+            self.cord.push_afferent(k0, x)       # the whole batch (n, size), checked once
         for k0, x in self._pending_desc:
-            self._push_desc(k0, x)
+            self.cord.push_descending(k0, x)
         self._pending_aff, self._pending_desc = [], []
 
-    def _push_aff(self, k0, x) -> None:
-        self.cord.push_afferent(k0, x)       # the whole batch (n, size), checked once
-
-    def _push_desc(self, k0, x) -> None:
-        self.cord.push_descending(k0, x)
-
     def _on_aff(self, msg) -> None:
-        k0, x = self.aff.decode(msg)
-        if self.started:
-            self._push_aff(k0, x)
-        else:
-            self._pending_aff.append((k0, x))
+        self.take_batch(self.aff.decode(msg), self.cord.push_afferent, self._pending_aff)
 
     def _on_desc(self, msg) -> None:
-        k0, x = self.desc.decode(msg)
-        if self.started:
-            self._push_desc(k0, x)
-        else:
-            self._pending_desc.append((k0, x))
+        self.take_batch(self.desc.decode(msg), self.cord.push_descending, self._pending_desc)
 
-    def advance(self) -> bool:
-        if not self.started or not self.outputs_ready():
-            return False
-        self.report_running()
-        limit = min(self.cord.ready_until(), self.next_tick + self.max_batch - 1)
-        if self.end_tick is not None:
-            limit = min(limit, self.end_tick)
-        if self.next_tick > limit:
-            return False
-        first = self.next_tick
-        out = np.empty((limit - first + 1, self.aff.al.layout.n_muscles))
+    def ready_until(self) -> int:
+        return self.cord.ready_until()
+
+    def compute(self, first: int, out) -> None:
         for i in range(out.shape[0]):
             out[i] = self.cord.step(first + i)
-        self.next_tick = limit + 1
-        self.perturb(first, out)
-        self.publish(self.pub, self.stim.encode(first, out))
-        self.heartbeat.sim_time_s = self.next_tick * self.tick_s
-        return True
 
     def finish(self) -> None:
         pass

@@ -24,7 +24,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from flexgait_msgs.msg import ActiveGait, GaitCommand, GaitCommandStatus, GaitSwitch
 
 from flexgait_common.delays import Pathways
-from flexgait_common.ros.node_base import ModelNode, run_node
+from flexgait_common.ros.node_base import BatchingNode, run_node
 from flexgait_common.ros.qos import COMMAND_QOS, DATA_QOS, LATCHED_QOS, STATUS_QOS
 from flexgait_common.ros.ros_io import AfferentCodec, DescendingCodec, stamp_of_tick
 from flexgait_common.topics import TOPICS
@@ -43,12 +43,10 @@ SWITCH_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryP
                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
-class SupraspinalNode(ModelNode):
+class SupraspinalNode(BatchingNode):
     def __init__(self):
         super().__init__("supraspinal")
         dp = self.declare_parameter
-        dp("model", "human_3d")
-        dp("sagittal", False)
         dp("planner", "planner_reference")
         dp("gains", [0.0])
         dp("planner_constants_json", "")
@@ -65,7 +63,7 @@ class SupraspinalNode(ModelNode):
         dp("ascending_delay_s", pw.delays()["ascending"])
         g = lambda n: self.get_parameter(n).value  # noqa: E731
         pw = pw.with_delays({"ascending": float(g("ascending_delay_s"))})
-        self.params = load_model(g("model"), sagittal=bool(g("sagittal")))
+        self.params = load_model(**self.declare_model())
         planner = PlannerParameters.load(g("planner"))
         gains = list(g("gains"))
         if len(gains) == len(planner.names):
@@ -84,6 +82,7 @@ class SupraspinalNode(ModelNode):
         self.end_tick = int(round(self.duration_s / self.tick_s)) if self.duration_s > 0 else None
         self.aff = AfferentCodec(self.planner.al, self.tick_s)
         self.desc = DescendingCodec(self.planner.dl, self.tick_s)
+        self.out_codec, self.out_width = self.desc, self.planner.dl.size
         self.pub = self.create_publisher(self.desc.msg_type, TOPICS["descending"], DATA_QOS)
         self.require_subscribers(self.pub, 1)       # the spinal cord
         self.pub0 = self.create_publisher(self.desc.msg_type, TOPICS["descending"] + "/initial", LATCHED_QOS)
@@ -126,11 +125,7 @@ class SupraspinalNode(ModelNode):
         self._publish_active(0)
 
     def _on_aff(self, msg) -> None:
-        k0, x = self.aff.decode(msg)
-        if self.started:
-            self.planner.push_afferent_batch(k0, x)
-        else:
-            self._pending_aff.append((k0, x))
+        self.take_batch(self.aff.decode(msg), self.planner.push_afferent_batch, self._pending_aff)
 
     def _on_command(self, msg) -> None:
         self.n_received += 1
@@ -171,17 +166,13 @@ class SupraspinalNode(ModelNode):
         self.pub_active.publish(m)
 
     # ------------------------------------------------------------------ the pump
-    def advance(self) -> bool:
-        if not self.started or not self.outputs_ready() or self.n_received < self.startup_commands:
-            return False
-        self.report_running()
-        limit = min(self.planner.ready_until(), self.next_tick + self.max_batch - 1)
-        if self.end_tick is not None:
-            limit = min(limit, self.end_tick)
-        if self.next_tick > limit:
-            return False
-        first = self.next_tick
-        out = np.empty((limit - first + 1, self.planner.dl.size))
+    def inputs_complete(self) -> bool:
+        return self.n_received >= self.startup_commands
+
+    def ready_until(self) -> int:
+        return self.planner.ready_until()
+
+    def compute(self, first: int, out) -> None:
         for i in range(out.shape[0]):
             k = first + i
             applied = False
@@ -200,11 +191,6 @@ class SupraspinalNode(ModelNode):
             if applied:
                 self._publish_active(k)
                 self.get_logger().info(f"t = {k * self.tick_s:.3f} s: gait switched ({self._active_source[0]})")
-        self.next_tick = limit + 1
-        self.perturb(first, out)
-        self.publish(self.pub, self.desc.encode(first, out))
-        self.heartbeat.sim_time_s = self.next_tick * self.tick_s
-        return True
 
     def finish(self) -> None:
         self.get_logger().info(f"gait commands: {self.n_accepted} accepted, {self.n_refused} refused; "

@@ -13,6 +13,7 @@ import signal
 import sys
 import time
 
+import numpy as np
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
@@ -110,6 +111,15 @@ class ModelNode(Node):
         if self.heartbeat.state == self.heartbeat.msg_type.STATE_STARTING:
             self.heartbeat.state = self.heartbeat.msg_type.STATE_RUNNING
 
+    def declare_model(self) -> dict:
+        """Declare the parameters naming the body every model node computes with: ``model`` (a
+        model name or parameter file) and ``sagittal`` (its sagittal-plane variant); their values
+        as the keyword arguments of flexgait_sim.params.load_model."""
+        self.declare_parameter("model", "human_3d")
+        self.declare_parameter("sagittal", False)
+        return {"name_or_path": str(self.get_parameter("model").value),
+                "sagittal": bool(self.get_parameter("sagittal").value)}
+
     def advance(self) -> bool:  # pragma: no cover - abstract
         raise NotImplementedError
 
@@ -154,6 +164,45 @@ class ModelNode(Node):
         while rclpy.ok() and time.monotonic() < end:
             ex.spin_once(timeout_sec=0.05)
         return 1 if self.failed else 0
+
+
+class BatchingNode(ModelNode):
+    """A node between the others (the spinal cord, the planner): once ``started`` (its initial
+    inputs are in) it computes every tick its delayed inputs allow, at most ``max_batch`` ticks at
+    a time from ``next_tick`` on and none after ``end_tick`` (None: no end), and publishes each
+    batch as one message of ``out_codec`` (``out_width`` values a tick) on ``pub``. Subclasses set
+    these and ``tick_s``, and implement ``ready_until()`` (the last tick the inputs allow) and
+    ``compute(first, out)`` (the ticks first ... into the rows of ``out``)."""
+
+    def inputs_complete(self) -> bool:
+        """Whatever else must have arrived before the node computes (by default nothing)."""
+        return True
+
+    def take_batch(self, batch: tuple, push, pending: list) -> None:
+        """A received batch (first tick, samples): ``push(first, samples)`` once the node has
+        started, before that kept in ``pending`` for the start to push."""
+        if self.started:
+            push(*batch)
+        else:
+            pending.append(batch)
+
+    def advance(self) -> bool:
+        if not self.started or not self.outputs_ready() or not self.inputs_complete():
+            return False
+        self.report_running()
+        limit = min(self.ready_until(), self.next_tick + self.max_batch - 1)
+        if self.end_tick is not None:
+            limit = min(limit, self.end_tick)
+        if self.next_tick > limit:
+            return False
+        first = self.next_tick
+        out = np.empty((limit - first + 1, self.out_width))
+        self.compute(first, out)
+        self.next_tick = limit + 1
+        self.perturb(first, out)
+        self.publish(self.pub, self.out_codec.encode(first, out))
+        self.heartbeat.sim_time_s = self.next_tick * self.tick_s
+        return True
 
 
 def run_node(factory, args=None) -> int:
