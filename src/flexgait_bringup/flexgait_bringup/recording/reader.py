@@ -19,6 +19,7 @@ from typing import Iterator, NamedTuple
 from mcap.opcode import Opcode
 from mcap.records import Channel, ChunkIndex, Footer, Metadata, MetadataIndex, Schema, Statistics
 
+from ..closing import ClosedOnExit
 from . import definitions, rosbag2_meta
 from .mcap_format import CHUNK_HEAD, MAGIC, RECORD_PREFIX, decode
 from .writer import MANIFEST_RECORD, BagError
@@ -62,7 +63,7 @@ def _decompress(compression: str, data: bytes, size: int) -> bytes:
     raise ValueError(f"chunk compression {compression!r} is not supported (zstd, lz4 or none)")
 
 
-class BagReader:
+class BagReader(ClosedOnExit):
     """Open a bag directory (``metadata.yaml`` + one ``.mcap``) or a single ``.mcap`` file."""
 
     def __init__(self, path):
@@ -199,12 +200,6 @@ class BagReader:
     def close(self) -> None:
         """Close the file (also done by the ``with`` block)."""
         self._file.close()
-
-    def __enter__(self) -> "BagReader":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
 
     # ------------------------------------------------------------------ locating and opening
     def _locate(self) -> Path:

@@ -45,6 +45,7 @@ from mcap.records import (Channel, ChunkIndex, DataEnd, Footer, Header, Metadata
 
 from flexgait_common.cdr import UnsupportedType, cdr_length
 
+from ..closing import ClosedOnExit
 from . import definitions, rosbag2_meta
 from .mcap_format import (MAGIC, MESSAGE_FIXED, MESSAGE_HEAD, PROFILE, TAIL, chunk_record, encode,
                           message_index_record)
@@ -140,7 +141,7 @@ def _write_json_atomic(path: Path, doc: dict) -> None:
     os.replace(tmp, path)
 
 
-class BagWriter:
+class BagWriter(ClosedOnExit):
     """Record a run to ``<directory>/<run-id>/`` (see the module docstring for the layout).
 
     ``compression`` is ``"zstd"``, ``"lz4"`` or ``None``. Use as a context manager or call
@@ -388,13 +389,6 @@ class BagWriter:
         self._pwrite([data_end, tail], st.data_end)
         os.ftruncate(self._fd, summary_start + len(tail))
         os.fsync(self._fd)
-
-    def __enter__(self) -> "BagWriter":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        # recorded data is kept whatever went wrong in the with-block
-        self.close()
 
     @property
     def closed(self) -> bool:

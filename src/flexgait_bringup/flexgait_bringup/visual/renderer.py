@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from ..closing import ClosedOnExit
 from .errors import VisualError
 from .gl import open_renderer
 
@@ -77,7 +78,7 @@ class StateSampler:
                 "grf": lerp(b.grf), "contact": b.contact[i0]}
 
 
-class FrameRenderer:
+class FrameRenderer(ClosedOnExit):
     """Renders plant states of one model: ``render(qpos, activation, grf, contact) -> (H, W, 3) uint8``."""
 
     def __init__(self, params, width: int = 640, height: int = 480, camera: str = "follow", *,
@@ -184,12 +185,6 @@ class FrameRenderer:
 
     def close(self) -> None:
         self.renderer.close()
-
-    def __enter__(self) -> "FrameRenderer":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
 
 
 def frame_times(t_from: float, t_to: float, fps: float) -> np.ndarray:

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..closing import ClosedOnExit
 from .errors import VisualError
 
 FORMATS = (".mp4", ".gif")
@@ -23,7 +24,7 @@ def check_output(path, width: int, height: int) -> Path:
     return out
 
 
-class VideoWriter:
+class VideoWriter(ClosedOnExit):
     """Append frames (H, W, 3 uint8) with ``write``; ``close`` finishes the file."""
 
     def __init__(self, path, fps: float, width: int, height: int):
@@ -64,9 +65,3 @@ class VideoWriter:
                         duration=1000.0 / self.fps, loop=0)
             self._frames = None
         return self.path
-
-    def __enter__(self) -> "VideoWriter":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
