@@ -82,7 +82,7 @@ def two_thread_refusal(pathways: Pathways) -> str | None:
         return None
     return ("threads=2 needs ascending, descending and efferent delays of at least one tick and spinal afferent "
             f"delays of at least two (this pathway table: {got[0]}, {got[1]}, {got[2]} and {aff} ticks; the "
-            "original has no transport delay on the stretch reflex, so the shipped table gives its spindles one)")
+            "original has no efferent delay, and neither has the shipped table)")
 
 
 def usable_cpus() -> int:

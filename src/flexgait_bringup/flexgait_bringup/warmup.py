@@ -59,11 +59,12 @@ def warm() -> float:
     from flexgait_common.delays import Pathways
 
     # the two-thread loop's kernels (threads=2 is refused on one processor and on the shipped
-    # table's one-tick spindle afferents: warmed on a table that allows it)
+    # table, which has no efferent delay: warmed on a table that allows it)
     if usable_cpus() >= 2:
         pw = Pathways.load()
         if two_thread_refusal(pw):
-            pw = Pathways.load(overrides={f"afferent.{k}": 2 * pw.tick_s for k in ("spindle", "joint", "trunk")})
+            pw = Pathways.load(overrides={"efferent": pw.tick_s,
+                                          **{f"afferent.{k}": 2 * pw.tick_s for k in ("spindle", "joint", "trunk")}})
         InProcessRunner(ParameterSet.reference(), pathways=pw, threads=2).run(0.02)
     from flexgait_sim.plant import Plant
 

@@ -18,10 +18,10 @@ from flexgait_supraspinal.gait_commands import ScheduledCommand
 
 
 TICK_S = Pathways.load().tick_s
-# the shipped table's spindle, joint and trunk signals reach the cord after one tick, as the
-# original has them; two threads pipeline the cord a tick behind the plant and need two, so the
-# two-thread comparisons run both loops on a table with those afferents one tick longer
-PIPELINED = {f"afferent.{k}": 2 * TICK_S for k in ("spindle", "joint", "trunk")}
+# two threads pipeline the nervous side a tick behind the plant: they need an efferent tick, which
+# the shipped table (as the original) does not have, and two ticks on the cord's afferents; the
+# two-thread comparisons run both loops on such a table
+PIPELINED = {"efferent": TICK_S, **{f"afferent.{k}": 2 * TICK_S for k in ("spindle", "joint", "trunk")}}
 
 
 def _walk(fused: bool, ps, duration_s, schedule=(), stop_on_fall=True, threads=1, runner=None, pathways=None):

@@ -80,6 +80,11 @@ def copy_rows(src, src_rows, dst, dst_rows, first, last):
         copy_row(src, src_rows, dst, dst_rows, j)
 
 
+# Links that may have no delay in the node graph: the plant steps tick k with the stimulation the
+# cord computed for tick k, whose inputs are all a tick old or more (validate keeps them so).
+ZERO_DELAY_LINKS = ("efferent",)
+
+
 class DelayLine:
     """Ring buffer of samples indexed by tick, read back with a per-channel delay (in ticks).
 
@@ -167,15 +172,17 @@ class Pathways:
         no descending and no efferent delay (the original has neither), each force-feedback loop's
         whole delay (2.5 / 5 / 10 ms) on its afferent link, and one tick wherever a signal comes
         from the body (the sample of t_k is complete only after the step from t_k: ascending,
-        spindles, joints, trunk). A reflex loop is then its afferent delay alone and the planner's
-        loop one tick, where the node graph's table needs three (every link a tick). The node
-        graph cannot run it: a topic between nodes takes a tick."""
+        spindles, joints, trunk). A reflex loop is then its afferent delay alone, the stretch
+        reflex's one tick, and the planner's loop one tick, where the node graph's table has two
+        each (its batches of two ticks; one would make the graph run in lockstep, so it is not
+        offered there)."""
         base = cls.load(path)
         zero_ok = cls(raw={**base.raw, "zero_link_delays": ["efferent", "descending"]}, tick_s=base.tick_s)
         eff = base.efferent_ticks
         loops = {f"afferent.{g}": (base.ticks(v, f"afferent.{g}") + eff) * base.tick_s
                  for g, v in base.delay_s("afferent").items()}
-        return zero_ok.with_delays({"efferent": 0.0, "descending": 0.0, **loops})
+        body = {f"afferent.{k}": base.tick_s for k in ("spindle", "joint", "trunk")}
+        return zero_ok.with_delays({"efferent": 0.0, "descending": 0.0, **loops, **body})
 
     @property
     def in_process_only(self) -> bool:
@@ -228,14 +235,18 @@ class Pathways:
         return int(n)
 
     def validate(self) -> None:
-        """ValueError unless every delay is a whole number of ticks, and one tick or more between nodes
-        (zero on the links an in-process table, :meth:`exact`, names in ``zero_link_delays``)."""
-        zero_ok = set(self.raw.get("zero_link_delays") or ())
+        """ValueError unless every delay is a whole number of ticks, and one tick or more between nodes,
+        but on the efferent link (the plant applies the stimulation the cord computed for the tick it
+        steps: causal, since every input of the cord is a tick old or more) and on the links an
+        in-process table, :meth:`exact`, names in ``zero_link_delays``."""
+        zero_ok = set(self.raw.get("zero_link_delays") or ()) | set(ZERO_DELAY_LINKS)
         for name, pw in self.raw["pathways"].items():
             if name == "gait_command":
                 continue
             d = pw["delay_s"]
-            values = d.values() if isinstance(d, dict) else [d]
+            values = list(d.values()) if isinstance(d, dict) else [d]
+            # the afferent signal kinds (spindle_delay_s, ...) are links from the body as well
+            values += [v for k, v in pw.items() if k.endswith("_delay_s")]
             for v in values:
                 if self.ticks(v, f"pathway {name}") < (0 if name in zero_ok else 1):
                     raise ValueError(f"pathway {name}: every pathway between nodes needs a delay of at least "

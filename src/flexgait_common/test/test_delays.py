@@ -121,7 +121,13 @@ def test_the_exact_table_has_no_link_delays_and_keeps_every_loops_total():
         for pw in (base, ex):
             assert pw.ticks(pw.delay_s("afferent")[g], g) + pw.efferent_ticks == round(total_s / pw.tick_s)
     assert ex.in_process_only and not base.in_process_only
-    # the node graph's table refuses a link without delay; the exact one takes overrides as usual
-    with pytest.raises(ValueError, match="at least one tick"):
-        base.with_delays({"efferent": 0.0})
+    # the node graph's table has no efferent delay either (the cord's inputs are all a tick old or
+    # more), but refuses any other link without delay; the exact one takes overrides as usual
+    assert base.efferent_ticks == 0
+    for link in ("descending", "ascending", "afferent.spindle", "afferent.hip"):
+        with pytest.raises(ValueError, match="at least one tick"):
+            base.with_delays({link: 0.0})
+    # the stretch reflex: one tick in the exact table, two (the graph's batch) in the graph's
+    assert (ex.ticks(ex.delay_s("afferent")["hip"], "hip"), ex.ticks(0.001, "x")) == (5, 2)
+    assert [int(pw.raw["pathways"]["afferent"]["spindle_delay_s"] / pw.tick_s + 0.5) for pw in (ex, base)] == [1, 2]
     assert ex.with_delays({"afferent.hip": 0.003}).delay_s("afferent")["hip"] == 0.003

@@ -5,10 +5,11 @@ Expected delays, derived from the original model (MODEL_REFERENCE 4.1, 4.2, 4.5)
 feedback takes one-way transport delays of 2.5 ms (hip muscles), 5 ms (knee), 10 ms (ankle); the
 BFSH length of knee overextension 5 ms; the trunk roll of the lateral reflex 15 + 2.5 ms. The
 stretch reflex's fibre lengths and velocities and the FMCH hip angle and leg load have low-pass
-filters but no transport delay in the original: here they take the one tick the afferent link
-needs. Every reflex loop also takes the efferent link (pathway table), so a force pathway's
-afferent delay is ceil(loop / tick) - efferent ticks; the descending delay is one tick: the
-original has none, one tick is the least a link between nodes can take.
+filters but no transport delay in the original: here they take two ticks, the shortest loop with
+which the node graph's plant steps two ticks a batch. The original has no efferent delay and
+neither has the pathway table, so a force pathway's afferent delay is its whole loop,
+ceil(loop / tick) - efferent ticks (0); the descending delay is one tick: the original has none,
+one tick is the least a link into the cord can take.
 """
 import math
 
@@ -41,7 +42,7 @@ def expected_ticks(cord, group):
         return math.ceil(LOOP_S[group] / tick - 1e-9) - cord.pathways.efferent_ticks
     if group in CORD_S:
         return math.ceil(CORD_S[group] / tick - 1e-9)
-    return 1                   # "spindle", "joint": no transport delay in the original; the link's tick
+    return 2                   # "spindle", "joint": no transport delay in the original; the graph's batch
 
 
 def first_change(series):
@@ -57,8 +58,8 @@ def test_expected_delays_are_the_briefs(make_cord):
     d = cord.afferent_delay_ticks
     for g, muscle in (("hip", "GLU_r"), ("knee", "VAS_r"), ("ankle", "SOL_r")):
         assert d[al.force.start + cord.layout.muscle(muscle)] == expected_ticks(cord, g)
-    assert (d[al.l_ce] == 1).all() and (d[al.v_ce] == 1).all() and (d[al.phi] == 1).all()
-    assert cord.descending_delay_ticks == 1 and cord.pathways.efferent_ticks == 1
+    assert (d[al.l_ce] == 2).all() and (d[al.v_ce] == 2).all() and (d[al.phi] == 2).all()
+    assert cord.descending_delay_ticks == 1 and cord.pathways.efferent_ticks == 0
 
 
 def _pathway_cases(r, cord):
@@ -190,7 +191,7 @@ def test_ready_until(make_cord, rig):
     # a tick t can be computed once every input of tick t - delay is there; with nothing pushed
     # the initial samples serve ticks up to (shortest delay - 1) of each line
     a_min, D = int(cord.afferent_delay_ticks.min()), cord.descending_delay_ticks
-    assert a_min == 1                        # the spindle and joint signals
+    assert a_min == 2                        # the spindle and joint signals
     assert cord.ready_until() == min(a_min - 1, D - 1)
     cord.push_afferent(0, np.array([r.afferent()] * 10))
     assert cord.ready_until() == min(9 + a_min, D - 1)       # now the descending line limits it

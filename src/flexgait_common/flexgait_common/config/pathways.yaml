@@ -9,11 +9,14 @@
 # 2.5 ms, mid 5 ms, long 10 ms, longloop 30 ms, from nms3D_cInit.m and the Simulink model, itself
 # after Song & Geyer 2015). The original applies each transport delay once between sensor and motor
 # neuron, has no efferent delay, and none at all on the stretch reflex's and FMCH's inputs (only
-# low-pass filters). Here every inter-node link has a delay of at least one 0.5 ms tick, so a reflex
-# loop is afferent + efferent: the efferent link takes one tick and the afferent link the rest:
-#   force feedback hip 2.5 ms (2 + 0.5), knee 5 ms (4.5 + 0.5), ankle 10 ms (9.5 + 0.5); spindles
-#   and joints (no transport delay in the original) one tick each way; the trunk orientation one
-#   tick, its roll's 15 + 2.5 ms and its rate's 2.5 ms inside the cord (cord_delays_s).
+# low-pass filters). Here the efferent link has none either: the plant applies at tick k the
+# stimulation the cord computed for tick k, which is causal because every input of the cord is at
+# least one tick old. A reflex loop is its afferent delay alone: force feedback hip 2.5 ms, knee
+# 5 ms, ankle 10 ms, as the original; spindles, joints and the trunk orientation (no transport
+# delay in the original) two ticks, the shortest loop that lets the plant step two ticks per
+# batch in the node graph (one tick would make the graph run in lockstep); the trunk roll's
+# 15 + 2.5 ms and its rate's 2.5 ms inside the cord (cord_delays_s). The planner's loop is
+# ascending + descending, two ticks (the original: none).
 
 tick_s: 0.0005
 
@@ -41,19 +44,19 @@ pathways:
     to: plant
     topic: /efferent
     message: flexgait_msgs/MuscleStimulation
-    delay_s: 0.0005
-    source: "alpha motor neuron to muscle; the original has none, one tick is the least a link between nodes can take"
+    delay_s: 0.0
+    source: "alpha motor neuron to muscle; the original has none, nor has this link (the cord's inputs are a tick old or more)"
   afferent:
     from: plant
     to: spinal_cord
     topic: /afferent
     message: flexgait_msgs/AfferentSignals
     # muscle spindle / Golgi tendon organ and joint signals, by the group of the muscle or joint
-    delay_s: {hip: 0.002, knee: 0.0045, ankle: 0.0095}
-    spindle_delay_s: 0.0005
-    joint_delay_s: 0.0005
-    trunk_delay_s: 0.0005
-    source: "force feedback: delays.short/mid/long (2.5/5/10 ms) sensor-to-motor-neuron loops minus the efferent tick; spindles, joints and trunk orientation: no transport delay in the original, one tick (the trunk roll's delays are the cord's own, cord_delays_s)"
+    delay_s: {hip: 0.0025, knee: 0.005, ankle: 0.01}
+    spindle_delay_s: 0.001
+    joint_delay_s: 0.001
+    trunk_delay_s: 0.001
+    source: "force feedback: delays.short/mid/long (2.5/5/10 ms) sensor-to-motor-neuron loops; spindles, joints and trunk orientation: no transport delay in the original, two ticks, the node graph's shortest batch (the trunk roll's delays are the cord's own, cord_delays_s)"
   ascending:
     from: plant
     to: supraspinal
