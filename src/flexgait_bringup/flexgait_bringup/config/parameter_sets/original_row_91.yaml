@@ -16,38 +16,71 @@ provenance:
     6 walk 100 s'
   - '2026-12-24, with the authors'' force-sharing network as the default: row 91 walks
     100 s in the transfer again, and 7 of 7 starts (initial speed x 1, 0.995-1.005)
-    walk 100 s (python -m flexgait_bringup.experiments.start_ensemble original_row_91 --duration
-    100 --members 7 --low 0.995)'
+    walk 100 s (python -m flexgait_bringup.experiments.start_ensemble original_row_91
+    --duration 100 --members 7 --low 0.995)'
+  - '2026-12-24, with no efferent delay: row 91 walks 100 s in the transfer, and 7 of
+    7 starts walk 100 s (the same ensemble)'
   stage: self-selected
   source_row: 91
   written: '2026-12-24T20:56:01.080348+00:00'
   measures_20s:
-    cost: 501.2739870558026
+    cost: 501.96801078982725
     fell: false
     fall_time_s: .nan
-    x_fall_m: 27.94290341430922
-    speed_m_s: 1.4274123344701337
-    cadence_steps_per_min: 109.23064532596752
-    step_length_m: 0.7840724534092596
-    d_steady: 1.2739870558025697
+    x_fall_m: 27.756669552027432
+    speed_m_s: 1.4176233158708766
+    cadence_steps_per_min: 109.31434085775051
+    step_length_m: 0.7780991797127224
+    d_steady: 1.9680107898272374
     sim_s: 20.0
     error: ''
-    max_turn_deg: 3.8052348675337346
+    max_turn_deg: 4.95343051370003
     switch_at_s: .nan
   check:
-    cost: 502.0823257182913
+    cost: 500.887608390805
     fell: false
     fall_time_s: .nan
-    x_fall_m: 138.75519135681535
-    speed_m_s: 1.43203638404852
-    cadence_steps_per_min: 108.92200002394095
-    step_length_m: 0.7888414004886578
-    d_steady: 2.08232571829133
+    x_fall_m: 140.92276594820052
+    speed_m_s: 1.4163959598829958
+    cadence_steps_per_min: 109.79181836491472
+    step_length_m: 0.7740445404640216
+    d_steady: 0.8876083908049575
     sim_s: 100.0
     error: ''
-    max_turn_deg: 19.945322333916497
+    max_turn_deg: 8.451063058001807
     switch_at_s: .nan
   rechecked:
+  - date: '2026-12-24'
+    why: the efferent link has no delay (as the original), the cord's spindle, joint
+      and trunk afferents two ticks; every reflex loop's total unchanged, the planner's
+      loop 1 ms instead of 1.5 (docs/DELAYS.md)
+    code_version: 343f1d8-dirty
+    previous_measures_20s:
+      cost: 501.2739870558026
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 27.94290341430922
+      speed_m_s: 1.4274123344701337
+      cadence_steps_per_min: 109.23064532596752
+      step_length_m: 0.7840724534092596
+      d_steady: 1.2739870558025697
+      sim_s: 20.0
+      error: ''
+      max_turn_deg: 3.8052348675337346
+      switch_at_s: .nan
+    previous_check:
+      cost: 502.0823257182913
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 138.75519135681535
+      speed_m_s: 1.43203638404852
+      cadence_steps_per_min: 108.92200002394095
+      step_length_m: 0.7888414004886578
+      d_steady: 2.08232571829133
+      sim_s: 100.0
+      error: ''
+      max_turn_deg: 19.945322333916497
+      switch_at_s: .nan
   - date: '2026-12-24'
     why: the planner's default force-sharing network is now the authors' (their published
       weights, with which the original was tuned; docs/FIDELITY.md)

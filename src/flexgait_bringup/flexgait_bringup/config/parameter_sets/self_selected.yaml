@@ -16,38 +16,71 @@ provenance:
     6 walk 100 s'
   - '2026-12-24, with the authors'' force-sharing network as the default: row 66 walks
     100 s in the transfer again, and 7 of 7 starts (initial speed x 1, 0.995-1.005)
-    walk 100 s (python -m flexgait_bringup.experiments.start_ensemble self_selected --duration
-    100 --members 7 --low 0.995)'
+    walk 100 s (python -m flexgait_bringup.experiments.start_ensemble self_selected
+    --duration 100 --members 7 --low 0.995)'
+  - '2026-12-24, with no efferent delay: row 66 walks 100 s in the transfer, and 7 of
+    7 starts walk 100 s (the same ensemble)'
   stage: self-selected
   source_row: 66
   written: '2026-12-24T20:56:01.046968+00:00'
   measures_20s:
-    cost: 502.59578597428305
+    cost: 502.05569014653025
     fell: false
     fall_time_s: .nan
-    x_fall_m: 29.38204990767415
-    speed_m_s: 1.4615315177775483
-    cadence_steps_per_min: 102.75047206654571
-    step_length_m: 0.8534451404744864
-    d_steady: 2.5957859742830256
+    x_fall_m: 29.355436616082947
+    speed_m_s: 1.4621586106715556
+    cadence_steps_per_min: 103.16285857124393
+    step_length_m: 0.8503982717744063
+    d_steady: 2.0556901465302406
     sim_s: 20.0
     error: ''
-    max_turn_deg: 5.554608818102891
+    max_turn_deg: 4.44914416028013
     switch_at_s: .nan
   check:
-    cost: 501.3763303038522
+    cost: 502.6076663596807
     fell: false
     fall_time_s: .nan
-    x_fall_m: 144.39650620510432
-    speed_m_s: 1.4647994266921995
-    cadence_steps_per_min: 102.75415224697146
-    step_length_m: 0.8553227648678533
-    d_steady: 1.376330303852241
+    x_fall_m: 145.8755736533504
+    speed_m_s: 1.4648032546526735
+    cadence_steps_per_min: 102.7529730101576
+    step_length_m: 0.855334816156339
+    d_steady: 2.6076663596807004
     sim_s: 100.0
     error: ''
-    max_turn_deg: 15.445444951579557
+    max_turn_deg: 12.005892680044962
     switch_at_s: .nan
   rechecked:
+  - date: '2026-12-24'
+    why: the efferent link has no delay (as the original), the cord's spindle, joint
+      and trunk afferents two ticks; every reflex loop's total unchanged, the planner's
+      loop 1 ms instead of 1.5 (docs/DELAYS.md)
+    code_version: 343f1d8-dirty
+    previous_measures_20s:
+      cost: 502.59578597428305
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 29.38204990767415
+      speed_m_s: 1.4615315177775483
+      cadence_steps_per_min: 102.75047206654571
+      step_length_m: 0.8534451404744864
+      d_steady: 2.5957859742830256
+      sim_s: 20.0
+      error: ''
+      max_turn_deg: 5.554608818102891
+      switch_at_s: .nan
+    previous_check:
+      cost: 501.3763303038522
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 144.39650620510432
+      speed_m_s: 1.4647994266921995
+      cadence_steps_per_min: 102.75415224697146
+      step_length_m: 0.8553227648678533
+      d_steady: 1.376330303852241
+      sim_s: 100.0
+      error: ''
+      max_turn_deg: 15.445444951579557
+      switch_at_s: .nan
   - date: '2026-12-24'
     why: the planner's default force-sharing network is now the authors' (their published
       weights, with which the original was tuned; docs/FIDELITY.md)
