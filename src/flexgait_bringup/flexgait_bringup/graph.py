@@ -120,6 +120,9 @@ def _death(name: str, code: int) -> str:
 
 @dataclass
 class GraphResult:
+    """How a run of the node graph ended: ``ok`` with every node exiting 0 (``message`` says why
+    not), the plant's run summary (its summary file: gait measures, fall), each node's exit code,
+    the bag folder (None without recording) and the wall time from launch to the nodes' exit [s]."""
     ok: bool
     message: str
     summary: dict = field(default_factory=dict)

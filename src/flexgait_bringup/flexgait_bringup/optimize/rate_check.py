@@ -59,6 +59,9 @@ def mean_se(rows):
 
 @dataclass
 class RateVerdict:
+    """The verdict of :func:`judge` on ensembles walked at several planner periods: ``ok`` when no
+    period falls more often than the default and its gait stays within the tolerances (``reason``
+    says which did not)."""
     ok: bool
     default_period_s: float
     # per period [s]: falls, members, and the differences of the cadence and heading-speed means

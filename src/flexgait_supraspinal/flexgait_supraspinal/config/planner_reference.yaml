@@ -30,7 +30,7 @@ gains:
 
 constants:
   target_lat_rad: 0.05                 # p45: lateral swing-hip offset (adduction), not optimized
-  planner_period_s: 0.0005             # heavy planner work every 2 ms (docs/PLANNER.md: rate study)
+  planner_period_s: 0.0005             # heavy planner work every tick, as near continuous as the tick allows (docs/PLANNER.md)
   gait_transition_s: 2.0               # a gait switch blends the control sets over 2 s (0 = jump; docs/PLANNER.md)
   minjerk_form: original               # original | textbook (flexgait_supraspinal.minjerk)
   minjerk_freeze_s: 0.03               # timelimit: the last 30 ms follow the frozen plan
