@@ -33,7 +33,8 @@ import quadprog
 from scipy.optimize import nnls
 
 from flexgait_common.compiled import kernel
-from flexgait_sim.muscles import MODEL_CONST, MuscleSet, mtu_geometry
+from flexgait_common.files import read_npz
+from flexgait_sim.muscles import MuscleSet, mtu_geometry
 from flexgait_sim.params import ModelParams
 
 SAGITTAL_JOINTS = ("hip_flex", "knee", "ankle")
@@ -307,8 +308,6 @@ class ForceNetwork:
     @classmethod
     def load(cls, path) -> "ForceNetwork":
         """Read a weight file written by ``train_force_network`` (an .npz, no pickles)."""
-        from flexgait_common.files import read_npz
-
         path = pathlib.Path(path)
         d = read_npz(path, ForceSharingError, "force-network weight file")
         need = ("W1", "b1", "W2", "b2", "muscles", "tau_scale_nm", "angle_lo_rad", "angle_hi_rad",
@@ -441,10 +440,8 @@ class ForceSharing:
     # -- network ---------------------------------------------------------------------
     def set_network(self, network) -> None:
         """Attach the appendix-A1 network, refusing weights trained for another model."""
-        if isinstance(network, str) and network == "default":
-            network = default_network_path()
-        elif isinstance(network, str) and network in SHIPPED_NETWORKS:
-            network = default_network_path(network)
+        if isinstance(network, str) and (network == "default" or network in SHIPPED_NETWORKS):
+            network = default_network_path("authors" if network == "default" else network)
         if not isinstance(network, ForceNetwork):
             network = ForceNetwork.load(network)
         if network.muscles != self.sagittal_muscles:
