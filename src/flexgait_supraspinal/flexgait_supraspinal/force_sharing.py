@@ -182,25 +182,63 @@ def _sagittal_arms(phi4, MP, PJ, PM, PP, l_buf, r_buf, sag_idx, row_of_joint, R)
 # array I: a call with few arguments costs a fraction of a microsecond in numba's dispatcher,
 # against ~0.15 us per array argument otherwise (the leg call would pay ~3 us for 20 arrays).
 #   P: [tau_scale (2x3: ext row, flex row), angle_lo (2), angle_hi (2), f_max (n_o),
-#       W1 (5 x H, row-major), b1 (H), W2 (H x n_o, row-major), b2 (n_o),
+#       W1 (5 x N, row-major), b1 (N), W2 transposed (n_o x N, row-major), b2 (n_o),
 #       frontal: S_pos, S_neg, arm (n_f)]
-#   I: [H, n_o, n_f, homogeneous, leg-joint index of hip_flex, knee, ankle, hip_abd,
+#   I: [N, n_o, n_f, homogeneous, leg-joint index of hip_flex, knee, ankle, hip_abd,
 #       leg positions of the n_o sagittal muscles, leg positions of the n_f frontal muscles]
+# N is the hidden width H padded with zero units to a power of two >= 16 (a zero unit adds
+# tanh(0) * 0 = 0), so that the output sums are fixed-order halving trees (_network_forces).
 _P_SCALE, _P_LO, _P_HI, _P_FMAX = 0, 6, 8, 10
 _I_H, _I_NO, _I_NF, _I_HOM, _I_JIDX = 0, 1, 2, 3, 4
 _I_POS = 8
+_MIN_PADDED = 16
+
+
+def padded_width(hidden: int) -> int:
+    """N: the smallest power of two >= max(hidden, 16), the kernels' hidden width."""
+    n = _MIN_PADDED
+    while n < hidden:
+        n *= 2
+    return n
+
+
+def scratch_size(padded: int) -> int:
+    """Floats of scratch _network_forces needs for a padded hidden width N: the hidden layer (N)
+    and the first level of the output trees (N / 2)."""
+    return padded + padded // 2
+
+
+@kernel(inline="always")
+def _tanh(s):
+    """tanh(s) within 5 ulp of libm's, without calls or branches so that loops over it vectorize.
+
+    tanh|s| = q / (q + 2) with q = expm1(2|s|), from expm1(y), y = 2|s| / 256 <= 0.157, by its
+    Taylor series to degree 11 (truncation < 1e-17) and eight doublings expm1(2y) = q (2 + q),
+    which keep the relative precision of small q; |s| is clipped at 20, where tanh is 1 in double.
+    """
+    a = min(abs(s), 20.0)
+    y = a * (2.0 / 256.0)
+    q = y * (1.0 + y * (1.0 / 2 + y * (1.0 / 6 + y * (1.0 / 24 + y * (1.0 / 120 + y * (1.0 / 720 + y * (
+        1.0 / 5040 + y * (1.0 / 40320 + y * (1.0 / 362880 + y * (1.0 / 3628800 + y * (1.0 / 39916800)))))))))))
+    for _ in range(8):
+        q = q * (2.0 + q)
+    t = q / (q + 2.0)
+    return t if s >= 0.0 else -t
 
 
 @kernel
-def _network_forces(t0, t1, t2, phi_k, phi_a, P, I, out):
+def _network_forces(t0, t1, t2, phi_k, phi_a, P, I, out, scratch):
     """Appendix A1 network for one request: F = F_max * relu(tanh(x W1 + b1) W2 + b2) [* m].
 
     x = [u, a]: u_j = tau_j / (extension scale if tau_j >= 0 else flexion scale); homogeneous:
     x uses u / m and the output is scaled by m = |u| (eq. 6 is positively homogeneous,
     F(c tau) = c F(tau) for c > 0, and u(c tau) = c u(tau)); a = knee and ankle angle clipped to
-    the trained range [lo, hi] and mapped to [-1, 1]. Returns 1 for a non-finite input, else 0.
+    the trained range [lo, hi] and mapped to [-1, 1]. Each output's sum over the N hidden units is
+    a halving tree in a fixed order (pairs k, k + N/2, then halves down to 8, then a tree of 8):
+    every loop is elementwise, so it vectorizes at any vector width and gives the same bits.
+    ``scratch``: scratch_size(N) floats. Returns 1 for a non-finite input, else 0.
     """
-    H, n_o = I[_I_H], I[_I_NO]
+    N, n_o = I[_I_H], I[_I_NO]
     u0 = t0 / (P[0] if t0 >= 0.0 else P[3])
     u1 = t1 / (P[1] if t1 >= 0.0 else P[4])
     u2 = t2 / (P[2] if t2 >= 0.0 else P[5])
@@ -221,19 +259,31 @@ def _network_forces(t0, t1, t2, phi_k, phi_a, P, I, out):
     a0 = 2.0 * (min(max(phi_k, lo0), hi0) - lo0) / (hi0 - lo0) - 1.0
     a1 = 2.0 * (min(max(phi_a, lo1), hi1) - lo1) / (hi1 - lo1) - 1.0
     w1 = _P_FMAX + n_o
-    b1 = w1 + 5 * H
-    w2 = b1 + H
-    b2 = w2 + H * n_o
+    b1 = w1 + 5 * N
+    w2 = b1 + N
+    b2 = w2 + N * n_o
+    half = N // 2
+    z = scratch[:N]
+    t = scratch[N:N + half]
+    # views, so that every index is a loop counter from 0: an offset index (P[w1 + k]) may be
+    # negative for numba, which wraps it, and LLVM then gathers instead of loading a vector
+    W0, W1, W2 = P[w1:w1 + N], P[w1 + N:w1 + 2 * N], P[w1 + 2 * N:w1 + 3 * N]
+    W3, W4, B1 = P[w1 + 3 * N:w1 + 4 * N], P[w1 + 4 * N:w1 + 5 * N], P[b1:b1 + N]
+    for k in range(N):
+        z[k] = _tanh(u0 * W0[k] + u1 * W1[k] + u2 * W2[k] + a0 * W3[k] + a1 * W4[k] + B1[k])
+    z_lo, z_hi = z[:half], z[half:]
     for o in range(n_o):
-        out[o] = P[b2 + o]
-    for k in range(H):
-        h = math.tanh(u0 * P[w1 + k] + u1 * P[w1 + H + k] + u2 * P[w1 + 2 * H + k]
-                      + a0 * P[w1 + 3 * H + k] + a1 * P[w1 + 4 * H + k] + P[b1 + k])
-        row = w2 + k * n_o
-        for o in range(n_o):
-            out[o] += h * P[row + o]
-    for o in range(n_o):
-        y = out[o]
+        row = w2 + o * N
+        w_lo, w_hi = P[row:row + half], P[row + half:row + N]
+        for i in range(half):
+            t[i] = z_lo[i] * w_lo[i] + z_hi[i] * w_hi[i]
+        n = half // 2
+        while n >= 8:
+            t_lo, t_hi = t[:n], t[n:2 * n]
+            for i in range(n):
+                t_lo[i] = t_lo[i] + t_hi[i]
+            n //= 2
+        y = P[b2 + o] + (((t[0] + t[4]) + (t[2] + t[6])) + ((t[1] + t[5]) + (t[3] + t[7])))
         out[o] = m * y * P[_P_FMAX + o] if y > 0.0 else 0.0
     return 0
 
@@ -242,19 +292,21 @@ def _network_forces(t0, t1, t2, phi_k, phi_a, P, I, out):
 def _leg_forces_network(tau4, phi4, P, I, work, out):
     """Whole leg in one call: sagittal network + frontal closed form, scattered into out (11,).
 
+    ``work``: n_o + scratch_size(N) floats (the network's outputs, then its scratch).
     Frontal: F_i = max(0, r_i tau_roll / S), S = S_pos for tau_roll > 0 else S_neg. Returns 0,
     or 1 on a non-finite input.
     """
-    H, n_o, n_f = I[_I_H], I[_I_NO], I[_I_NF]
+    N, n_o, n_f = I[_I_H], I[_I_NO], I[_I_NF]
     j = _I_JIDX
     t_roll = tau4[I[j + 3]]
     if not math.isfinite(t_roll):
         return 1
-    if _network_forces(tau4[I[j]], tau4[I[j + 1]], tau4[I[j + 2]], phi4[I[j + 1]], phi4[I[j + 2]], P, I, work):
+    if _network_forces(tau4[I[j]], tau4[I[j + 1]], tau4[I[j + 2]], phi4[I[j + 1]], phi4[I[j + 2]], P, I,
+                       work[:n_o], work[n_o:]):
         return 1
     for i in range(n_o):
         out[I[_I_POS + i]] = work[i]
-    fr = _P_FMAX + n_o + 5 * H + H + H * n_o + n_o
+    fr = _P_FMAX + n_o + 5 * N + N + N * n_o + n_o
     s = P[fr] if t_roll > 0.0 else P[fr + 1]
     for i in range(n_f):
         f = P[fr + 2 + i] * t_roll / s if s > 0.0 else 0.0
@@ -453,16 +505,27 @@ class ForceSharing:
                                     f"parameters (fingerprint {network.fingerprint}, this model {fp}); retrain it "
                                     f"with `python -m flexgait_supraspinal.train_force_network --out FILE`")
         self.network = network
+        H, n_o = network.hidden, len(network.muscles)
+        N = padded_width(H)
+        W1 = np.zeros((5, N))
+        W1[:, :H] = network.W1
+        b1 = np.zeros(N)
+        b1[:H] = network.b1
+        W2T = np.zeros((n_o, N))
+        W2T[:, :H] = network.W2.T
         self._P = np.concatenate([network.tau_scale_nm.ravel(), network.angle_lo_rad, network.angle_hi_rad,
-                                  self.f_max_sagittal, network.W1.ravel(), network.b1, network.W2.ravel(),
+                                  self.f_max_sagittal, W1.ravel(), b1, W2T.ravel(),
                                   network.b2, [self._fr_sum_pos, self._fr_sum_neg], self.frontal_arms_m])
-        self._I = np.concatenate([[network.hidden, len(network.muscles), len(self.frontal_index),
+        self._I = np.concatenate([[N, n_o, len(self.frontal_index),
                                    int(network.homogeneous)], self._jidx, self.sagittal_index,
                                   self.frontal_index]).astype(np.int64)
+        self._scratch = np.zeros(scratch_size(N))
+        self._sag = np.zeros(n_o + scratch_size(N))
 
     def network_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """What _leg_forces_network takes of this force sharing: the network's packed float and int
-        parameters and the sagittal work row (for a compiled heavy tick; ForceSharingError without a network)."""
+        parameters and the work row, the network outputs and their scratch (for a compiled heavy tick;
+        ForceSharingError without a network)."""
         self._need_network()
         return self._P, self._I, self._sag
 
@@ -479,7 +542,8 @@ class ForceSharing:
         if tau.shape != (3,):
             raise ForceSharingError(f"tau_sagittal must have shape (3,) [hip_flex, knee, ankle] (N m), got {tau.shape}")
         out = np.empty(len(self.sagittal_index))
-        if _network_forces(tau[0], tau[1], tau[2], float(phi_knee), float(phi_ankle), self._P, self._I, out):
+        if _network_forces(tau[0], tau[1], tau[2], float(phi_knee), float(phi_ankle), self._P, self._I, out,
+                           self._scratch):
             raise ForceSharingError(f"torques and angles must be finite; got tau={tau.tolist()}, "
                                     f"phi_knee={phi_knee!r}, phi_ankle={phi_ankle!r}")
         return out

@@ -209,6 +209,35 @@ def test_network_kernel_matches_batch_form_and_is_zero_at_zero_torque(fs, params
     np.testing.assert_allclose(F[fs.frontal_index], fs.frontal(-20.0), rtol=1e-12)
 
 
+@pytest.mark.parametrize("network", ["authors", "own_h64"])
+def test_kernel_equals_batch_form_for_each_shipped_width(params, network):
+    # the kernel pads the hidden layer to a power of two (1000 -> 1024, 64 -> 64) and sums in
+    # halving trees; numpy's batch form sums in BLAS's order: they agree to rounding, where the
+    # force is a sum of about 1000 terms of up to F_max (~5 kN) with relative rounding ~1e-16
+    f = ForceSharing(params, network=network)
+    rng = np.random.default_rng(11)
+    lo, hi = tfn.angle_domain(params)
+    tau, pk, pa, _ = tfn.sample_requests(f, 50, rng, lo, hi)
+    batch = f.solve_network_batch(tau, pk, pa)
+    for i in range(len(tau)):
+        np.testing.assert_allclose(f.solve_network(tau[i], pk[i], pa[i]), batch[i], rtol=1e-12, atol=1e-9)
+
+
+def test_kernel_tanh_within_a_few_ulp_of_libm():
+    # _tanh: Taylor series of expm1 to degree 11 at y <= 0.157 (truncation < 1e-17) and eight
+    # doublings q(2 + q), each at most doubling the relative error: below 2**9 ulp = 1.1e-13
+    # a priori; saturates to exactly +-1 beyond |s| = 20 (tanh(20) = 1 - 8e-18 rounds to 1)
+    from flexgait_supraspinal.force_sharing import _tanh
+    s = np.concatenate([np.linspace(-25.0, 25.0, 20001), np.logspace(-300, 1.4, 2000),
+                        -np.logspace(-300, 1.4, 2000)])
+    got = np.array([_tanh(v) for v in s])
+    ref = np.tanh(s)
+    nz = ref != 0.0
+    assert np.max(np.abs(got[nz] - ref[nz]) / np.abs(ref[nz])) < 1.1e-13
+    assert _tanh(0.0) == 0.0 and _tanh(25.0) == 1.0 and _tanh(-25.0) == -1.0
+    assert np.all(got == -np.array([_tanh(-v) for v in s]))      # odd
+
+
 # Stated accuracy of the own network (docs/FORCE_SHARING.md): on its 20000-request
 # held-out set within the soft limits (force_network_h64.json, "soft_limits") the 99th
 # percentile force error is 0.045 F_max, the per-joint torque error p99 <= 9.2 N m and the
