@@ -18,38 +18,69 @@ provenance:
     100 s in the transfer again, and 7 of 7 starts (initial speed x 1, 0.995-1.005)
     walk 100 s (python -m flexgait_bringup.experiments.start_ensemble original_row_91
     --duration 100 --members 7 --low 0.995)'
-  - '2026-12-24, with no efferent delay: row 91 walks 100 s in the transfer, and 7 of
-    7 starts walk 100 s (the same ensemble)'
+  - '2026-12-24, with no efferent delay: row 91 walks 100 s in the transfer, and 7
+    of 7 starts walk 100 s (the same ensemble)'
   stage: self-selected
   source_row: 91
   written: '2026-12-24T20:56:01.080348+00:00'
   measures_20s:
-    cost: 501.96801078982725
+    cost: 501.89152787680405
     fell: false
     fall_time_s: .nan
-    x_fall_m: 27.756669552027432
-    speed_m_s: 1.4176233158708766
-    cadence_steps_per_min: 109.31434085775051
-    step_length_m: 0.7780991797127224
-    d_steady: 1.9680107898272374
+    x_fall_m: 27.784866324697315
+    speed_m_s: 1.4208585085601455
+    cadence_steps_per_min: 109.22797999353257
+    step_length_m: 0.7804915051862765
+    d_steady: 1.8915278768040507
     sim_s: 20.0
     error: ''
-    max_turn_deg: 4.95343051370003
+    max_turn_deg: 5.373161498727943
     switch_at_s: .nan
   check:
-    cost: 500.887608390805
+    cost: 501.03778722772853
     fell: false
     fall_time_s: .nan
-    x_fall_m: 140.92276594820052
-    speed_m_s: 1.4163959598829958
-    cadence_steps_per_min: 109.79181836491472
-    step_length_m: 0.7740445404640216
-    d_steady: 0.8876083908049575
+    x_fall_m: 138.8017136961312
+    speed_m_s: 1.4099974518873943
+    cadence_steps_per_min: 109.35876552988002
+    step_length_m: 0.773599141352126
+    d_steady: 1.0377872277285185
     sim_s: 100.0
     error: ''
-    max_turn_deg: 8.451063058001807
+    max_turn_deg: 12.460408800855136
     switch_at_s: .nan
   rechecked:
+  - date: '2026-12-25'
+    why: 'force-sharing kernel: vectorizable tanh series and fixed-order halving-tree
+      sums (4ac0855); the same network to rounding, trajectories differ in the last
+      bits'
+    code_version: 4ac0855
+    previous_measures_20s:
+      cost: 501.96801078982725
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 27.756669552027432
+      speed_m_s: 1.4176233158708766
+      cadence_steps_per_min: 109.31434085775051
+      step_length_m: 0.7780991797127224
+      d_steady: 1.9680107898272374
+      sim_s: 20.0
+      error: ''
+      max_turn_deg: 4.95343051370003
+      switch_at_s: .nan
+    previous_check:
+      cost: 500.887608390805
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 140.92276594820052
+      speed_m_s: 1.4163959598829958
+      cadence_steps_per_min: 109.79181836491472
+      step_length_m: 0.7740445404640216
+      d_steady: 0.8876083908049575
+      sim_s: 100.0
+      error: ''
+      max_turn_deg: 8.451063058001807
+      switch_at_s: .nan
   - date: '2026-12-24'
     why: the efferent link has no delay (as the original), the cord's spindle, joint
       and trunk afferents two ticks; every reflex loop's total unchanged, the planner's

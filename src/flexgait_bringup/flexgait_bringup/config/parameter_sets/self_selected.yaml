@@ -18,38 +18,69 @@ provenance:
     100 s in the transfer again, and 7 of 7 starts (initial speed x 1, 0.995-1.005)
     walk 100 s (python -m flexgait_bringup.experiments.start_ensemble self_selected
     --duration 100 --members 7 --low 0.995)'
-  - '2026-12-24, with no efferent delay: row 66 walks 100 s in the transfer, and 7 of
-    7 starts walk 100 s (the same ensemble)'
+  - '2026-12-24, with no efferent delay: row 66 walks 100 s in the transfer, and 7
+    of 7 starts walk 100 s (the same ensemble)'
   stage: self-selected
   source_row: 66
   written: '2026-12-24T20:56:01.046968+00:00'
   measures_20s:
-    cost: 502.05569014653025
+    cost: 502.79704998623436
     fell: false
     fall_time_s: .nan
-    x_fall_m: 29.355436616082947
-    speed_m_s: 1.4621586106715556
-    cadence_steps_per_min: 103.16285857124393
-    step_length_m: 0.8503982717744063
-    d_steady: 2.0556901465302406
+    x_fall_m: 29.356939181911383
+    speed_m_s: 1.4625408723683309
+    cadence_steps_per_min: 102.96735604857336
+    step_length_m: 0.8522356571018868
+    d_steady: 2.7970499862343727
     sim_s: 20.0
     error: ''
-    max_turn_deg: 4.44914416028013
+    max_turn_deg: 4.215013349830658
     switch_at_s: .nan
   check:
-    cost: 502.6076663596807
+    cost: 502.4716314377989
     fell: false
     fall_time_s: .nan
-    x_fall_m: 145.8755736533504
-    speed_m_s: 1.4648032546526735
-    cadence_steps_per_min: 102.7529730101576
-    step_length_m: 0.855334816156339
-    d_steady: 2.6076663596807004
+    x_fall_m: 142.7042415047772
+    speed_m_s: 1.4732597902773168
+    cadence_steps_per_min: 102.66679551898127
+    step_length_m: 0.8609949007349336
+    d_steady: 2.4716314377989073
     sim_s: 100.0
     error: ''
-    max_turn_deg: 12.005892680044962
+    max_turn_deg: 26.61737737042532
     switch_at_s: .nan
   rechecked:
+  - date: '2026-12-25'
+    why: 'force-sharing kernel: vectorizable tanh series and fixed-order halving-tree
+      sums (4ac0855); the same network to rounding, trajectories differ in the last
+      bits'
+    code_version: 4ac0855-dirty
+    previous_measures_20s:
+      cost: 502.05569014653025
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 29.355436616082947
+      speed_m_s: 1.4621586106715556
+      cadence_steps_per_min: 103.16285857124393
+      step_length_m: 0.8503982717744063
+      d_steady: 2.0556901465302406
+      sim_s: 20.0
+      error: ''
+      max_turn_deg: 4.44914416028013
+      switch_at_s: .nan
+    previous_check:
+      cost: 502.6076663596807
+      fell: false
+      fall_time_s: .nan
+      x_fall_m: 145.8755736533504
+      speed_m_s: 1.4648032546526735
+      cadence_steps_per_min: 102.7529730101576
+      step_length_m: 0.855334816156339
+      d_steady: 2.6076663596807004
+      sim_s: 100.0
+      error: ''
+      max_turn_deg: 12.005892680044962
+      switch_at_s: .nan
   - date: '2026-12-24'
     why: the efferent link has no delay (as the original), the cord's spindle, joint
       and trunk afferents two ticks; every reflex loop's total unchanged, the planner's
