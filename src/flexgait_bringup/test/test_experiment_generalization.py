@@ -16,8 +16,11 @@ def test_the_coarse_lattice_is_the_papers_19_points_inside_the_widened_region():
         assert 1.0355 - 1e-9 <= c * s / 60 <= 1.8695 + 1e-9
     assert (86.6, 0.775) in [(round(c, 4), round(s, 4)) for c, s in pts]      # a corner of the cadence range
     assert len(targets("fine")) == 329
+    # the paper's names by count: 19 is the coarse lattice; 340 the fine one (329 here, no evenly
+    # spaced lattice under the paper's rule has 340)
+    assert targets("19") == pts and len(targets("340")) == 329
     with pytest.raises(GeneralizationInputError, match="allowed coarse, fine"):
-        targets("340")
+        targets("100")
 
 
 def test_success_and_errors_are_counted_as_the_paper_does():

@@ -26,6 +26,8 @@ import numpy as np
 from . import library_and_duration, output_folder, report, run_jobs, write_summary, write_table
 
 GRIDS = {"coarse": 5, "fine": 20}
+# the paper's names of the two grids, by their number of targets
+GRID_ALIASES = {"19": "coarse", "340": "fine"}
 MARGIN = 0.10
 COLUMNS = ("target", "cadence_target", "step_length_target", "fell", "fall_time_s", "cadence_steps_per_min",
            "step_length_m", "error_cadence", "error_step_length_m", "refused")
@@ -36,12 +38,20 @@ class GeneralizationInputError(ValueError):
     """A refused argument; the message names what was wrong and what is allowed."""
 
 
+def grid_name(grid: str) -> str:
+    """``coarse`` or ``fine`` for a grid given by its name or by the paper's count (19, 340)."""
+    grid = GRID_ALIASES.get(str(grid), str(grid))
+    if grid not in GRIDS:
+        raise GeneralizationInputError(f"--grid {grid!r}: allowed {', '.join(GRIDS)} "
+                                       f"(or the paper's counts {', '.join(GRID_ALIASES)})")
+    return grid
+
+
 def targets(grid: str) -> list[tuple[float, float]]:
     """The lattice's (cadence [steps/min], step length [m]) points inside the widened region."""
     from flexgait_supraspinal.gait_region import HUMAN_CADENCE_STEPS_PER_MIN, HUMAN_SPEED_M_S, HUMAN_STEP_LENGTH_M
 
-    if grid not in GRIDS:
-        raise GeneralizationInputError(f"--grid {grid!r}: allowed {', '.join(GRIDS)}")
+    grid = grid_name(grid)
     n = GRIDS[grid]
     (c0, c1), (s0, s1), (v0, v1) = HUMAN_CADENCE_STEPS_PER_MIN, HUMAN_STEP_LENGTH_M, HUMAN_SPEED_M_S
     dc, ds, dv = MARGIN * (c1 - c0), MARGIN * (s1 - s0), MARGIN * (v1 - v0)
@@ -95,6 +105,7 @@ def summarize(results: list[dict]) -> dict:
 
 def run(library: str, grid: str, duration_s: float, out: str | None, workers: int | None) -> dict:
     name, lib, duration_s = library_and_duration(library, duration_s, GeneralizationInputError)
+    grid = grid_name(grid)
     pts = targets(grid)
     t0 = time.monotonic()
     jobs = [(k + 1, p, lib, duration_s) for k, p in enumerate(pts)]
@@ -137,7 +148,8 @@ def _plot(results: list[dict], path: pathlib.Path, title: str) -> None:
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--grid", default="coarse", help=f"{' or '.join(GRIDS)} (default coarse, the paper's 19 targets)")
+    p.add_argument("--grid", default="coarse", help=f"{' or '.join(GRIDS)}, or the paper's 19 or 340 for them (default coarse, the paper's 19 "
+                        f"targets; fine has 329, see the module docstring)")
     p.add_argument("--library", default="original", help="'original' or the path of a library CSV")
     p.add_argument("--duration", type=float, default=20.0, help="seconds a walk must last to count as stable")
     p.add_argument("--out", default=None)
