@@ -64,40 +64,42 @@ _i64 = _pointer_intrinsic(types.int64)
 _i32 = _pointer_intrinsic(types.int32)
 
 
-# Array k of the pack as a C array of the accessor's dtype and dimensions. One accessor per kind,
-# spelled out: numba types each call statically, and generated variants would share one cache name.
+# The shape of the array whose slot starts at P[b], one builder per number of dimensions: numba
+# needs the shape as a tuple of a length known when it compiles.
 @kernel(inline="always")
-def f64_1d(P, k):
-    b = SLOT * k
-    return nb.carray(_f64(P[b]), (P[b + 1],))
-
-
-@kernel(inline="always")
-def f64_2d(P, k):
-    b = SLOT * k
-    return nb.carray(_f64(P[b]), (P[b + 1], P[b + 2]))
+def _shape_1d(P, b):
+    return (P[b + 1],)
 
 
 @kernel(inline="always")
-def f64_3d(P, k):
-    b = SLOT * k
-    return nb.carray(_f64(P[b]), (P[b + 1], P[b + 2], P[b + 3]))
+def _shape_2d(P, b):
+    return (P[b + 1], P[b + 2])
 
 
 @kernel(inline="always")
-def i64_1d(P, k):
-    b = SLOT * k
-    return nb.carray(_i64(P[b]), (P[b + 1],))
+def _shape_3d(P, b):
+    return (P[b + 1], P[b + 2], P[b + 3])
 
 
-@kernel(inline="always")
-def i64_2d(P, k):
-    b = SLOT * k
-    return nb.carray(_i64(P[b]), (P[b + 1], P[b + 2]))
+def _accessor(name: str, pointer, shape):
+    """The kernel ``name(P, k)``: array k of the pack as a C array, its data read through
+    ``pointer`` (which fixes the dtype) and its shape through ``shape`` (which fixes the dims)."""
+    def view(P, k):
+        b = SLOT * k
+        return nb.carray(pointer(P[b]), shape(P, b))
+    # numba names a kernel's cache files after its qualified name: one name per accessor keeps
+    # each in files of its own instead of all sharing those of _accessor.<locals>.view. The
+    # kernels that call an accessor inline it and cache as usual; an accessor called from Python
+    # itself compiles afresh in each process (numba cannot key a closure's entry reproducibly)
+    view.__name__ = view.__qualname__ = name
+    return kernel(inline="always")(view)
 
 
-@kernel(inline="always")
-def i32_1d(P, k):
-    b = SLOT * k
-    return nb.carray(_i32(P[b]), (P[b + 1],))
-
+# Array k of a pack as a C array of the accessor's dtype and dimensions: f64_2d(P, k) is a 2-d
+# float64 array, and so on.
+f64_1d = _accessor("f64_1d", _f64, _shape_1d)
+f64_2d = _accessor("f64_2d", _f64, _shape_2d)
+f64_3d = _accessor("f64_3d", _f64, _shape_3d)
+i64_1d = _accessor("i64_1d", _i64, _shape_1d)
+i64_2d = _accessor("i64_2d", _i64, _shape_2d)
+i32_1d = _accessor("i32_1d", _i32, _shape_1d)
