@@ -16,6 +16,11 @@ LEGS = ("l", "r")
 LEFT, RIGHT = 0, 1
 
 
+def _count_of(names: str) -> property:
+    """A read-only property: how many entries the tuple field ``names`` holds."""
+    return property(lambda self: len(getattr(self, names)))
+
+
 @dataclass(frozen=True)
 class Layout:
     muscles: tuple[str, ...]         # e.g. HAB_l ... TA_l, HAB_r ... TA_r
@@ -30,21 +35,11 @@ class Layout:
         return cls(muscles=tuple(p.muscle_names), joints=tuple(p.joint_names),
                    muscle_types=tuple(m.name for m in p.muscles), joint_types=tuple(j.name for j in p.joints))
 
-    @property
-    def n_muscles(self) -> int:
-        return len(self.muscles)
-
-    @property
-    def n_joints(self) -> int:
-        return len(self.joints)
-
-    @property
-    def muscles_per_leg(self) -> int:
-        return len(self.muscle_types)
-
-    @property
-    def joints_per_leg(self) -> int:
-        return len(self.joint_types)
+    # the channel counts, of both legs and of one leg
+    n_muscles = _count_of("muscles")
+    n_joints = _count_of("joints")
+    muscles_per_leg = _count_of("muscle_types")
+    joints_per_leg = _count_of("joint_types")
 
     @functools.cached_property     # every message carries it: hash once (frozen, so it cannot go stale)
     def layout_id(self) -> str:
