@@ -10,25 +10,25 @@ import argparse
 import importlib
 import sys
 
-# verb -> (module, one-line help)
+# verb -> its one-line help; the verb's code is the module flexgait_bringup.verbs.<verb>
 VERBS = {
-    "walk": ("walk", "run the node set (or the in-process runner), walk, record, report"),
-    "graph": ("graph", "start the node set and keep it running for an operator"),
-    "gait": ("gait", "send a gait command to a running graph and report the planner's answer"),
-    "bag": ("bag", "inspect, replay or export a recorded run (info, play, export)"),
-    "library": ("library", "the gait library: interpolate control parameters for a target gait, show, build"),
-    "experiment": ("experiment", "scripted studies on the in-process runner (transfer: walk a gait library)"),
-    "optimize": ("optimize", "CMA-ES optimization of a walking parameter set"),
-    "render": ("render", "render a recorded run to a video"),
-    "plot": ("plot", "the standard figures of a recorded run"),
-    "delays": ("delays", "print the conduction-delay table of every pathway"),
-    "run": ("run", "run one node executable (what `ros2 run <package> <executable>` does)"),
-    "model": ("model", "inspect the model: export the generated MJCF, list muscles and joints"),
+    "walk": "run the node set (or the in-process runner), walk, record, report",
+    "graph": "start the node set and keep it running for an operator",
+    "gait": "send a gait command to a running graph and report the planner's answer",
+    "bag": "inspect, replay or export a recorded run (info, play, export)",
+    "library": "the gait library: interpolate control parameters for a target gait, show, build",
+    "experiment": "scripted studies on the in-process runner (transfer: walk a gait library)",
+    "optimize": "CMA-ES optimization of a walking parameter set",
+    "render": "render a recorded run to a video",
+    "plot": "the standard figures of a recorded run",
+    "delays": "print the conduction-delay table of every pathway",
+    "run": "run one node executable (what `ros2 run <package> <executable>` does)",
+    "model": "inspect the model: export the generated MJCF, list muscles and joints",
 }
 
 
-def _load(module: str):
-    return importlib.import_module(f"flexgait_bringup.verbs.{module}")
+def _load(verb: str):
+    return importlib.import_module(f"flexgait_bringup.verbs.{verb}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -39,17 +39,16 @@ def main(argv: list[str] | None = None) -> int:
     full = argparse.ArgumentParser(prog="flexgait", description="flexgait: a ROS 2 neuromechanical model of "
                                    "flexible human walking (Ramadan, Meischein & Reimann 2022).")
     sub = full.add_subparsers(dest="verb", metavar="VERB")
-    for verb, (module, help_text) in VERBS.items():
+    for verb, help_text in VERBS.items():
         p = sub.add_parser(verb, help=help_text, description=help_text)
-        p.set_defaults(verb_module=module)
         if known.verb == verb:
-            _load(module).add_arguments(p)
+            _load(verb).add_arguments(p)
     args = full.parse_args(argv)
     if not getattr(args, "verb", None):
         full.print_help()
         return 0
     try:
-        return int(_load(args.verb_module).main(args) or 0)
+        return int(_load(args.verb).main(args) or 0)
     except KeyboardInterrupt:
         return 130
     except BrokenPipeError:
