@@ -11,27 +11,21 @@ import sys
 import time
 
 
-def _action(sub, name: str, **texts):
-    """The parser of the action ``name`` (``texts``: its help and description); every action reads
-    one bag, given as PATH."""
-    p = sub.add_parser(name, **texts)
+def _action(sub, name: str, run, help: str):
+    """The parser of the action ``name`` (``help``: its one-line help), done by ``run(reader, args)``
+    and described by run's docstring; every action reads one bag, given as PATH."""
+    p = sub.add_parser(name, help=help, description=run.__doc__)
     p.add_argument("path", metavar="PATH", help="bag directory or .mcap file")
+    p.set_defaults(bag_run=run)
     return p
 
 
 def add_arguments(p) -> None:
     sub = p.add_subparsers(dest="bag_action", metavar="ACTION", required=True)
-    info = _action(sub, "info", help="what a bag holds: duration, topics, counts, run manifest",
-                   description="Print what a bag holds, like `ros2 bag info`: duration, start and "
-                   "end (log time = simulated time), message count, each topic's type and count, "
-                   "and the run id, seed and code version of the run manifest.")
+    info = _action(sub, "info", _info, help="what a bag holds: duration, topics, counts, run manifest")
     info.add_argument("--json", action="store_true", help="print one JSON object instead of text")
 
-    play = _action(sub, "play", help="republish a bag's messages, paced by their recorded times",
-                   description="Republish the recorded CDR messages on publishers of the recorded "
-                   "types, spaced by their log-time differences divided by --rate, with /clock "
-                   "(rosgraph_msgs/Clock) carrying the recorded time. Latched topics are offered "
-                   "transient-local. Ctrl-C stops cleanly.")
+    play = _action(sub, "play", _play, help="republish a bag's messages, paced by their recorded times")
     play.add_argument("--rate", type=float, default=1.0, help="playback speed factor (default 1.0)")
     play.add_argument("--topics", nargs="+", metavar="T", help="republish only these topics")
     play.add_argument("--loop", action="store_true", help="start over at the end until stopped")
@@ -44,11 +38,7 @@ def add_arguments(p) -> None:
                       "match (default 0.5)")
     play.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
-    export = _action(sub, "export", help="one CSV per topic (flattened fields, a stamp column in s)",
-                     description="Write one CSV per topic: a header row of flattened field names, "
-                     "stamp_s (header stamp) and log_time_s columns, arrays as indexed columns; "
-                     "batched flexgait messages (n_samples) give one row per sample. See "
-                     "docs/RECORDING.md for the full rule.")
+    export = _action(sub, "export", _export, help="one CSV per topic (flattened fields, a stamp column in s)")
     export.add_argument("--out", required=True, metavar="DIR", help="directory for the CSV files")
     export.add_argument("--topics", nargs="+", metavar="T", help="export only these topics")
     export.add_argument("--force", action="store_true", help="replace CSV files that already exist")
@@ -59,11 +49,7 @@ def main(args) -> int:
 
     try:
         with BagReader(args.path) as reader:
-            if args.bag_action == "info":
-                return _info(reader, args)
-            if args.bag_action == "play":
-                return _play(reader, args)
-            return _export(reader, args)
+            return args.bag_run(reader, args)
     except BagError as exc:
         print(f"flexgait bag {args.bag_action}: {exc}", file=sys.stderr)
         return 2
@@ -104,6 +90,9 @@ def info_dict(reader) -> dict:
 
 
 def _info(reader, args) -> int:
+    """Print what a bag holds, like `ros2 bag info`: duration, start and end (log time = simulated
+    time), message count, each topic's type and count, and the run id, seed and code version of
+    the run manifest."""
     d = info_dict(reader)
     if args.json:
         print(json.dumps(d, indent=2))
@@ -166,6 +155,9 @@ def changed_definitions(topics: dict, selected) -> list[str]:
 
 
 def _play(reader, args) -> int:
+    """Republish the recorded CDR messages on publishers of the recorded types, spaced by their
+    log-time differences divided by --rate, with /clock (rosgraph_msgs/Clock) carrying the recorded
+    time. Latched topics are offered transient-local. Ctrl-C stops cleanly."""
     import rclpy
     from rclpy.qos import QoSProfile
     from rclpy.signals import SignalHandlerOptions
@@ -262,6 +254,9 @@ def _play(reader, args) -> int:
 
 # ---------------------------------------------------------------------------- export
 def _export(reader, args) -> int:
+    """Write one CSV per topic: a header row of flattened field names, stamp_s (header stamp) and
+    log_time_s columns, arrays as indexed columns; batched flexgait messages (n_samples) give one
+    row per sample. See docs/RECORDING.md for the full rule."""
     from flexgait_bringup.recording.export import export_csv
 
     result = export_csv(reader, args.out, args.topics, overwrite=args.force)
