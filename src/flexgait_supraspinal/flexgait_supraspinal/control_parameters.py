@@ -103,6 +103,24 @@ def _fmt(x: float) -> str:
     return f"{x:g}"
 
 
+# A raw swing target's allowed range is that of its joint, the same in early and late swing:
+# (low, high, why; each field adds the range its library columns span)
+_SWING_TARGET_RANGES = {
+    "hip": (0.0, 2 * PI, "thigh flexion raw - pi in [-pi, pi] covers every thigh direction once"),
+    "knee": (PI / 2, 5 * PI / 2, "the clip makes [pi, 2pi] the effective range; pi/2 either side holds "
+             "clipped library values and overshoot"),
+    "ankle": (0.0, 2 * PI, "raw - pi in [-pi, pi], one full turn"),
+}
+
+
+def _swing_target(name: str, columns: tuple[str, ...], indices: tuple[int, ...], joint: str, meaning: str,
+                  library: str) -> FieldSpec:
+    """The FieldSpec of a raw swing target of ``joint`` (a key of _SWING_TARGET_RANGES), in rad
+    and in that joint's allowed range; ``library``: the range its library columns span."""
+    low, high, why = _SWING_TARGET_RANGES[joint]
+    return FieldSpec(name, columns, indices, "rad", low, high, meaning, f"{why}; library {library}")
+
+
 # Ranges: physically meaningful limits of each quantity, wide enough to hold every row of the
 # original library (MODEL_REFERENCE 7.1 gives its column ranges) with margin, so that an
 # interpolation inside the library never trips them, while catching wrong units and conventions
@@ -122,23 +140,16 @@ FIELDS: tuple[FieldSpec, ...] = (
     FieldSpec("stance_hip_reference_rad", ("theta0",), (42,), "rad", PI / 2, 3 * PI / 2,
               "theta0, stance hip reference of the FMCH reflex (internal hip angle)",
               "internal hip angle between 90 deg flexion and 90 deg extension; library 2.70-3.02"),
-    FieldSpec("late_swing_hip_target_rad", ("Target13_hip",), (39,), "rad", 0.0, 2 * PI,
-              "Target13 hip, raw (world thigh flexion + pi) at the end of late swing",
-              "thigh flexion raw - pi in [-pi, pi] covers every thigh direction once; library 1.79-3.28"),
-    FieldSpec("late_swing_knee_target_rad", ("Target13_knee",), (40,), "rad", PI / 2, 5 * PI / 2,
-              "Target13 knee, raw (clip(raw - pi, 0, pi) = internal knee; 2 pi = straight)",
-              "the clip makes [pi, 2pi] the effective range; pi/2 either side holds clipped library "
-              "values and overshoot; library 6.2815-6.2832"),
-    FieldSpec("swing_ankle_target_rad", ("Target13_ankle", "Target02_ankle"), (38, 41), "rad", 0.0, 2 * PI,
-              "Target ankle, raw (ankle target + pi), the same for early and late swing",
-              "raw - pi in [-pi, pi], one full turn; library 1.99-3.14"),
-    FieldSpec("early_swing_hip_target_rad", ("Target02_hip",), (36,), "rad", 0.0, 2 * PI,
-              "Target02 hip, raw (world thigh flexion + pi) at the end of early swing",
-              "thigh flexion raw - pi in [-pi, pi] covers every thigh direction once; library 4.02-4.75"),
-    FieldSpec("early_swing_knee_target_rad", ("Target02_knee",), (37,), "rad", PI / 2, 5 * PI / 2,
-              "Target02 knee, raw (clip(raw - pi, 0, pi) = internal knee)",
-              "the clip makes [pi, 2pi] the effective range; pi/2 either side holds the library's "
-              "clipped 2.78 and overshoot; library 2.78-4.80"),
+    _swing_target("late_swing_hip_target_rad", ("Target13_hip",), (39,), "hip",
+                  "Target13 hip, raw (world thigh flexion + pi) at the end of late swing", "1.79-3.28"),
+    _swing_target("late_swing_knee_target_rad", ("Target13_knee",), (40,), "knee",
+                  "Target13 knee, raw (clip(raw - pi, 0, pi) = internal knee; 2 pi = straight)", "6.2815-6.2832"),
+    _swing_target("swing_ankle_target_rad", ("Target13_ankle", "Target02_ankle"), (38, 41), "ankle",
+                  "Target ankle, raw (ankle target + pi), the same for early and late swing", "1.99-3.14"),
+    _swing_target("early_swing_hip_target_rad", ("Target02_hip",), (36,), "hip",
+                  "Target02 hip, raw (world thigh flexion + pi) at the end of early swing", "4.02-4.75"),
+    _swing_target("early_swing_knee_target_rad", ("Target02_knee",), (37,), "knee",
+                  "Target02 knee, raw (clip(raw - pi, 0, pi) = internal knee)", "2.78-4.80"),
 )
 
 FIELD_NAMES: tuple[str, ...] = tuple(f.name for f in FIELDS)
