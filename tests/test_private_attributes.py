@@ -51,3 +51,10 @@ def test_the_scan_finds_a_private_read():
     # the check itself: a read through another name is found, self's own and a dunder are not
     source = "x = plant._kargs[21]\ny = self._own\nz = a.__class__\n# pt._sd in a comment\n"
     assert list(_offenders(source, "probe.py")) == ["probe.py:1: plant._kargs"]
+
+
+def test_the_fused_loop_keeps_only_threads_job_board_and_orchestration():
+    # issue 23: the owners export their ticks, so the fused loop stays small (under 300 lines);
+    # a restated planner or measures step would bring it back to its former 700
+    n = len((ROOT / "src/flexgait_bringup/flexgait_bringup/fused_loop.py").read_text().splitlines())
+    assert n < 300, f"fused_loop.py has {n} lines: move tick logic to its owner (plant, cord, planner, measures)"

@@ -1,20 +1,16 @@
 """The in-process loop's ticks in one compiled call, on one thread or two: runner_tick.py's tick
-(the owners' compiled ticks joined by the delay lines: the Python loop's bits without the Python
-between them, about 40 % of its time, bench/inprocess_speed.py) bound to a runner by FusedLoop.
-Each owner loads its Python-side state into its tick's arrays before a call and stores it back
-after (``load_tick_state``, ``store_tick_state``). A call returns to Python (which finishes that
-tick as the Python loop would) where the gait measures must look at the body, at a fall when the
-run stops on falls, and on an error; ticks with a gait transition or a pending command run in Python.
+(the owners' compiled ticks joined by the delay lines; the Python loop's bits without the Python
+between them) bound to a runner by FusedLoop. Each owner loads its Python-side state into its
+tick's arrays before a call and stores it back after (``load_tick_state``, ``store_tick_state``).
+A call returns to Python where the gait measures must look at the body, at a fall when the run
+stops on falls, and on an error; ticks with a gait transition or a pending command run in Python.
 
 Two threads (``InProcessRunner(threads=2)``; docs/TIMING.md, "Two threads"): the nervous side
 (planner, cord: ``_nervous_ticks``) and the body side (plant, measures: ``_body_ticks``), pipelined
-through the delays (the planner reads the sample of tick k - 1, the cord that of k - 2 or older,
-the plant the stimulation of k - 1: tick k of either side needs only tick k - 1 of the other).
-Each side publishes its last tick in a counter (release store) and spins until the other's
-(acquire load) allows its next; the nervous side also takes part of the plant's muscles
-(plant.tick_shared). It pays where the second thread has a core of its own (not in the optimizer,
-whose workers fill the cores). On an error of the nervous side at tick k the plant may have done
-tick k as well; the run ends with the same error.
+through the delays so that tick k of either side needs only tick k - 1 of the other. Each side
+publishes its last tick in a counter (release store) and spins until the other's (acquire load)
+allows its next; the nervous side also takes part of the plant's muscles (plant.tick_shared). On
+an error of the nervous side at tick k the plant may have done tick k as well; the run ends so.
 """
 from __future__ import annotations
 
@@ -37,16 +33,14 @@ from .runner_tick import (C_FORM, C_PLANT_DT, C_SIZE, C_STOP_ON_FALL, F_FALL_TIM
 
 # the two threads' counters in S (a cache line apart, so one side's stores do not evict the line
 # the other spins on): the last tick each side has done, and the last it will do
-S_NERVOUS_DONE, S_NERVOUS_END, S_BODY_DONE, S_BODY_END = 0, 1, 8, 9
-S_SIZE = 16
+S_NERVOUS_DONE, S_NERVOUS_END, S_BODY_DONE, S_BODY_END, S_SIZE = 0, 1, 8, 9, 16
 REBALANCE_TICKS = 50  # ticks of a fused call with both halves worked on, before the split may move
 
 
 @kernel(inline="always")
 def _await_other_side(S, done, end, k, trace, column):
-    """Wait until the other side has done tick k - 1 (its counters S[done], S[end]: wait_for_tick),
-    stamped in ``trace`` columns ``column`` (before) and ``column`` + 1 (after); False if it stops
-    before. Both sides start each tick so."""
+    """Wait until the other side has done tick k - 1 (its counters S[done], S[end]), stamped in
+    ``trace`` columns ``column`` and ``column`` + 1; False if it stops before."""
     stamp(trace, k, column)
     if not wait_for_tick(S, done, end, k):
         return False
@@ -107,7 +101,7 @@ def _body_ticks(k0, k_end, plant_P, L, S, M, split, phi_buf, trace):
 
 
 # the nervous thread's job board (FusedLoop.job): a job is posted by storing its ticks, then J_POSTED
-# (release); the thread stores J_DONE = that number (release) once done (a cache line apart, as in S)
+# (release); the thread stores J_DONE = that number (release) once done (apart, as in S)
 J_POSTED, J_K0, J_K_END, J_QUIT, J_SPLIT, J_DONE, J_SIZE = 0, 1, 2, 3, 4, 8, 16
 
 
@@ -131,9 +125,8 @@ def _await_job(job, n):
 
 @kernel(nogil=True)
 def _nervous_worker(job, fn, spinal_P, heavy_l, heavy_r, T, L, IA, S, M, plant_P, own, trace):
-    """The nervous thread of one run: _nervous_ticks for each job posted, until one says quit.
-    One thread for all of a run's fused calls: starting and joining a thread for each cost about
-    200 us a call, and a walk makes about four calls a second (it returns at every gait event)."""
+    """The nervous thread of one run: _nervous_ticks for each job posted, until one says quit (a
+    thread a call would cost about 200 us, at about four calls a second: one per gait event)."""
     done = load_acquire(job, J_DONE)
     while True:
         spins = 0
@@ -172,10 +165,9 @@ class FusedLoop:
         # the nervous side's stop, error and last tick: in I with one thread, apart from the body's with two
         self.I = padded_zeros(I_SIZE, i8)
         self.IA = self.I if threads == 1 else padded_zeros(I_SIZE, i8)
-        # two threads share the plant's muscles (plant.tick_shared) from ``split`` on: 11 of 22 to
-        # begin with, then where _rebalance moved it, also in the runner's last run. The nervous
-        # side works in memory of its own (muscles_part_own): where the two ranges meet inside cache
-        # lines both threads would write at every sub-step (docs/TIMING.md, "Two threads": 2-7 %)
+        # two threads share the plant's muscles from ``split`` on (11 of 22, then as _rebalance moves
+        # it); the nervous side works in memory of its own, or both would write the cache lines
+        # where the two ranges meet at every sub-step (docs/TIMING.md, "Two threads": 2-7 %)
         self.split = (r.muscle_split or pt.layout.n_muscles // 2) if threads == 2 else 0
         self._own_nervous = np.zeros((8, max(pt.layout.n_muscles, pt.joint_buffer.shape[0])))
         self.trace, self.job = np.zeros((0, 8), i8), np.zeros(J_SIZE, i8)
