@@ -9,7 +9,6 @@
 set -euo pipefail
 OUT=${1:-out/experiments}
 WORKERS=${2:-2}
-OWN=src/flexgait_bringup/flexgait_bringup/config/parameter_sets/self_selected.library.csv
 
 run() {   # run FOLDER ARGS...: one experiment into OUT/FOLDER unless it is done
   local folder=$1; shift
@@ -19,11 +18,10 @@ run() {   # run FOLDER ARGS...: one experiment into OUT/FOLDER unless it is done
 
 run transfer-original transfer --library original --duration 20 --workers "$WORKERS"
 for lib in original own; do
-  path=$lib; [[ $lib == own ]] && path=$OWN
-  run "pca-$lib" pca --library "$path"
-  run "generalization-coarse-$lib" generalization --grid 19 --library "$path" --workers "$WORKERS"
-  run "generalization-fine-$lib" generalization --grid 340 --library "$path" --workers "$WORKERS"
-  run "transitions-$lib" transitions --library "$path" --workers "$WORKERS"
-  run "random-transitions-$lib" random-transitions --library "$path" --workers "$WORKERS"
+  run "pca-$lib" pca --library "$lib"
+  run "generalization-coarse-$lib" generalization --grid 19 --library "$lib" --workers "$WORKERS"
+  run "generalization-fine-$lib" generalization --grid 340 --library "$lib" --workers "$WORKERS"
+  run "transitions-$lib" transitions --library "$lib" --workers "$WORKERS"
+  run "random-transitions-$lib" random-transitions --library "$lib" --workers "$WORKERS"
 done
 flexgait experiment report --from "$OUT" --out "$OUT/report.md"

@@ -59,10 +59,22 @@ def test_durations_that_are_not_finite_and_positive_are_refused(d):
 
 
 def test_unknown_library_names_and_missing_files_are_refused(tmp_path):
-    with pytest.raises(tr.TransferInputError, match="allowed: original or the path of a library CSV"):
+    with pytest.raises(tr.TransferInputError, match="allowed: original, own or the path of a library CSV"):
         tr.load("orignal")
     with pytest.raises(tr.TransferInputError, match="not found"):
         tr.load(str(tmp_path / "none.csv"))
+
+
+def test_own_names_the_library_of_the_shipped_default_set():
+    # 'own' is the library the default set's target commands interpolate in, next to the set
+    from flexgait_bringup.parameter_set import ParameterSet, shipped_path
+
+    path = shipped_path("self_selected").with_name("self_selected.library.csv")
+    with path.open() as f:
+        rows = list(csv.DictReader(f))
+    name, lib = tr.load("own")
+    assert name == "own" and len(lib) == len(rows) > 0
+    assert ParameterSet.load("self_selected").library is not None
 
 
 # --- near the recorded gait, odd and even rows ------------------------------------------------------

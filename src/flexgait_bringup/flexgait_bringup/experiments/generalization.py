@@ -24,6 +24,7 @@ import time
 import numpy as np
 
 from . import library_and_duration, output_folder, report, run_jobs, write_summary, write_table
+from .transfer import LIBRARY_HELP
 
 GRIDS = {"coarse": 5, "fine": 20}
 # the paper's names of the two grids, by their number of targets
@@ -150,7 +151,7 @@ def _plot(results: list[dict], path: pathlib.Path, title: str) -> None:
 def add_arguments(p) -> None:
     p.add_argument("--grid", default="coarse", help=f"{' or '.join(GRIDS)}, or the paper's 19 or 340 for them (default coarse, the paper's 19 "
                         f"targets; fine has 329, see the module docstring)")
-    p.add_argument("--library", default="original", help="'original' or the path of a library CSV")
+    p.add_argument("--library", default="original", help=LIBRARY_HELP)
     p.add_argument("--duration", type=float, default=20.0, help="seconds a walk must last to count as stable")
     p.add_argument("--out", default=None)
     p.add_argument("--workers", type=int, default=None)

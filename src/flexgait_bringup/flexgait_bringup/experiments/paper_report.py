@@ -9,8 +9,10 @@ the figure where there is one, and the command that reproduces it, with the code
 from __future__ import annotations
 
 import json
+import os
 import pathlib
 import subprocess
+
 
 from . import report as _report   # the sub-commands' common ending
 
@@ -63,20 +65,48 @@ def collect(root: pathlib.Path) -> list[dict]:
     return out
 
 
-def write(entries: list[dict], path: pathlib.Path, version: str) -> pathlib.Path:
+PAPER_LIBRARY = "98 points, cadence 85-140 steps/min, step length 0.53-0.97 m, the short-slow region sparse"
+
+
+def library_rows(names) -> list[str]:
+    """One table row per library the runs used: its points and the gait range they span."""
+    from .transfer import TransferInputError, load
+
+    rows = []
+    for name in sorted(set(names)):
+        try:
+            _, lib = load(name)
+        except TransferInputError as e:
+            rows.append(f"| {name} | not readable here: {e} | {PAPER_LIBRARY} |")
+            continue
+        g = lib.gait
+        rows.append(f"| {name} | {len(g)} points, cadence {g[:, 0].min():.0f}-{g[:, 0].max():.0f} steps/min, step "
+                    f"length {g[:, 1].min():.2f}-{g[:, 1].max():.2f} m | {PAPER_LIBRARY} |")
+    return rows
+
+
+def write(entries: list[dict], path: pathlib.Path, version: str, root: pathlib.Path | None = None) -> pathlib.Path:
+    """The report: the libraries the runs used, then one row per run beside the paper's number.
+    Figures are linked relative to the report, wherever it is written."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    here = path.parent.resolve()
+    root = root if root is not None else here
     lines = ["# flexgait experiments against the paper", "",
              f"Code version `{version}`. Ramadan, Meischein & Reimann (2022), doi:10.3389/fbioe.2022.959357.", "",
+             "| library | here | the paper's |", "|---|---|---|",
+             *library_rows(e["summary"].get("library", "original") for e in entries), "",
              "| experiment | run | result here | the paper | figure | to reproduce |", "|---|---|---|---|---|---|"]
     for e in entries:
         s = e["summary"]
         lib = s.get("library", "original")
         cmd = COMMANDS[e["kind"]].format(library=lib, grid=s.get("grid", "coarse"))
-        fig = f"![]({e['folder']}/{e['figure']})" if e.get("figure") else ""
+        fig = ""
+        if e.get("figure"):
+            fig = f"![]({pathlib.Path(os.path.relpath(root / e['folder'] / e['figure'], here)).as_posix()})"
         lines.append(f"| {e['kind']} | {e['folder']} | {e['line'].replace('|', '/')} | {PAPER[e['kind']]} | {fig} | "
                      f"`{cmd}` |")
     if not entries:
         lines.append("| (no experiment results found) | | | | | |")
-    path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(lines) + "\n")
     return path
 
@@ -90,7 +120,7 @@ def run(source: str, out: str | None) -> dict:
                                  timeout=10).stdout.strip() or "unknown"
     except (OSError, subprocess.SubprocessError):
         version = "unknown"
-    write(entries, path, version)
+    write(entries, path, version, root.resolve())
     return {"out": str(path.parent), "line": f"report: {len(entries)} experiment runs in {path}", "entries": len(entries)}
 
 

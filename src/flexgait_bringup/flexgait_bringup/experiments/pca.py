@@ -19,6 +19,7 @@ import pathlib
 import numpy as np
 
 from . import report
+from .transfer import LIBRARY_HELP
 
 NORMALIZATIONS = ("raw", "range", "zscore")
 PAPER = {"two_components_below": 0.65, "four_components_above": 0.90}
@@ -113,7 +114,7 @@ def _plot(ratios: dict, path: pathlib.Path, title: str) -> None:
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--library", default="original", help="'original' or the path of a library CSV")
+    p.add_argument("--library", default="original", help=LIBRARY_HELP)
     p.add_argument("--normalize", default="all", help=f"{', '.join(NORMALIZATIONS)} or all (default)")
     p.add_argument("--out", default=None, help="output folder (default out/experiments/pca-<library>)")
 

@@ -21,6 +21,7 @@ import time
 import numpy as np
 
 from . import library_and_duration, output_folder, report, run_jobs, write_summary, write_table
+from .transfer import LIBRARY_HELP
 
 INTERVALS = (1.0, 3.0, 5.0, 7.5, 10.0)      # steps/min and cm
 SEGMENT_S = 20.0
@@ -107,7 +108,7 @@ def run(library: str, walks: int, duration_s: float, seed: int, out: str | None,
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--library", default="original", help="'original' or the path of a library CSV")
+    p.add_argument("--library", default="original", help=LIBRARY_HELP)
     p.add_argument("--walks", type=int, default=12, help="walks per start point and interval (the paper: 12)")
     p.add_argument("--duration", type=float, default=120.0, help="seconds a walk must last (the paper: 120)")
     p.add_argument("--seed", type=int, default=7)

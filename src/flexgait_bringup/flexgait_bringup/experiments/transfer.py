@@ -33,7 +33,10 @@ from . import map_jobs
 # "near the recorded gait": within these of the recorded cadence and step length
 NEAR_CADENCE_STEPS_PER_MIN = 2.0
 NEAR_STEP_LENGTH_M = 0.05
-LIBRARIES = {"original": "basis_library_original.csv"}     # names accepted besides a path
+# names accepted besides a path: the original model's 98 basis gaits, and this body's own library
+# (the one the shipped default set's target commands use)
+LIBRARIES = {"original": "basis_library_original.csv", "own": None}
+LIBRARY_HELP = "'original' (the original model's 98 basis gaits), 'own' (this body's library) or a library CSV"
 EXIT_REFUSED = 2
 # a row "keeps its heading" when its speed along +x is at least this share of cadence x step length
 HEADING_SPEED_SHARE = 0.9
@@ -52,7 +55,15 @@ def load(library: str):
     """(name, GaitLibrary) for a library name (``original``) or the path of a library CSV."""
     from flexgait_supraspinal.library import LibraryFileError, default_library_path, load_library
 
-    if library in LIBRARIES:
+    if library == "own":
+        from ..parameter_set import ParameterSet
+        from ..verbs.walk import default_parameter_set
+
+        ps = ParameterSet.load(default_parameter_set())
+        if not ps.library:
+            raise TransferInputError(f"--library own: the default set {ps.name!r} names no library")
+        path, name = pathlib.Path(ps.library), "own"
+    elif library in LIBRARIES:
         path = default_library_path().with_name(LIBRARIES[library])
         name = library
     else:
@@ -285,8 +296,7 @@ def run(library: str, rows: str | None, duration_s: float, out: str | None, work
 # --- the `flexgait experiment transfer` sub-command ----------------------------------------------
 def add_arguments(p) -> None:
     p.add_argument("--library", default="original", metavar="NAME|FILE",
-                   help=f"library name ({', '.join(LIBRARIES)}: the original model's 98 basis gaits; default) "
-                        "or the path of a library CSV")
+                   help=LIBRARY_HELP + " (default original)")
     p.add_argument("--rows", default=None, metavar="SPEC",
                    help="1-based rows to walk, e.g. 1,5,7-9 (default: all)")
     p.add_argument("--duration", type=float, default=20.0, help="simulated seconds per row (default 20; the gait "

@@ -26,6 +26,7 @@ import time
 import numpy as np
 
 from . import output_folder, report, run_jobs, write_summary, write_table
+from .transfer import LIBRARY_HELP
 
 N_PATHS, N_GAITS = 6, 7
 COLUMNS = ("path", "kind", "segment", "t_start_s", "cadence_target", "step_length_target", "fell", "fall_time_s",
@@ -216,7 +217,7 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--library", default="original", help="'original' or the path of a library CSV")
+    p.add_argument("--library", default="original", help=LIBRARY_HELP)
     p.add_argument("--segment", type=float, default=20.0, help="seconds per gait (the paper: 20)")
     p.add_argument("--out", default=None)
     p.add_argument("--workers", type=int, default=None, help="in-process walks in parallel (the graph runs one at a time)")
