@@ -4,8 +4,10 @@ from __future__ import annotations
 import argparse
 import concurrent.futures as cf
 import csv
+import hashlib
 import json
 import pathlib
+import subprocess
 import sys
 
 
@@ -44,12 +46,94 @@ def report(name: str, run, refused: type, files: tuple[str, ...]) -> int:
     return 0
 
 
-def run_jobs(fn, jobs, workers: int | None) -> list:
-    """:func:`map_jobs` on at most ``workers`` processes (default: the usable CPUs), never more than jobs."""
+JOURNAL = "jobs.jsonl"      # a run's finished jobs, in its folder: what makes an experiment resumable
+
+
+def run_jobs(fn, jobs, workers: int | None, folder: pathlib.Path | None = None, settings: dict | None = None) -> list:
+    """``[fn(job) for job in jobs]`` on at most ``workers`` processes (default: the usable CPUs).
+
+    With ``folder``, resumable: each job's result is appended to folder/jobs.jsonl as it finishes
+    (after a first line holding ``settings``, which must say everything the results depend on); a
+    rerun with the same settings walks only the jobs missing there, and returns what an
+    uninterrupted run returns (every walk is deterministic). A journal of other settings, or of a
+    different number of jobs, is started afresh. Results must survive JSON (floats do, exactly).
+    """
     from ..inprocess import usable_cpus
 
     jobs = list(jobs)
-    return map_jobs(fn, jobs, max(1, min(workers or usable_cpus(), len(jobs))))
+    n = max(1, min(workers or usable_cpus(), len(jobs)))
+    if folder is None:
+        return map_jobs(fn, jobs, n)
+    head = {"settings": settings or {}, "jobs": len(jobs)}
+    path = pathlib.Path(folder) / JOURNAL
+    done = _read_journal(path, head)
+    todo = [i for i in range(len(jobs)) if i not in done]
+    with path.open("a" if done else "w") as f:
+        if not done:
+            f.write(json.dumps(head) + "\n")
+        for i, result in _each_as_done(fn, jobs, todo, n):
+            f.write(json.dumps({"job": i, "result": result}) + "\n")
+            f.flush()
+            done[i] = result
+    return [done[i] for i in range(len(jobs))]
+
+
+def _read_journal(path: pathlib.Path, head: dict) -> dict:
+    """The results a journal holds by job index, if its first line is ``head``; else none. A line
+    cut off by an interruption is skipped (its job runs again)."""
+    if not path.is_file():
+        return {}
+    lines = path.read_text().splitlines()
+    try:
+        if not lines or json.loads(lines[0]) != json.loads(json.dumps(head)):
+            return {}
+    except ValueError:
+        return {}
+    done = {}
+    for line in lines[1:]:
+        try:
+            rec = json.loads(line)
+            done[int(rec["job"])] = rec["result"]
+        except (ValueError, KeyError, TypeError):
+            continue
+    return {i: r for i, r in done.items() if 0 <= i < head["jobs"]}
+
+
+def _each_as_done(fn, jobs, todo, workers: int):
+    """(index, fn(jobs[index])) for each index of ``todo``, as each finishes."""
+    if workers > 1 and len(todo) > 1:
+        with cf.ProcessPoolExecutor(min(workers, len(todo))) as ex:
+            futures = {ex.submit(fn, jobs[i]): i for i in todo}
+            for fut in cf.as_completed(futures):
+                yield futures[fut], fut.result()
+    else:
+        for i in todo:
+            yield i, fn(jobs[i])
+
+
+def file_sha256(path) -> str:
+    """The SHA-256 of a file's bytes (hex), or '' if there is no file: a library in run settings."""
+    try:
+        return hashlib.sha256(pathlib.Path(path).read_bytes()).hexdigest()
+    except (OSError, TypeError):
+        return ""
+
+
+def run_settings(experiment: str, library, name: str, **settings) -> dict:
+    """What an experiment's results depend on, for its journal (run_jobs): the experiment, its
+    settings, the library (name and file hash) and the code version."""
+    return {"experiment": experiment, **settings, "library": name,
+            "library_sha256": file_sha256(getattr(library, "path", None)), "code": code_version()}
+
+
+def code_version() -> str:
+    """``git describe --always --dirty`` of the code, or 'unknown' outside a checkout."""
+    try:
+        out = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True, timeout=10,
+                             cwd=pathlib.Path(__file__).resolve().parent)
+        return out.stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
 
 
 def output_folder(out: str | None, default: str) -> pathlib.Path:
@@ -70,7 +154,9 @@ def write_table(path: pathlib.Path, columns, rows) -> pathlib.Path:
 
 
 def write_summary(folder: pathlib.Path, summary: dict) -> dict:
-    """``summary`` as folder/summary.json; returns it with ``out`` (the folder) added for the caller."""
+    """``summary`` as folder/summary.json, with the code version it came from (``code``); returns it
+    with ``out`` (the folder) added for the caller."""
+    summary.setdefault("code", code_version())
     (folder / "summary.json").write_text(json.dumps(summary, indent=1))
     summary["out"] = str(folder)
     return summary

@@ -23,7 +23,7 @@ import time
 
 import numpy as np
 
-from . import library_and_duration, output_folder, report, run_jobs, write_summary, write_table
+from . import library_and_duration, output_folder, report, run_jobs, run_settings, write_summary, write_table
 from .transfer import LIBRARY_HELP
 
 GRIDS = {"coarse": 5, "fine": 20}
@@ -110,9 +110,10 @@ def run(library: str, grid: str, duration_s: float, out: str | None, workers: in
     pts = targets(grid)
     t0 = time.monotonic()
     jobs = [(k + 1, p, lib, duration_s) for k, p in enumerate(pts)]
-    results = run_jobs(_walk, jobs, workers)
-    s = summarize(results)
     folder = output_folder(out, f"generalization-{grid}-{name}")
+    results = run_jobs(_walk, jobs, workers, folder, run_settings("generalization", lib, name, grid=grid,
+                                                                  duration_s=duration_s))
+    s = summarize(results)
     write_table(folder / "generalization.csv", COLUMNS, results)
     _plot(results, folder / "generalization.png", f"{name}, {grid} grid: {s['stable']} of {s['targets']} stable")
     ec, es = s["abs_error_cadence_mean_sd"], s["abs_error_step_length_m_mean_sd"]

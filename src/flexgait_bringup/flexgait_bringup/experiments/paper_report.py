@@ -11,10 +11,9 @@ from __future__ import annotations
 import json
 import os
 import pathlib
-import subprocess
 
 
-from . import report as _report   # the sub-commands' common ending
+from . import code_version, report as _report   # the sub-commands' common ending
 
 PAPER = {
     "transfer": "the original model: every basis point walks >= 100 s at its recorded gait",
@@ -92,7 +91,7 @@ def write(entries: list[dict], path: pathlib.Path, version: str, root: pathlib.P
     here = path.parent.resolve()
     root = root if root is not None else here
     lines = ["# flexgait experiments against the paper", "",
-             f"Code version `{version}`. Ramadan, Meischein & Reimann (2022), doi:10.3389/fbioe.2022.959357.", "",
+             f"Report written by code `{version}`; each run names the code it came from. Ramadan, Meischein & Reimann (2022), doi:10.3389/fbioe.2022.959357.", "",
              "| library | here | the paper's |", "|---|---|---|",
              *library_rows(e["summary"].get("library", "original") for e in entries), "",
              "| experiment | run | result here | the paper | figure | to reproduce |", "|---|---|---|---|---|---|"]
@@ -103,7 +102,8 @@ def write(entries: list[dict], path: pathlib.Path, version: str, root: pathlib.P
         fig = ""
         if e.get("figure"):
             fig = f"![]({pathlib.Path(os.path.relpath(root / e['folder'] / e['figure'], here)).as_posix()})"
-        lines.append(f"| {e['kind']} | {e['folder']} | {e['line'].replace('|', '/')} | {PAPER[e['kind']]} | {fig} | "
+        run = f"{e['folder']} (code `{s['code']}`)" if s.get("code") else e["folder"]
+        lines.append(f"| {e['kind']} | {run} | {e['line'].replace('|', '/')} | {PAPER[e['kind']]} | {fig} | "
                      f"`{cmd}` |")
     if not entries:
         lines.append("| (no experiment results found) | | | | | |")
@@ -115,11 +115,7 @@ def run(source: str, out: str | None) -> dict:
     root = pathlib.Path(source)
     entries = collect(root)
     path = pathlib.Path(out) if out else root / "report.md"
-    try:
-        version = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True,
-                                 timeout=10).stdout.strip() or "unknown"
-    except (OSError, subprocess.SubprocessError):
-        version = "unknown"
+    version = code_version()
     write(entries, path, version, root.resolve())
     return {"out": str(path.parent), "line": f"report: {len(entries)} experiment runs in {path}", "entries": len(entries)}
 

@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from . import library_and_duration, output_folder, report, run_jobs, write_summary, write_table
+from . import library_and_duration, output_folder, report, run_jobs, run_settings, write_summary, write_table
 from .transfer import LIBRARY_HELP
 
 INTERVALS = (1.0, 3.0, 5.0, 7.5, 10.0)      # steps/min and cm
@@ -96,9 +96,10 @@ def run(library: str, walks: int, duration_s: float, seed: int, out: str | None,
     jobs = [(iv, st, k, int(np.random.SeedSequence([seed, int(iv * 10), st, k]).generate_state(1)[0]), lib,
              duration_s) for iv in INTERVALS for st in starts for k in range(walks)]
     t0 = time.monotonic()
-    rows = run_jobs(_walk, jobs, workers)
-    s = summarize(rows)
     folder = output_folder(out, f"random-transitions-{name}")
+    rows = run_jobs(_walk, jobs, workers, folder, run_settings("random-transitions", lib, name, walks=walks,
+                                                               duration_s=duration_s, seed=seed))
+    s = summarize(rows)
     write_table(folder / "random_transitions.csv", COLUMNS, rows)
     rates = ", ".join(f"+-{i}: {s['successes'][i]}/{len(starts) * walks}" for i in s["success_rate"])
     s["line"] = (f"random transitions {name}: walks lasting {duration_s:g} s per interval {rates}; paper: success "

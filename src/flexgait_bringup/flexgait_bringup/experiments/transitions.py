@@ -25,7 +25,7 @@ import time
 
 import numpy as np
 
-from . import output_folder, report, run_jobs, write_summary, write_table
+from . import output_folder, report, run_jobs, run_settings, write_summary, write_table
 from .transfer import LIBRARY_HELP
 
 N_PATHS, N_GAITS = 6, 7
@@ -203,7 +203,8 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
         # one path at a time: the graph's nodes take the machine's cores
         rows = [r for k, p, lb, seg in jobs for r in _walk_graph(k, p, lb, seg, folder)]
     else:
-        rows = [r for path_rows in run_jobs(_walk, jobs, workers) for r in path_rows]
+        settings = run_settings("transitions", lib, name, segment_s=segment_s, paths=chosen)
+        rows = [r for path_rows in run_jobs(_walk, jobs, workers, folder, settings) for r in path_rows]
     s = summarize(rows)
     write_table(folder / "transitions.csv", COLUMNS, rows)
     ec, es = s["abs_error_cadence_mean_max"], s["abs_error_step_length_m_mean_max"]
