@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 
 from experiment_cli import walk_then_refuse
-from flexgait_bringup.experiments.transitions import paths, summarize
+from flexgait_bringup.experiments.transitions import _rows, paths, summarize
 from flexgait_supraspinal.library import load_library
 
 
@@ -38,9 +38,31 @@ def test_the_summary_counts_falls_per_path_and_the_papers_mean_and_max_errors():
     assert s["abs_error_step_length_m_mean_max"] == pytest.approx((0.02, 0.03))
 
 
+class _Steady:
+    """Measures of a walk at 100 steps/min and 0.7 m in every window."""
+
+    def window_stats(self, t0, t1):
+        return {"cadence_steps_per_min": 100.0, "step_length_m": 0.7}
+
+
+def test_a_path_ends_before_a_target_the_interpolation_refuses():
+    # targets 100/0.70, 105/0.72, 110/0.74: the third refused, so two walked segments (errors
+    # 0 and -5 steps/min, 0 and -0.02 m) and a refused row; the path neither fell nor was whole
+    path = {"kind": "test", "targets": [(100.0, 0.70), (105.0, 0.72), (110.0, 0.74)]}
+    rows = _rows(1, path, 20.0, False, float("nan"), _Steady(), 2, "knee target out of range")
+    assert [r["segment"] for r in rows] == [1, 2, 3]
+    assert [r["error_cadence"] for r in rows] == [0.0, -5.0, None]
+    assert rows[2]["refused"] == "knee target out of range" and rows[2]["fell"] is None
+    s = summarize(rows)
+    assert s["paths_fell"] == [] and s["paths_refused"] == [1] and s["segments_measured"] == 2
+    # a fall in segment 2 ends the rows there, the refusal is not reached
+    rows = _rows(2, path, 20.0, True, 31.0, _Steady(), 2, "knee target out of range")
+    assert len(rows) == 2 and rows[1]["fell"] and summarize(rows)["paths_refused"] == []
+
+
 def test_the_command_walks_the_paths_and_writes_its_results(tmp_path):
     p, s = walk_then_refuse("transitions", ["--segment", "0.5", "--workers", "1"], tmp_path,
                             ["--segment", "nan"], "--segment nan")
-    assert s["paths"] == 6 and len(s["targets"]) == 6 and "paths without a fall" in p.stdout
+    assert s["paths"] == 6 and len(s["targets"]) == 6 and "paths walked whole without a fall" in p.stdout
     lines = (tmp_path / "transitions.csv").read_text().splitlines()
     assert lines[0].startswith("path,kind,segment") and len(lines) >= 7      # at least one segment a path

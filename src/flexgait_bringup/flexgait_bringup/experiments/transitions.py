@@ -30,7 +30,7 @@ from .transfer import LIBRARY_HELP
 
 N_PATHS, N_GAITS = 6, 7
 COLUMNS = ("path", "kind", "segment", "t_start_s", "cadence_target", "step_length_target", "fell", "fall_time_s",
-           "cadence_steps_per_min", "step_length_m", "error_cadence", "error_step_length_m")
+           "cadence_steps_per_min", "step_length_m", "error_cadence", "error_step_length_m", "refused")
 PAPER = "six paths, no falls; mean (max) error 0.53 (4.60) cm and 0.25 (1.08) steps/min"
 
 
@@ -77,20 +77,30 @@ def _inside(library, line) -> list[tuple[float, float]]:
 
 
 def _path_run(path: dict, library, seg_s: float):
-    """(the parameter set the path starts with, its schedule of switches) for one path."""
+    """(the parameter set the path starts with, its schedule of switches, the targets it walks, the
+    refusal of the next target or ''): a path ends before the first target that the library's
+    interpolation turns into an invalid set (five neighbours that do not surround it extrapolate)."""
     import dataclasses
 
+    from flexgait_supraspinal.control_parameters import ControlParameterError
     from flexgait_supraspinal.gait_commands import ScheduledCommand
 
     from ..parameter_set import ParameterSet
 
-    ctrl = [library.interpolate(c, s, method="original", allow_extrapolation=True).parameters
-            for c, s in path["targets"]]
+    ctrl, refused = [], ""
+    for c, s in path["targets"]:
+        try:
+            ctrl.append(library.interpolate(c, s, method="original", allow_extrapolation=True).parameters)
+        except (ControlParameterError, ValueError) as e:
+            refused = str(e)
+            break
+    if not ctrl:
+        return None, [], 0, refused
     v0 = ctrl[0].initial_speed_m_s
     ps = dataclasses.replace(ParameterSet.reference(), control=ctrl[0])
     sched = [ScheduledCommand.explicit(i * seg_s, cp.replace(initial_speed_m_s=v0), f"gait {i + 1}")
              for i, cp in enumerate(ctrl) if i > 0]
-    return ps, sched
+    return ps, sched, len(ctrl), refused
 
 
 def _walk(job) -> list[dict]:
@@ -98,9 +108,11 @@ def _walk(job) -> list[dict]:
     from ..inprocess import InProcessRunner
 
     k, path, library, seg_s = job
-    ps, sched = _path_run(path, library, seg_s)
-    res = InProcessRunner(ps).run(seg_s * len(path["targets"]), sched)
-    return _rows(k, path, seg_s, res.fell, res.fall_time_s, res.measures)
+    ps, sched, n, refused = _path_run(path, library, seg_s)
+    if n == 0:
+        return _rows(k, path, seg_s, False, math.nan, None, 0, refused)
+    res = InProcessRunner(ps).run(seg_s * n, sched)
+    return _rows(k, path, seg_s, res.fell, res.fall_time_s, res.measures, n, refused)
 
 
 def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> list[dict]:
@@ -112,8 +124,10 @@ def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> list[dict]
 
     from ..graph import GraphLauncher
 
-    ps, sched = _path_run(path, library, seg_s)
-    duration = seg_s * len(path["targets"])
+    ps, sched, n, refused = _path_run(path, library, seg_s)
+    if n == 0:
+        return _rows(k, path, seg_s, False, math.nan, None, 0, refused)
+    duration = seg_s * n
     work = folder / "work" / f"path{k}"
     launcher = GraphLauncher(work, ps, duration_s=duration, pace="fast", bag_dir=folder / "bags", run_id=f"path{k}",
                              manifest={"experiment": "transitions", "path": k, "kind": path["kind"]})
@@ -131,18 +145,24 @@ def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> list[dict]
     measures.steps = [StepRecord(**s) for s in res.summary["steps"]]
     fell = bool(res.summary.get("fell"))
     t_fall = res.summary.get("fall_time_s")
-    return _rows(k, path, seg_s, fell, float(t_fall) if t_fall is not None else math.nan, measures)
+    return _rows(k, path, seg_s, fell, float(t_fall) if t_fall is not None else math.nan, measures, n, refused)
 
 
-def _rows(k: int, path: dict, seg_s: float, fell: bool, fall_time_s: float, measures) -> list[dict]:
-    """Per segment: the realized gait over its last 10 s against its target, up to a fall."""
+def _rows(k: int, path: dict, seg_s: float, fell: bool, fall_time_s: float, measures, walked: int,
+          refused: str = "") -> list[dict]:
+    """Per segment: the realized gait over its last 10 s against its target, up to a fall; after
+    the ``walked`` segments, a row for the target that was refused (``refused``: why), if any."""
     rows = []
     for i, (c, s) in enumerate(path["targets"]):
         t0, t1 = i * seg_s, (i + 1) * seg_s
         row = {"path": k, "kind": path["kind"], "segment": i + 1, "t_start_s": t0, "cadence_target": c,
                "step_length_target": s, "fell": bool(fell and fall_time_s <= t1),
                "fall_time_s": float(fall_time_s) if fell else None, "cadence_steps_per_min": None,
-               "step_length_m": None, "error_cadence": None, "error_step_length_m": None}
+               "step_length_m": None, "error_cadence": None, "error_step_length_m": None, "refused": ""}
+        if i >= walked:
+            row.update(fell=None, fall_time_s=None, refused=refused)
+            rows.append(row)
+            break
         if not fell or fall_time_s > t1:
             w = measures.window_stats(max(t0, t1 - 10.0), t1)
             if math.isfinite(w["cadence_steps_per_min"]) and math.isfinite(w["step_length_m"]):
@@ -157,10 +177,12 @@ def _rows(k: int, path: dict, seg_s: float, fell: bool, fall_time_s: float, meas
 def summarize(rows: list[dict]) -> dict:
     """Falls per path, and the mean (max) absolute errors of the measured segments, as the paper."""
     paths_fell = sorted({r["path"] for r in rows if r["fell"]})
+    paths_refused = sorted({r["path"] for r in rows if r.get("refused")} - set(paths_fell))
     ec = [abs(r["error_cadence"]) for r in rows if r["error_cadence"] is not None]
     es = [abs(r["error_step_length_m"]) for r in rows if r["error_step_length_m"] is not None]
     m = lambda x: (float(np.mean(x)), float(np.max(x))) if x else (None, None)  # noqa: E731
-    return {"paths": len({r["path"] for r in rows}), "paths_fell": paths_fell, "segments_measured": len(ec),
+    return {"paths": len({r["path"] for r in rows}), "paths_fell": paths_fell, "paths_refused": paths_refused,
+            "segments_measured": len(ec),
             "abs_error_cadence_mean_max": m(ec), "abs_error_step_length_m_mean_max": m(es)}
 
 
@@ -210,7 +232,10 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
     ec, es = s["abs_error_cadence_mean_max"], s["abs_error_step_length_m_mean_max"]
     err = (f"; mean (max) error {es[0] * 100:.2f} ({es[1] * 100:.2f}) cm and {ec[0]:.2f} ({ec[1]:.2f}) steps/min "
            f"over {s['segments_measured']} segments" if ec[0] is not None else "")
-    s["line"] = (f"transitions {name}: {s['paths'] - len(s['paths_fell'])} of {s['paths']} paths without a fall"
+    cut = (f" ({len(s['paths_refused'])} cut short before a target the interpolation turns into an invalid set)"
+           if s["paths_refused"] else "")
+    whole = s["paths"] - len(s["paths_fell"]) - len(s["paths_refused"])
+    s["line"] = (f"transitions {name}: {whole} of {s['paths']} paths walked whole without a fall{cut}"
                  f"{err}; paper: {PAPER}; wall {time.monotonic() - t0:.0f} s")
     s.update(library=name, segment_s=segment_s, runner=runner, paths_walked=chosen,
              targets=[ps_[k - 1]["targets"] for k in chosen], kinds=[ps_[k - 1]["kind"] for k in chosen])
