@@ -15,8 +15,8 @@ pytestmark = pytest.mark.ros
 SEGMENT_S = 0.6     # seven gaits of 0.6 s: six switches in 4.2 s, while the walk still stands
 
 
-def _rows(folder):
-    with open(folder / "transitions.csv", newline="") as f:
+def _rows(folder, name="transitions.csv"):
+    with open(folder / name, newline="") as f:
         return list(csv.DictReader(f))
 
 
@@ -26,6 +26,9 @@ def test_a_path_through_the_graph_equals_the_inprocess_path_and_is_recorded(tmp_
     rows_g, rows_p = _rows(tmp_path / "graph"), _rows(tmp_path / "inprocess")
     # the same bits: every field of every segment, fall time included, as written to the CSV
     assert rows_g == rows_p and len(rows_g) >= 1
+    # and every step of the figure: heel-strike time, cadence and step length
+    steps_g = _rows(tmp_path / "graph", "transitions_steps.csv")
+    assert steps_g == _rows(tmp_path / "inprocess", "transitions_steps.csv") and len(steps_g) >= 2
     assert g["runner"] == "graph" and p["runner"] == "inprocess" and g["paths_walked"] == [1]
     # the bag of the path holds the switches that fell before its end (a fall ends the walk)
     bag = BagReader(tmp_path / "graph" / "bags" / "path1")

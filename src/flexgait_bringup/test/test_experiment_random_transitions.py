@@ -42,6 +42,7 @@ def test_the_command_runs_and_refuses_bad_counts(tmp_path):
     _, s = walk_then_refuse("random-transitions", ["--walks", "1", "--duration", "1", "--workers", "1"], tmp_path,
                             ["--walks", "0"], "--walks 0")
     assert s["walks"] == 15 and set(s["success_rate"]) == {"1", "3", "5", "7.5", "10"}
+    assert (tmp_path / "random_transitions.png").stat().st_size > 0          # fig. 7
     with pytest.raises(RandomTransitionsInputError, match="1000 draws"):
         # a one-point library covers nothing around its point: no draw can land inside
         class Tiny:

@@ -66,3 +66,6 @@ def test_the_command_walks_the_paths_and_writes_its_results(tmp_path):
     assert s["paths"] == 6 and len(s["targets"]) == 6 and "paths walked whole without a fall" in p.stdout
     lines = (tmp_path / "transitions.csv").read_text().splitlines()
     assert lines[0].startswith("path,kind,segment") and len(lines) >= 7      # at least one segment a path
+    steps = (tmp_path / "transitions_steps.csv").read_text().splitlines()
+    assert steps[0] == "path,t_s,cadence_steps_per_min,step_length_m" and len(steps) > 1
+    assert (tmp_path / "transitions.png").stat().st_size > 0               # figs. 5-6

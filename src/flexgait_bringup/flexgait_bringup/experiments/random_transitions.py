@@ -101,11 +101,36 @@ def run(library: str, walks: int, duration_s: float, seed: int, out: str | None,
                                                                duration_s=duration_s, seed=seed))
     s = summarize(rows)
     write_table(folder / "random_transitions.csv", COLUMNS, rows)
+    _plot(rows, folder / "random_transitions.png", name, duration_s)
     rates = ", ".join(f"+-{i}: {s['successes'][i]}/{len(starts) * walks}" for i in s["success_rate"])
     s["line"] = (f"random transitions {name}: walks lasting {duration_s:g} s per interval {rates}; paper: success "
                  f"falls as the interval grows (fig. 7); wall {time.monotonic() - t0:.0f} s")
     s.update(library=name, start_rows=[x + 1 for x in starts], duration_s=duration_s, seed=seed)
     return write_summary(folder, s)
+
+
+def _plot(rows: list[dict], path, name: str, duration_s: float) -> None:
+    """Fig. 7: the share of walks lasting ``duration_s`` per interval, per start point and in all."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5, 3.2))
+    groups = [("all starts", None)] + [(f"start row {r}", r) for r in sorted({r["start_row"] for r in rows})]
+    for label, start in groups:
+        sel = [r for r in rows if start is None or r["start_row"] == start]
+        ivs = sorted({r["interval"] for r in sel})
+        rate = [100.0 * np.mean([not r["fell"] for r in sel if r["interval"] == iv]) for iv in ivs]
+        ax.plot(ivs, rate, "o-" if start is None else ".--", lw=2 if start is None else 1, label=label)
+    ax.set_xlabel("interval: +- steps/min and +- cm around the current gait")
+    ax.set_ylabel(f"walks lasting {duration_s:g} s [%]")
+    ax.set_ylim(-5, 105)
+    ax.set_title(f"random transitions, library {name}", fontsize=8)
+    ax.legend(fontsize=6)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
 
 
 def add_arguments(p) -> None:
@@ -120,4 +145,4 @@ def add_arguments(p) -> None:
 def main(args) -> int:
     return report("random-transitions", lambda: run(args.library, args.walks, args.duration, args.seed, args.out,
                                                     args.workers),
-                  RandomTransitionsInputError, ("random_transitions.csv", "summary.json"))
+                  RandomTransitionsInputError, ("random_transitions.csv", "random_transitions.png", "summary.json"))

@@ -21,6 +21,7 @@ recorded to a bag under DIR/bags; it gives the same rows as the in-process runne
 from __future__ import annotations
 
 import math
+import pathlib
 import time
 
 import numpy as np
@@ -31,6 +32,7 @@ from .transfer import LIBRARY_HELP
 N_PATHS, N_GAITS = 6, 7
 COLUMNS = ("path", "kind", "segment", "t_start_s", "cadence_target", "step_length_target", "fell", "fall_time_s",
            "cadence_steps_per_min", "step_length_m", "error_cadence", "error_step_length_m", "refused")
+STEP_COLUMNS = ("path", "t_s", "cadence_steps_per_min", "step_length_m")
 PAPER = "six paths, no falls; mean (max) error 0.53 (4.60) cm and 0.25 (1.08) steps/min"
 
 
@@ -103,20 +105,27 @@ def _path_run(path: dict, library, seg_s: float):
     return ps, sched, len(ctrl), refused
 
 
-def _walk(job) -> list[dict]:
-    """One path in one in-process run (in a worker process): the segments' rows."""
+def _walk(job) -> dict:
+    """One path in one in-process run (in a worker process): the segments' rows and the steps."""
     from ..inprocess import InProcessRunner
 
     k, path, library, seg_s = job
     ps, sched, n, refused = _path_run(path, library, seg_s)
     if n == 0:
-        return _rows(k, path, seg_s, False, math.nan, None, 0, refused)
+        return {"rows": _rows(k, path, seg_s, False, math.nan, None, 0, refused), "steps": []}
     res = InProcessRunner(ps).run(seg_s * n, sched)
-    return _rows(k, path, seg_s, res.fell, res.fall_time_s, res.measures, n, refused)
+    return {"rows": _rows(k, path, seg_s, res.fell, res.fall_time_s, res.measures, n, refused),
+            "steps": _steps(k, res.measures)}
 
 
-def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> list[dict]:
-    """One path through the ROS 2 node graph, recorded to ``folder/bags/path<k>``: its rows."""
+def _steps(k: int, measures) -> list[dict]:
+    """Each step of path ``k``: its heel strike's time, cadence (60 / step time) and step length."""
+    return [{"path": k, "t_s": st.t_s, "cadence_steps_per_min": 60.0 / st.step_time_s, "step_length_m": st.step_length_m}
+            for st in measures.steps if math.isfinite(st.step_time_s) and st.step_time_s > 0]
+
+
+def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> dict:
+    """One path through the ROS 2 node graph, recorded to ``folder/bags/path<k>``: its rows and steps."""
     import shutil
 
     from flexgait_common.delays import Pathways
@@ -126,7 +135,7 @@ def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> list[dict]
 
     ps, sched, n, refused = _path_run(path, library, seg_s)
     if n == 0:
-        return _rows(k, path, seg_s, False, math.nan, None, 0, refused)
+        return {"rows": _rows(k, path, seg_s, False, math.nan, None, 0, refused), "steps": []}
     duration = seg_s * n
     work = folder / "work" / f"path{k}"
     launcher = GraphLauncher(work, ps, duration_s=duration, pace="fast", bag_dir=folder / "bags", run_id=f"path{k}",
@@ -145,7 +154,8 @@ def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> list[dict]
     measures.steps = [StepRecord(**s) for s in res.summary["steps"]]
     fell = bool(res.summary.get("fell"))
     t_fall = res.summary.get("fall_time_s")
-    return _rows(k, path, seg_s, fell, float(t_fall) if t_fall is not None else math.nan, measures, n, refused)
+    return {"rows": _rows(k, path, seg_s, fell, float(t_fall) if t_fall is not None else math.nan, measures, n,
+                          refused), "steps": _steps(k, measures)}
 
 
 def _rows(k: int, path: dict, seg_s: float, fell: bool, fall_time_s: float, measures, walked: int,
@@ -223,12 +233,16 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
     jobs = [(k, ps_[k - 1], lib, segment_s) for k in chosen]
     if runner == "graph":
         # one path at a time: the graph's nodes take the machine's cores
-        rows = [r for k, p, lb, seg in jobs for r in _walk_graph(k, p, lb, seg, folder)]
+        walks = [_walk_graph(k, p, lb, seg, folder) for k, p, lb, seg in jobs]
     else:
         settings = run_settings("transitions", lib, name, segment_s=segment_s, paths=chosen)
-        rows = [r for path_rows in run_jobs(_walk, jobs, workers, folder, settings) for r in path_rows]
+        walks = run_jobs(_walk, jobs, workers, folder, settings)
+    rows = [r for w in walks for r in w["rows"]]
+    steps = [st for w in walks for st in w["steps"]]
     s = summarize(rows)
     write_table(folder / "transitions.csv", COLUMNS, rows)
+    write_table(folder / "transitions_steps.csv", STEP_COLUMNS, steps)
+    _plot([ps_[k - 1] for k in chosen], chosen, steps, segment_s, folder / "transitions.png", name)
     ec, es = s["abs_error_cadence_mean_max"], s["abs_error_step_length_m_mean_max"]
     err = (f"; mean (max) error {es[0] * 100:.2f} ({es[1] * 100:.2f}) cm and {ec[0]:.2f} ({ec[1]:.2f}) steps/min "
            f"over {s['segments_measured']} segments" if ec[0] is not None else "")
@@ -240,6 +254,37 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
     s.update(library=name, segment_s=segment_s, runner=runner, paths_walked=chosen,
              targets=[ps_[k - 1]["targets"] for k in chosen], kinds=[ps_[k - 1]["kind"] for k in chosen])
     return write_summary(folder, s)
+
+
+def _plot(walked_paths, numbers, steps, seg_s: float, path: pathlib.Path, name: str) -> None:
+    """Figs. 5-6: per path, each step's cadence and step length against time, the targets as steps."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(numbers), 2, figsize=(10, 1.9 * len(numbers) + 0.6), squeeze=False, sharex=True)
+    for row, (p, k) in enumerate(zip(walked_paths, numbers)):
+        mine = [st for st in steps if st["path"] == k]
+        for col, (key, unit, target) in enumerate((("cadence_steps_per_min", "steps/min", 0),
+                                                   ("step_length_m", "m", 1))):
+            ax = axes[row][col]
+            tt = [i * seg_s for i in range(len(p["targets"]) + 1)]
+            vals = [t[target] for t in p["targets"]]
+            ax.step(tt, vals + vals[-1:], where="post", color="0.5", lw=1, label="target")
+            ax.plot([st["t_s"] for st in mine], [st[key] for st in mine], ".", ms=2, color="tab:blue",
+                    label="each step")
+            ax.set_ylabel(f"{unit}", fontsize=7)
+            ax.tick_params(labelsize=7)
+            if col == 0:
+                ax.set_title(f"path {k}: {p['kind']}", fontsize=7, loc="left")
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]", fontsize=7)
+    axes[0][1].legend(fontsize=6, loc="upper right")
+    fig.suptitle(f"transitions, library {name}: cadence (left) and step length (right) of each step", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def add_arguments(p) -> None:
@@ -255,4 +300,4 @@ def add_arguments(p) -> None:
 def main(args) -> int:
     return report("transitions", lambda: run(args.library, args.segment, args.out, args.workers, args.runner,
                                              args.paths),
-                  TransitionsInputError, ("transitions.csv", "summary.json"))
+                  TransitionsInputError, ("transitions.csv", "transitions_steps.csv", "transitions.png", "summary.json"))
