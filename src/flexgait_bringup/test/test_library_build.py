@@ -167,6 +167,26 @@ def test_resume_after_one_point_gives_the_continuous_campaign(tmp_path):
     assert len(prov["points"]) == 3 and all(p["evaluations"] >= 4 for p in prov["points"])
 
 
+def test_a_campaign_moved_with_its_start_library_resumes(tmp_path):
+    # the start library counts by its content, not its path: a clone elsewhere resumes the campaign
+    import shutil
+
+    for d in ("a", "b"):
+        (tmp_path / d).mkdir()
+        _setup(tmp_path / d)
+    full = _continuous(tmp_path, 2)
+    part = _campaign(tmp_path / "b")
+    lb.run(part, lb.Evaluators(workers=1), max_targets=1, log=lambda *_: None)
+    shutil.move(str(tmp_path / "b"), str(tmp_path / "moved"))
+    again = _campaign(tmp_path / "moved", "--resume")
+    lb.run(again, lb.Evaluators(workers=1), max_targets=1, log=lambda *_: None)
+    assert _outcome(again) == _outcome(full)
+    # another library's content is still refused
+    (tmp_path / "moved" / "start.csv").write_text((tmp_path / "moved" / "start.csv").read_text().replace(",0.65,", ",0.66,", 1))
+    with pytest.raises(lb.CampaignInputError, match="start_library_digest"):
+        _campaign(tmp_path / "moved", "--resume")
+
+
 def test_resume_in_the_middle_of_a_target_gives_the_continuous_campaign(tmp_path):
     for d in ("a", "b"):
         (tmp_path / d).mkdir()

@@ -234,6 +234,11 @@ class _TargetBackend:
 # ---------------------------------------------------------------------------------- campaign
 
 
+# settings that say where a thing was, not what it is: the start library counts by its content
+# (start_library_digest), so a campaign resumes in another clone or folder
+WHERE_NOT_WHAT = ("start_library",)
+
+
 @dataclasses.dataclass
 class Settings:
     """What determines a campaign's result (a resume must match it; workers and backend do not)."""
@@ -294,7 +299,7 @@ class Campaign:
                 raise CampaignInputError(f"{path}: not a campaign state of this version ({st.get('format')!r})")
             want = settings.to_dict()
             diff = [f"{k}: {st['settings'].get(k)!r} there, {want[k]!r} now" for k in want
-                    if st["settings"].get(k) != want[k]]
+                    if k not in WHERE_NOT_WHAT and st["settings"].get(k) != want[k]]
             if diff:
                 raise CampaignInputError(f"{folder}: --resume with other settings than the campaign's: "
                                          + "; ".join(diff))
