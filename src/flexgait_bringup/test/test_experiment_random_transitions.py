@@ -32,6 +32,25 @@ def test_each_target_lies_within_the_interval_of_the_previous_and_inside_the_cov
     assert schedule(lib, start, interval, 5, seed=4) != t
 
 
+def test_a_draw_whose_interpolation_is_invalid_is_drawn_again():
+    # the own library's interpolation at 98.74 steps/min, 0.7803 m extrapolates the swing ankle
+    # target to -0.36 rad (allowed [0, 2 pi]): such a point is covered yet not commandable
+    from flexgait_bringup.experiments.random_transitions import commandable
+    from flexgait_bringup.experiments.transfer import load
+    from flexgait_supraspinal.control_parameters import ControlParameterError
+
+    _, own = load("own")
+    bad = (98.7419, 0.78026)
+    assert own.covers(*bad)
+    with pytest.raises(ControlParameterError):
+        own.interpolate(*bad, method="original")
+    assert not commandable(own, *bad)
+    start = start_rows(own)[0]
+    for seed in range(3):
+        for c, s in schedule(own, start, 10.0, 5, seed=seed):
+            assert commandable(own, c, s)
+
+
 def test_success_is_counted_per_interval():
     rows = [{"interval": 1.0, "fell": False}, {"interval": 1.0, "fell": True}, {"interval": 10.0, "fell": True}]
     s = summarize(rows)

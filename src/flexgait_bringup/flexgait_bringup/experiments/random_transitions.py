@@ -38,8 +38,23 @@ def start_rows(library) -> list[int]:
     return [int(i) for i in np.argsort(np.abs(v - np.median(v)), kind="stable")[:3]]
 
 
+def commandable(library, c: float, s: float) -> bool:
+    """Whether a target can be commanded: inside the library's cover, and its interpolation a valid
+    set (five neighbours that do not surround a target may extrapolate a swing target out of range)."""
+    from flexgait_supraspinal.control_parameters import ControlParameterError
+
+    if not library.covers(c, s):
+        return False
+    try:
+        library.interpolate(c, s, method="original")
+    except (ControlParameterError, ValueError):
+        return False
+    return True
+
+
 def schedule(library, start: int, interval: float, n_switches: int, seed: int) -> list[tuple[float, float]]:
-    """The targets after the start gait: each drawn around the previous within +-interval."""
+    """The targets after the start gait: each drawn around the previous within +-interval, and
+    drawn again until it is commandable."""
     rng = np.random.default_rng(seed)
     c, s = (float(x) for x in library.gait[start])
     out = []
@@ -47,11 +62,11 @@ def schedule(library, start: int, interval: float, n_switches: int, seed: int) -
         for _try in range(1000):
             c2 = c + rng.uniform(-interval, interval)
             s2 = s + rng.uniform(-interval, interval) / 100.0
-            if library.covers(c2, s2):
+            if commandable(library, c2, s2):
                 break
         else:
             raise RandomTransitionsInputError(f"no target within +-{interval:g} of ({c:.1f}, {s:.3f}) inside the "
-                                              f"library's covered region in 1000 draws")
+                                              f"library's covered region with a valid interpolation in 1000 draws")
         c, s = c2, s2
         out.append((c, s))
     return out
