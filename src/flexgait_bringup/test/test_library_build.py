@@ -328,3 +328,26 @@ def test_ray_gives_the_serial_records(tmp_path):
     lb.run(on_ray, ev, max_targets=1, log=lambda *_: None)
     ev.close()
     assert _outcome(on_ray) == _outcome(serial)
+
+
+def test_sigterm_and_a_shell_ignored_sigint_end_the_campaign_resumably(tmp_path):
+    # a campaign started with `nohup ... &` inherits SIGINT ignored: SIGTERM must still end it as
+    # Ctrl-C does (exit 130, the resume hint), with the state it last wrote
+    import signal
+    import time
+
+    out = tmp_path / "camp"
+    cmd = [sys.executable, "-m", "flexgait_bringup.cli", "library", "build", "--out", str(out), "--smoke",
+           "--popsize", "2", "--budget-evals", "200", "--workers", "1"]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    deadline = time.monotonic() + 240
+    while not (out / lb.STATE).exists() and p.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.2)
+    time.sleep(2.0)                      # inside the first target's evaluations
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 130, err
+    assert "interrupted; --resume continues" in err
+    st = json.loads((out / lb.STATE).read_text())
+    assert len(st["targets"]) == 113

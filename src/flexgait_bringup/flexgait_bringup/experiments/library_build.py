@@ -660,6 +660,19 @@ def prepare(args, command: str, body_factory=WalkBody) -> Campaign:
     return Campaign(folder, settings, pool, body, args.resume, command)
 
 
+def _terminated(signum, frame):
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def stop_on_terminate() -> None:
+    """SIGTERM (and SIGINT, which a shell ignores in commands it starts with ``&``) end the
+    campaign as Ctrl-C does: the state stays as last written and ``--resume`` continues it."""
+    import signal
+
+    signal.signal(signal.SIGTERM, _terminated)
+    signal.signal(signal.SIGINT, _terminated)
+
+
 def main(args) -> int:
     command = "flexgait " + " ".join(sys.argv[1:]) if sys.argv[1:] else "flexgait library build"
     try:
@@ -673,6 +686,7 @@ def main(args) -> int:
           f"start library {s.start_library} ({len(camp.start_pool)} points); {s.budget_evals} evaluations per target"
           + ("; SMOKE durations" if s.smoke else ""), flush=True)
     evaluators = Evaluators(args.workers, args.ray)
+    stop_on_terminate()
     try:
         run(camp, evaluators, max_targets=args.max_targets, verbose=args.verbose)
     except KeyboardInterrupt:
