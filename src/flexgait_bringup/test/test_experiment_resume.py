@@ -72,9 +72,11 @@ def test_a_line_cut_off_by_the_interruption_runs_its_job_again(tmp_path):
     whole = run_jobs(_square, jobs, 1, run, {})
     _called(calls)
     lines = (run / JOURNAL).read_text().splitlines()
-    (run / JOURNAL).write_text("\n".join(lines[:-2] + [lines[-2][:9]]) + "\n")   # job 6 cut, 7 lost
+    (run / JOURNAL).write_text("\n".join(lines[:-2] + [lines[-2][:9]]))   # job 6 cut mid-line, 7 lost
     assert run_jobs(_square, jobs, 1, run, {}) == whole
     assert _called(calls) == {6, 7}
+    # the cut line stays apart from the records appended after it: a third run walks nothing
+    assert run_jobs(_square, jobs, 1, run, {}) == whole and _called(calls) == set()
 
 
 def test_the_generalization_command_resumes_to_the_same_table(tmp_path):

@@ -71,6 +71,8 @@ def run_jobs(fn, jobs, workers: int | None, folder: pathlib.Path | None = None, 
     with path.open("a" if done else "w") as f:
         if not done:
             f.write(json.dumps(head) + "\n")
+        elif not path.read_bytes().endswith(b"\n"):
+            f.write("\n")          # after a line cut off mid-write, so the next record stands alone
         for i, result in _each_as_done(fn, jobs, todo, n):
             f.write(json.dumps({"job": i, "result": result}) + "\n")
             f.flush()
