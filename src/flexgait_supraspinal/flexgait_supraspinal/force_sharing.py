@@ -519,8 +519,7 @@ class ForceSharing:
         self._I = np.concatenate([[N, n_o, len(self.frontal_index),
                                    int(network.homogeneous)], self._jidx, self.sagittal_index,
                                   self.frontal_index]).astype(np.int64)
-        self._scratch = np.zeros(scratch_size(N))
-        self._sag = np.zeros(n_o + scratch_size(N))
+        self._sag = np.zeros(n_o + scratch_size(N))     # the network's outputs, then its scratch
 
     def network_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """What _leg_forces_network takes of this force sharing: the network's packed float and int
@@ -543,7 +542,7 @@ class ForceSharing:
             raise ForceSharingError(f"tau_sagittal must have shape (3,) [hip_flex, knee, ankle] (N m), got {tau.shape}")
         out = np.empty(len(self.sagittal_index))
         if _network_forces(tau[0], tau[1], tau[2], float(phi_knee), float(phi_ankle), self._P, self._I, out,
-                           self._scratch):
+                           self._sag[len(out):]):
             raise ForceSharingError(f"torques and angles must be finite; got tau={tau.tolist()}, "
                                     f"phi_knee={phi_knee!r}, phi_ankle={phi_ankle!r}")
         return out

@@ -164,6 +164,19 @@ def write_summary(folder: pathlib.Path, summary: dict) -> dict:
     return summary
 
 
+def interpolated(library, c: float, s: float, **options):
+    """(control parameters, '') for the target (c [steps/min], s [m]) by the library's
+    five-neighbour recombination (method ``original``; ``options`` go to GaitLibrary.interpolate),
+    or (None, why) where it gives no valid set: neighbours that do not surround a target
+    extrapolate, and a swing target may then leave its range. The experiments refuse such targets."""
+    from flexgait_supraspinal.control_parameters import ControlParameterError
+
+    try:
+        return library.interpolate(c, s, method="original", **options).parameters, ""
+    except (ControlParameterError, ValueError) as e:
+        return None, str(e)
+
+
 def library_and_duration(library: str, duration_s: float, refused: type):
     """(name, GaitLibrary, duration [s]) for an experiment, its refusal re-raised as ``refused``."""
     from .transfer import TransferInputError, check_duration, load

@@ -23,7 +23,7 @@ import time
 
 import numpy as np
 
-from . import library_and_duration, output_folder, report, run_jobs, run_settings, write_summary, write_table
+from . import interpolated, library_and_duration, output_folder, report, run_jobs, run_settings, write_summary, write_table
 from .transfer import LIBRARY_HELP
 
 GRIDS = {"coarse": 5, "fine": 20}
@@ -69,8 +69,6 @@ def _walk(job) -> dict:
     """One target (in a worker process): interpolate, walk, measure."""
     import dataclasses
 
-    from flexgait_supraspinal.control_parameters import ControlParameterError
-
     from ..inprocess import InProcessRunner
     from ..parameter_set import ParameterSet
 
@@ -78,12 +76,10 @@ def _walk(job) -> dict:
     out = {"target": k, "cadence_target": c, "step_length_target": s, "fell": None, "fall_time_s": None,
            "cadence_steps_per_min": None, "step_length_m": None, "error_cadence": None,
            "error_step_length_m": None, "refused": ""}
-    try:
-        ip = library.interpolate(c, s, method="original", allow_extrapolation=True)
-    except (ControlParameterError, ValueError) as e:
-        out["refused"] = str(e)
+    control, out["refused"] = interpolated(library, c, s, allow_extrapolation=True)
+    if control is None:
         return out
-    res = InProcessRunner(dataclasses.replace(ParameterSet.reference(), control=ip.parameters)).run(duration_s)
+    res = InProcessRunner(dataclasses.replace(ParameterSet.reference(), control=control)).run(duration_s)
     sm = res.summary()
     fin = lambda x: float(x) if x is not None and math.isfinite(x) else None  # noqa: E731
     out.update(fell=bool(res.fell), fall_time_s=float(res.fall_time_s) if res.fell else None,

@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from . import library_and_duration, output_folder, report, run_jobs, run_settings, write_summary, write_table
+from . import interpolated, library_and_duration, output_folder, report, run_jobs, run_settings, write_summary, write_table
 from .transfer import LIBRARY_HELP
 
 INTERVALS = (1.0, 3.0, 5.0, 7.5, 10.0)      # steps/min and cm
@@ -41,15 +41,7 @@ def start_rows(library) -> list[int]:
 def commandable(library, c: float, s: float) -> bool:
     """Whether a target can be commanded: inside the library's cover, and its interpolation a valid
     set (five neighbours that do not surround a target may extrapolate a swing target out of range)."""
-    from flexgait_supraspinal.control_parameters import ControlParameterError
-
-    if not library.covers(c, s):
-        return False
-    try:
-        library.interpolate(c, s, method="original")
-    except (ControlParameterError, ValueError):
-        return False
-    return True
+    return library.covers(c, s) and interpolated(library, c, s)[0] is not None
 
 
 def schedule(library, start: int, interval: float, n_switches: int, seed: int) -> list[tuple[float, float]]:

@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from . import output_folder, report, run_jobs, run_settings, write_summary, write_table
+from . import interpolated, output_folder, report, run_jobs, run_settings, write_summary, write_table
 from .transfer import LIBRARY_HELP
 
 N_PATHS, N_GAITS = 6, 7
@@ -84,18 +84,16 @@ def _path_run(path: dict, library, seg_s: float):
     interpolation turns into an invalid set (five neighbours that do not surround it extrapolate)."""
     import dataclasses
 
-    from flexgait_supraspinal.control_parameters import ControlParameterError
     from flexgait_supraspinal.gait_commands import ScheduledCommand
 
     from ..parameter_set import ParameterSet
 
     ctrl, refused = [], ""
     for c, s in path["targets"]:
-        try:
-            ctrl.append(library.interpolate(c, s, method="original", allow_extrapolation=True).parameters)
-        except (ControlParameterError, ValueError) as e:
-            refused = str(e)
+        control, refused = interpolated(library, c, s, allow_extrapolation=True)
+        if control is None:
             break
+        ctrl.append(control)
     if not ctrl:
         return None, [], 0, refused
     v0 = ctrl[0].initial_speed_m_s
