@@ -42,3 +42,21 @@ def test_the_command_walks_the_coarse_grid_and_writes_its_results(tmp_path):
                             ["--duration", "-5"], "--duration -5")
     assert s["targets"] == 19 and 0 <= s["stable"] <= 19 and "of 19 stable" in p.stdout
     assert (tmp_path / "generalization.csv").read_text().count("\n") == 20
+
+
+def test_the_simplex_method_is_walked_and_recorded_and_an_unknown_method_refused(tmp_path):
+    from flexgait_supraspinal.control_parameters import ControlParameterError
+    from flexgait_supraspinal.library import load_library
+
+    p, s = walk_then_refuse("generalization", ["--grid", "coarse", "--duration", "0.5", "--method", "simplex"],
+                            tmp_path, ["--method", "linear"], "--method 'linear'")
+    assert s["method"] == "simplex" and "original-simplex, coarse grid" in p.stdout
+    # a target is refused exactly where the library's simplex recombination gives no valid set
+    lib = load_library()
+    invalid = 0
+    for c, sl in targets("coarse"):
+        try:
+            lib.interpolate(c, sl, method="simplex", allow_extrapolation=True)
+        except ControlParameterError:
+            invalid += 1
+    assert s["refused"] == invalid

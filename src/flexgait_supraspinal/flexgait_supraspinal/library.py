@@ -46,7 +46,7 @@ from .gait_region import (
 GAIT_COLUMNS = ("cadence_steps_per_min", "step_length_m")
 PROVENANCE_COLUMNS = ("source", "measurement", "date", "notes")
 COLUMNS = LIBRARY_PARAMETER_COLUMNS + GAIT_COLUMNS + PROVENANCE_COLUMNS
-METHODS = ("original", "paper", "nearest")
+METHODS = ("original", "paper", "nearest", "simplex")
 DEFAULT_LIBRARY = "basis_library_original.csv"
 
 # Neighbours per interpolation: the nearest plus four supporting points [P appendix A2]. A
@@ -176,6 +176,7 @@ class GaitLibrary:
         self.gait = np.array([[p.cadence_steps_per_min, p.step_length_m] for p in self.points])
         self.gait_normalized = normalize_gait(self.gait[:, 0], self.gait[:, 1])
         self._hull: np.ndarray | None = None
+        self._triangles = None
 
     def __len__(self) -> int:
         return len(self.points)
@@ -309,6 +310,8 @@ class GaitLibrary:
             rows, dist, coef, vec, pred, rank = self._original(c, s)
         elif method == "paper":
             rows, dist, coef, vec, pred, rank = self._paper(c, s)
+        elif method == "simplex":
+            rows, dist, coef, vec, pred, rank = self._simplex(c, s)
         else:
             rows, dist = self.nearest(c, s, k=1)
             coef, vec, pred, rank = np.ones(1), self.parameter_matrix[rows[0]], self.gait[rows[0]], 0
@@ -369,6 +372,45 @@ class GaitLibrary:
         pred = n[0] + (n_dir * alpha[:, None]).sum(axis=0)
         coef = np.concatenate([[1.0 - alpha.sum()], alpha])
         return rows, dist, coef, vec, pred, np.linalg.matrix_rank(n_dir.T)
+
+    def _simplex(self, c: float, s: float):
+        """Barycentric recombination on the Delaunay triangulation of the gait points
+        (range-normalized gait space): m = sum_j w_j m_j over the triangle that holds the target,
+        w_j >= 0, sum w_j = 1, the target's barycentric coordinates. Unlike the five-neighbour
+        methods it never puts a negative weight on a point inside the covered region, and it
+        returns a basis point's own set at that point. Outside the covered region (extrapolation)
+        it takes the triangle whose smallest barycentric coordinate is largest, the least
+        extrapolating one."""
+        t = normalize_gait(c, s)
+        here = np.flatnonzero(np.all(self.gait_normalized == t, axis=1))
+        if len(here):
+            # at a basis point: its own set, bit for bit (barycentric coordinates carry rounding)
+            rows = here[:1]
+            return rows, np.zeros(1), np.ones(1), self.parameter_matrix[rows[0]], self.gait[rows[0]], 0
+        tri = self._triangulation()
+        # barycentric coordinates of t in every triangle (scipy's affine transforms)
+        lam = np.einsum("kij,kj->ki", tri.transform[:, :2], t - tri.transform[:, 2])
+        bary = np.hstack([lam, 1.0 - lam.sum(axis=1, keepdims=True)])
+        k = int(np.argmax(bary.min(axis=1)))
+        order = np.argsort(np.sqrt(((self.gait_normalized[tri.simplices[k]] - t) ** 2).sum(axis=1)), kind="stable")
+        rows = tri.simplices[k][order]
+        w = bary[k][order]
+        dist = np.sqrt(((self.gait_normalized[rows] - t) ** 2).sum(axis=1))
+        # a column-wise sum, so that identical columns (the two ankle entries) stay identical
+        vec = (self.parameter_matrix[rows] * w[:, None]).sum(axis=0)
+        pred = (self.gait[rows] * w[:, None]).sum(axis=0)
+        return rows, dist, w, vec, pred, np.linalg.matrix_rank(self.gait_normalized[rows[1:]] - self.gait_normalized[rows[0]])
+
+    def _triangulation(self):
+        if self._triangles is None:
+            from scipy.spatial import Delaunay, QhullError
+
+            try:
+                self._triangles = Delaunay(self.gait_normalized)
+            except (QhullError, ValueError) as e:
+                raise LibraryFileError(f"{self.name}: the gait points cannot be triangulated (method 'simplex' "
+                                       f"needs three points that span the gait plane): {e}") from None
+        return self._triangles
 
     def _outside_message(self, c: float, s: float) -> str:
         g = self.gait

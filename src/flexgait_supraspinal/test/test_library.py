@@ -404,3 +404,68 @@ def test_cli_show(capsys):
     assert "83 inside the polygon, 81 inside the exact" in out  # MODEL_REFERENCE 7.1
     rc, out, _ = _cli(["library", "show", "--json"], capsys)
     assert json.loads(out)["points"] == 98
+
+
+# --- the simplex method ------------------------------------------------------------------------
+
+def _inside_targets(lib, n, seed):
+    """n targets drawn uniformly from the gait box and kept where the library covers them."""
+    rng = np.random.default_rng(seed)
+    g = lib.gait
+    out = []
+    while len(out) < n:
+        c, s = rng.uniform(g[:, 0].min(), g[:, 0].max()), rng.uniform(g[:, 1].min(), g[:, 1].max())
+        if lib.covers(c, s):
+            out.append((float(c), float(s)))
+    return out
+
+
+def test_simplex_maps_every_basis_point_to_its_own_set_bit_for_bit(lib):
+    for i, p in enumerate(lib.points):
+        r = lib.interpolate(p.cadence_steps_per_min, p.step_length_m, method="simplex")
+        assert r.neighbour_rows == (i,) and r.coefficients == (1.0,)
+        assert r.parameters == p.parameters
+
+
+def test_simplex_is_a_convex_combination_that_reproduces_the_target_inside_the_cover(lib):
+    # Barycentric coordinates of a point in a triangle are >= 0, sum to 1, and combine the
+    # vertices' gaits into the point itself (linear precision); a convex combination keeps each
+    # parameter between the smallest and largest of its three vertices.
+    for c, s in _inside_targets(lib, 200, seed=3):
+        r = lib.interpolate(c, s, method="simplex")
+        w, rows = np.array(r.coefficients), list(r.neighbour_rows)
+        assert len(rows) == 3 and r.direction_rank == 2
+        assert w.min() >= -1e-12 and w.sum() == pytest.approx(1.0, abs=1e-12)
+        assert (r.predicted_cadence_steps_per_min, r.predicted_step_length_m) == pytest.approx((c, s), rel=1e-9)
+        m = lib.parameter_matrix[rows]
+        v = r.parameters.to_library_vector()
+        assert np.all(v >= m.min(axis=0) - 1e-12) and np.all(v <= m.max(axis=0) + 1e-12)
+        assert r.parameters.swing_ankle_target_rad == v[6] == v[9]   # the two ankle columns stay one
+
+
+def test_simplex_extrapolates_from_the_least_extrapolating_triangle(lib):
+    # Outside the cover some weight is negative; every triangle of the triangulation is solved
+    # here again with a 3 x 3 linear system, and none has a larger smallest weight than the one
+    # the method picked.
+    from scipy.spatial import Delaunay
+
+    from flexgait_supraspinal.gait_region import normalize_gait
+
+    tri = Delaunay(lib.gait_normalized)
+    for c, s in [(80.0, 0.75), (145.0, 0.70), (110.0, 1.02), (100.0, 0.50)]:
+        assert not lib.covers(c, s)
+        with pytest.raises(GaitTargetError):
+            lib.interpolate(c, s, method="simplex")
+        r = lib.interpolate(c, s, method="simplex", allow_extrapolation=True)
+        assert min(r.coefficients) < 0 and sum(r.coefficients) == pytest.approx(1.0, abs=1e-12)
+        t = normalize_gait(c, s)
+        best = max(np.linalg.solve(np.vstack([lib.gait_normalized[k].T, np.ones(3)]), np.append(t, 1.0)).min()
+                   for k in tri.simplices)
+        assert min(r.coefficients) == pytest.approx(best, abs=1e-9)
+
+
+def test_simplex_refuses_a_library_whose_points_span_no_triangle():
+    p = load_library().points[0]
+    line = [BasisPoint(p.parameters, 100.0 + k, 0.7 + 0.01 * k, "test") for k in range(4)]
+    with pytest.raises(LibraryFileError, match="simplex"):
+        library_from_points(line).interpolate(101.5, 0.715, method="simplex", allow_extrapolation=True)

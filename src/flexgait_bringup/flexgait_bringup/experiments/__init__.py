@@ -164,15 +164,33 @@ def write_summary(folder: pathlib.Path, summary: dict) -> dict:
     return summary
 
 
-def interpolated(library, c: float, s: float, **options):
+METHOD_HELP = ("how a target's control parameters come from the library: original (default, the paper's "
+               "five-neighbour recombination) or simplex (barycentric weights on the triangle of basis points "
+               "that holds the target; never a negative weight inside the library's cover)")
+EXPERIMENT_METHODS = ("original", "simplex")
+
+
+def check_method(method: str, refused: type) -> str:
+    """``method`` if it is one of :data:`EXPERIMENT_METHODS`; raise ``refused`` naming them otherwise."""
+    if method not in EXPERIMENT_METHODS:
+        raise refused(f"--method {method!r}: not allowed; expected one of {', '.join(EXPERIMENT_METHODS)}")
+    return method
+
+
+def method_suffix(method: str) -> str:
+    """The suffix of a run's folder and name for an interpolation method: none for the paper's."""
+    return "" if method == "original" else f"-{method}"
+
+
+def interpolated(library, c: float, s: float, method: str = "original", **options):
     """(control parameters, '') for the target (c [steps/min], s [m]) by the library's
-    five-neighbour recombination (method ``original``; ``options`` go to GaitLibrary.interpolate),
-    or (None, why) where it gives no valid set: neighbours that do not surround a target
-    extrapolate, and a swing target may then leave its range. The experiments refuse such targets."""
+    recombination ``method`` (``options`` go to GaitLibrary.interpolate), or (None, why) where it
+    gives no valid set: five neighbours that do not surround a target extrapolate, and a swing
+    target may then leave its range. The experiments refuse such targets."""
     from flexgait_supraspinal.control_parameters import ControlParameterError
 
     try:
-        return library.interpolate(c, s, method="original", **options).parameters, ""
+        return library.interpolate(c, s, method=method, **options).parameters, ""
     except (ControlParameterError, ValueError) as e:
         return None, str(e)
 

@@ -10,7 +10,8 @@ length ranges, 19 points inside, the paper's 19. ``fine``: 20 x 20, 329 inside; 
 comes from a lattice it does not describe, and no evenly spaced lattice under this rule gives 340.
 Each target's control parameters are the library's five-nearest-neighbour combination (the
 original's ``LinearCombinationsNN``, library method ``original``, extrapolating where the target
-lies outside the library's points), walked from rest with the reference spinal parameters and
+lies outside the library's points; ``--method simplex``: barycentric weights on the triangle of
+basis points that holds it), walked from rest with the reference spinal parameters and
 gains, in-process. Success: ``duration_s`` without a fall (the paper: 20 s). The error is realized
 minus target gait over the last 10 s, for the walks that succeed.
 """
@@ -23,7 +24,7 @@ import time
 
 import numpy as np
 
-from . import interpolated, library_and_duration, output_folder, report, run_jobs, run_settings, write_summary, write_table
+from . import METHOD_HELP, check_method, interpolated, library_and_duration, method_suffix, output_folder, report, run_jobs, run_settings, write_summary, write_table
 from .transfer import LIBRARY_HELP
 
 GRIDS = {"coarse": 5, "fine": 20}
@@ -72,11 +73,11 @@ def _walk(job) -> dict:
     from ..inprocess import InProcessRunner
     from ..parameter_set import ParameterSet
 
-    k, (c, s), library, duration_s = job
+    k, (c, s), library, duration_s, method = job
     out = {"target": k, "cadence_target": c, "step_length_target": s, "fell": None, "fall_time_s": None,
            "cadence_steps_per_min": None, "step_length_m": None, "error_cadence": None,
            "error_step_length_m": None, "refused": ""}
-    control, out["refused"] = interpolated(library, c, s, allow_extrapolation=True)
+    control, out["refused"] = interpolated(library, c, s, method, allow_extrapolation=True)
     if control is None:
         return out
     res = InProcessRunner(dataclasses.replace(ParameterSet.reference(), control=control)).run(duration_s)
@@ -100,24 +101,27 @@ def summarize(results: list[dict]) -> dict:
             "abs_error_cadence_mean_sd": stat(err_c), "abs_error_step_length_m_mean_sd": stat(err_s)}
 
 
-def run(library: str, grid: str, duration_s: float, out: str | None, workers: int | None) -> dict:
+def run(library: str, grid: str, duration_s: float, out: str | None, workers: int | None,
+        method: str = "original") -> dict:
     name, lib, duration_s = library_and_duration(library, duration_s, GeneralizationInputError)
+    method = check_method(method, GeneralizationInputError)
     grid = grid_name(grid)
     pts = targets(grid)
     t0 = time.monotonic()
-    jobs = [(k + 1, p, lib, duration_s) for k, p in enumerate(pts)]
-    folder = output_folder(out, f"generalization-{grid}-{name}")
+    jobs = [(k + 1, p, lib, duration_s, method) for k, p in enumerate(pts)]
+    label = name + method_suffix(method)
+    folder = output_folder(out, f"generalization-{grid}-{label}")
     results = run_jobs(_walk, jobs, workers, folder, run_settings("generalization", lib, name, grid=grid,
-                                                                  duration_s=duration_s))
+                                                                  duration_s=duration_s, method=method))
     s = summarize(results)
     write_table(folder / "generalization.csv", COLUMNS, results)
-    _plot(results, folder / "generalization.png", f"{name}, {grid} grid: {s['stable']} of {s['targets']} stable")
+    _plot(results, folder / "generalization.png", f"{name} ({method}), {grid} grid: {s['stable']} of {s['targets']} stable")
     ec, es = s["abs_error_cadence_mean_sd"], s["abs_error_step_length_m_mean_sd"]
     err = (f"; errors {es[0]:.4f} +- {es[1]:.4f} m and {ec[0]:.2f} +- {ec[1]:.2f} steps/min" if ec[0] is not None
            else "")
-    s["line"] = (f"generalization {name}, {grid} grid: {s['stable']} of {s['targets']} stable over {duration_s:g} s"
+    s["line"] = (f"generalization {label}, {grid} grid: {s['stable']} of {s['targets']} stable over {duration_s:g} s"
                  f"{err}; paper: {PAPER[grid]}; wall {time.monotonic() - t0:.0f} s")
-    s.update(library=name, grid=grid, duration_s=duration_s)
+    s.update(library=name, method=method, grid=grid, duration_s=duration_s)
     return write_summary(folder, s)
 
 
@@ -150,9 +154,11 @@ def add_arguments(p) -> None:
                         f"targets; fine has 329, see the module docstring)")
     p.add_argument("--library", default="original", help=LIBRARY_HELP)
     p.add_argument("--duration", type=float, default=20.0, help="seconds a walk must last to count as stable")
+    p.add_argument("--method", default="original", help=METHOD_HELP)
     p.add_argument("--out", default=None)
     p.add_argument("--workers", type=int, default=None)
 
 
 def main(args) -> int:
-    return report("generalization", lambda: run(args.library, args.grid, args.duration, args.out, args.workers), GeneralizationInputError, ("generalization.csv", "generalization.png", "summary.json"))
+    return report("generalization", lambda: run(args.library, args.grid, args.duration, args.out, args.workers,
+                                                args.method), GeneralizationInputError, ("generalization.csv", "generalization.png", "summary.json"))

@@ -24,9 +24,9 @@ PAPER = {
 }
 COMMANDS = {
     "transfer": "flexgait experiment transfer --library {library}",
-    "generalization": "flexgait experiment generalization --grid {grid} --library {library}",
-    "transitions": "flexgait experiment transitions --library {library}",
-    "random-transitions": "flexgait experiment random-transitions --library {library}",
+    "generalization": "flexgait experiment generalization --grid {grid} --library {library}{method}",
+    "transitions": "flexgait experiment transitions --library {library}{method}",
+    "random-transitions": "flexgait experiment random-transitions --library {library}{method}",
     "pca": "flexgait experiment pca --library {library}",
 }
 
@@ -98,7 +98,9 @@ def write(entries: list[dict], path: pathlib.Path, version: str, root: pathlib.P
     for e in entries:
         s = e["summary"]
         lib = s.get("library", "original")
-        cmd = COMMANDS[e["kind"]].format(library=lib, grid=s.get("grid", "coarse"))
+        method = s.get("method", "original")
+        cmd = COMMANDS[e["kind"]].format(library=lib, grid=s.get("grid", "coarse"),
+                                         method="" if method == "original" else f" --method {method}")
         fig = ""
         if e.get("figure"):
             fig = f"![]({pathlib.Path(os.path.relpath(root / e['folder'] / e['figure'], here)).as_posix()})"

@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from . import interpolated, library_and_duration, output_folder, report, run_jobs, run_settings, write_summary, write_table
+from . import METHOD_HELP, check_method, interpolated, library_and_duration, method_suffix, output_folder, report, run_jobs, run_settings, write_summary, write_table
 from .transfer import LIBRARY_HELP
 
 INTERVALS = (1.0, 3.0, 5.0, 7.5, 10.0)      # steps/min and cm
@@ -38,13 +38,14 @@ def start_rows(library) -> list[int]:
     return [int(i) for i in np.argsort(np.abs(v - np.median(v)), kind="stable")[:3]]
 
 
-def commandable(library, c: float, s: float) -> bool:
+def commandable(library, c: float, s: float, method: str = "original") -> bool:
     """Whether a target can be commanded: inside the library's cover, and its interpolation a valid
     set (five neighbours that do not surround a target may extrapolate a swing target out of range)."""
-    return library.covers(c, s) and interpolated(library, c, s)[0] is not None
+    return library.covers(c, s) and interpolated(library, c, s, method)[0] is not None
 
 
-def schedule(library, start: int, interval: float, n_switches: int, seed: int) -> list[tuple[float, float]]:
+def schedule(library, start: int, interval: float, n_switches: int, seed: int,
+             method: str = "original") -> list[tuple[float, float]]:
     """The targets after the start gait: each drawn around the previous within +-interval, and
     drawn again until it is commandable."""
     rng = np.random.default_rng(seed)
@@ -54,7 +55,7 @@ def schedule(library, start: int, interval: float, n_switches: int, seed: int) -
         for _try in range(1000):
             c2 = c + rng.uniform(-interval, interval)
             s2 = s + rng.uniform(-interval, interval) / 100.0
-            if commandable(library, c2, s2):
+            if commandable(library, c2, s2, method):
                 break
         else:
             raise RandomTransitionsInputError(f"no target within +-{interval:g} of ({c:.1f}, {s:.3f}) inside the "
@@ -72,11 +73,11 @@ def _walk(job) -> dict:
     from ..inprocess import InProcessRunner
     from ..parameter_set import ParameterSet
 
-    interval, start, k, seed, library, duration_s = job
+    interval, start, k, seed, library, duration_s, method = job
     n = max(0, int(math.ceil(duration_s / SEGMENT_S)) - 1)
-    targets = schedule(library, start, interval, n, seed)
+    targets = schedule(library, start, interval, n, seed, method)
     cp0 = library.points[start].parameters
-    sched = [ScheduledCommand.explicit((i + 1) * SEGMENT_S, library.interpolate(c, s, method="original").parameters
+    sched = [ScheduledCommand.explicit((i + 1) * SEGMENT_S, library.interpolate(c, s, method=method).parameters
                                        .replace(initial_speed_m_s=cp0.initial_speed_m_s), f"target {i + 1}")
              for i, (c, s) in enumerate(targets)]
     res = InProcessRunner(dataclasses.replace(ParameterSet.reference(), control=cp0)).run(duration_s, sched)
@@ -94,25 +95,28 @@ def summarize(rows: list[dict]) -> dict:
             "successes": {f"{i:g}": sum(v) for i, v in sorted(by.items())}}
 
 
-def run(library: str, walks: int, duration_s: float, seed: int, out: str | None, workers: int | None) -> dict:
+def run(library: str, walks: int, duration_s: float, seed: int, out: str | None, workers: int | None,
+        method: str = "original") -> dict:
     if isinstance(walks, bool) or not isinstance(walks, int) or walks < 1:
         raise RandomTransitionsInputError(f"--walks {walks}: not allowed; expected a whole number >= 1 per start "
                                           f"and interval (the paper: 12)")
     name, lib, duration_s = library_and_duration(library, duration_s, RandomTransitionsInputError)
+    method = check_method(method, RandomTransitionsInputError)
     starts = start_rows(lib)
     jobs = [(iv, st, k, int(np.random.SeedSequence([seed, int(iv * 10), st, k]).generate_state(1)[0]), lib,
-             duration_s) for iv in INTERVALS for st in starts for k in range(walks)]
+             duration_s, method) for iv in INTERVALS for st in starts for k in range(walks)]
     t0 = time.monotonic()
-    folder = output_folder(out, f"random-transitions-{name}")
+    label = name + method_suffix(method)
+    folder = output_folder(out, f"random-transitions-{label}")
     rows = run_jobs(_walk, jobs, workers, folder, run_settings("random-transitions", lib, name, walks=walks,
-                                                               duration_s=duration_s, seed=seed))
+                                                               duration_s=duration_s, seed=seed, method=method))
     s = summarize(rows)
     write_table(folder / "random_transitions.csv", COLUMNS, rows)
-    _plot(rows, folder / "random_transitions.png", name, duration_s)
+    _plot(rows, folder / "random_transitions.png", label, duration_s)
     rates = ", ".join(f"+-{i}: {s['successes'][i]}/{len(starts) * walks}" for i in s["success_rate"])
-    s["line"] = (f"random transitions {name}: walks lasting {duration_s:g} s per interval {rates}; paper: success "
+    s["line"] = (f"random transitions {label}: walks lasting {duration_s:g} s per interval {rates}; paper: success "
                  f"falls as the interval grows (fig. 7); wall {time.monotonic() - t0:.0f} s")
-    s.update(library=name, start_rows=[x + 1 for x in starts], duration_s=duration_s, seed=seed)
+    s.update(library=name, method=method, start_rows=[x + 1 for x in starts], duration_s=duration_s, seed=seed)
     return write_summary(folder, s)
 
 
@@ -145,11 +149,12 @@ def add_arguments(p) -> None:
     p.add_argument("--walks", type=int, default=12, help="walks per start point and interval (the paper: 12)")
     p.add_argument("--duration", type=float, default=120.0, help="seconds a walk must last (the paper: 120)")
     p.add_argument("--seed", type=int, default=7)
+    p.add_argument("--method", default="original", help=METHOD_HELP)
     p.add_argument("--out", default=None)
     p.add_argument("--workers", type=int, default=None)
 
 
 def main(args) -> int:
     return report("random-transitions", lambda: run(args.library, args.walks, args.duration, args.seed, args.out,
-                                                    args.workers),
+                                                    args.workers, args.method),
                   RandomTransitionsInputError, ("random_transitions.csv", "random_transitions.png", "summary.json"))

@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from . import interpolated, output_folder, report, run_jobs, run_settings, write_summary, write_table
+from . import METHOD_HELP, check_method, interpolated, method_suffix, output_folder, report, run_jobs, run_settings, write_summary, write_table
 from .transfer import LIBRARY_HELP
 
 N_PATHS, N_GAITS = 6, 7
@@ -78,7 +78,7 @@ def _inside(library, line) -> list[tuple[float, float]]:
     return [(float(c), float(s)) for c, s in pts[idx]]
 
 
-def _path_run(path: dict, library, seg_s: float):
+def _path_run(path: dict, library, seg_s: float, method: str = "original"):
     """(the parameter set the path starts with, its schedule of switches, the targets it walks, the
     refusal of the next target or ''): a path ends before the first target that the library's
     interpolation turns into an invalid set (five neighbours that do not surround it extrapolate)."""
@@ -90,7 +90,7 @@ def _path_run(path: dict, library, seg_s: float):
 
     ctrl, refused = [], ""
     for c, s in path["targets"]:
-        control, refused = interpolated(library, c, s, allow_extrapolation=True)
+        control, refused = interpolated(library, c, s, method, allow_extrapolation=True)
         if control is None:
             break
         ctrl.append(control)
@@ -107,8 +107,8 @@ def _walk(job) -> dict:
     """One path in one in-process run (in a worker process): the segments' rows and the steps."""
     from ..inprocess import InProcessRunner
 
-    k, path, library, seg_s = job
-    ps, sched, n, refused = _path_run(path, library, seg_s)
+    k, path, library, seg_s, method = job
+    ps, sched, n, refused = _path_run(path, library, seg_s, method)
     if n == 0:
         return {"rows": _rows(k, path, seg_s, False, math.nan, None, 0, refused), "steps": []}
     res = InProcessRunner(ps).run(seg_s * n, sched)
@@ -122,7 +122,7 @@ def _steps(k: int, measures) -> list[dict]:
             for st in measures.steps if math.isfinite(st.step_time_s) and st.step_time_s > 0]
 
 
-def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> dict:
+def _walk_graph(k: int, path: dict, library, seg_s: float, method: str, folder) -> dict:
     """One path through the ROS 2 node graph, recorded to ``folder/bags/path<k>``: its rows and steps."""
     import shutil
 
@@ -131,7 +131,7 @@ def _walk_graph(k: int, path: dict, library, seg_s: float, folder) -> dict:
 
     from ..graph import GraphLauncher
 
-    ps, sched, n, refused = _path_run(path, library, seg_s)
+    ps, sched, n, refused = _path_run(path, library, seg_s, method)
     if n == 0:
         return {"rows": _rows(k, path, seg_s, False, math.nan, None, 0, refused), "steps": []}
     duration = seg_s * n
@@ -212,7 +212,7 @@ def parse_paths(text: str | None) -> list[int]:
 
 
 def run(library: str, segment_s: float, out: str | None, workers: int | None, runner: str = "inprocess",
-        which: str | None = None) -> dict:
+        which: str | None = None, method: str = "original") -> dict:
     from .transfer import TransferInputError, load
 
     if not (isinstance(segment_s, (int, float)) and math.isfinite(segment_s) and segment_s > 0):
@@ -221,35 +221,37 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
     if runner not in RUNNERS:
         raise TransitionsInputError(f"--runner {runner}: not allowed; expected one of {', '.join(RUNNERS)}")
     chosen = parse_paths(which)
+    method = check_method(method, TransitionsInputError)
     try:
         name, lib = load(library)
     except TransferInputError as e:
         raise TransitionsInputError(str(e)) from None
     ps_ = paths(lib)
     t0 = time.monotonic()
-    folder = output_folder(out, f"transitions-{name}")
-    jobs = [(k, ps_[k - 1], lib, segment_s) for k in chosen]
+    label = name + method_suffix(method)
+    folder = output_folder(out, f"transitions-{label}")
+    jobs = [(k, ps_[k - 1], lib, segment_s, method) for k in chosen]
     if runner == "graph":
         # one path at a time: the graph's nodes take the machine's cores
-        walks = [_walk_graph(k, p, lb, seg, folder) for k, p, lb, seg in jobs]
+        walks = [_walk_graph(*job, folder) for job in jobs]
     else:
-        settings = run_settings("transitions", lib, name, segment_s=segment_s, paths=chosen)
+        settings = run_settings("transitions", lib, name, segment_s=segment_s, paths=chosen, method=method)
         walks = run_jobs(_walk, jobs, workers, folder, settings)
     rows = [r for w in walks for r in w["rows"]]
     steps = [st for w in walks for st in w["steps"]]
     s = summarize(rows)
     write_table(folder / "transitions.csv", COLUMNS, rows)
     write_table(folder / "transitions_steps.csv", STEP_COLUMNS, steps)
-    _plot([ps_[k - 1] for k in chosen], chosen, steps, segment_s, folder / "transitions.png", name)
+    _plot([ps_[k - 1] for k in chosen], chosen, steps, segment_s, folder / "transitions.png", label)
     ec, es = s["abs_error_cadence_mean_max"], s["abs_error_step_length_m_mean_max"]
     err = (f"; mean (max) error {es[0] * 100:.2f} ({es[1] * 100:.2f}) cm and {ec[0]:.2f} ({ec[1]:.2f}) steps/min "
            f"over {s['segments_measured']} segments" if ec[0] is not None else "")
     cut = (f" ({len(s['paths_refused'])} cut short before a target the interpolation turns into an invalid set)"
            if s["paths_refused"] else "")
     whole = s["paths"] - len(s["paths_fell"]) - len(s["paths_refused"])
-    s["line"] = (f"transitions {name}: {whole} of {s['paths']} paths walked whole without a fall{cut}"
+    s["line"] = (f"transitions {label}: {whole} of {s['paths']} paths walked whole without a fall{cut}"
                  f"{err}; paper: {PAPER}; wall {time.monotonic() - t0:.0f} s")
-    s.update(library=name, segment_s=segment_s, runner=runner, paths_walked=chosen,
+    s.update(library=name, method=method, segment_s=segment_s, runner=runner, paths_walked=chosen,
              targets=[ps_[k - 1]["targets"] for k in chosen], kinds=[ps_[k - 1]["kind"] for k in chosen])
     return write_summary(folder, s)
 
@@ -293,9 +295,10 @@ def add_arguments(p) -> None:
     p.add_argument("--runner", default="inprocess", help="inprocess (default) or graph: each path through the ROS 2 "
                    "node graph, switched over /gait_command and recorded to a bag under DIR/bags")
     p.add_argument("--paths", default=None, help="which paths to walk, e.g. 1,4 (default: all six)")
+    p.add_argument("--method", default="original", help=METHOD_HELP)
 
 
 def main(args) -> int:
     return report("transitions", lambda: run(args.library, args.segment, args.out, args.workers, args.runner,
-                                             args.paths),
+                                             args.paths, args.method),
                   TransitionsInputError, ("transitions.csv", "transitions_steps.csv", "transitions.png", "summary.json"))

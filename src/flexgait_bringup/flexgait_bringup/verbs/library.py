@@ -1,7 +1,8 @@
 """``flexgait library``: interpolate control parameters for a target gait, or summarize a library.
 
   flexgait library interpolate --cadence C --step-length S [--library FILE]
-                               [--method original|paper|nearest] [--allow-extrapolation] [--json]
+                               [--method original|paper|nearest|simplex] [--allow-extrapolation] [--json]
+  flexgait library merge A.csv B.csv ... --out FILE
   flexgait library show [--library FILE] [--json]
   flexgait library build SET [SET ...] --out FILE [--duration 20]
   flexgait library build --out DIR [--margin 0.10] [--spacing 5,0.03] [--workers N | --ray] [--resume] ...
@@ -27,15 +28,24 @@ def add_arguments(p) -> None:
     ip.add_argument("--cadence", type=float, required=True, metavar="C", help="target cadence [steps/min]")
     ip.add_argument("--step-length", type=float, required=True, metavar="S", help="target step length [m]")
     ip.add_argument("--library", default=None, metavar="FILE", help="library CSV (default: the shipped one)")
-    ip.add_argument("--method", default="original", choices=("original", "paper", "nearest"),
+    ip.add_argument("--method", default="original", choices=("original", "paper", "nearest", "simplex"),
                     help="original: LinearCombinationsNN.m of the original code (default); paper: appendix A2; "
-                         "nearest: the nearest basis point")
+                         "nearest: the nearest basis point; simplex: barycentric weights on the triangle of basis "
+                         "points that holds the target")
     ip.add_argument("--allow-extrapolation", action="store_true",
                     help="accept targets outside the convex hull of the library's gait points")
     ip.add_argument("--json", action="store_true", help="print one JSON object (parameter names as keys)")
     sp = sub.add_parser("show", help="summary of a library: points, ranges, how many in the human region")
     sp.add_argument("--library", default=None, metavar="FILE", help="library CSV (default: the shipped one)")
     sp.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    mp = sub.add_parser("merge", help="one library from several of the same body (e.g. a campaign's points added "
+                                      "to the library it started from)",
+                        description="Concatenate library CSVs in the order given, each row keeping its source "
+                                    "columns, and write one CSV. Refuses a gait point that two rows share (the "
+                                    "interpolation needs unique points). The libraries must be of one body: the "
+                                    "same spinal parameters and gains (a CSV does not record them).")
+    mp.add_argument("libraries", nargs="+", metavar="FILE", help="library CSVs")
+    mp.add_argument("--out", required=True, metavar="FILE", help="the library CSV to write")
     bp = sub.add_parser("build", help="a library of one body: measure given sets, or (no SET) optimize one per "
                                       "target over the normal walking region",
                         description="With SETs: walk each parameter set in-process, measure its gait (the original "
@@ -94,6 +104,8 @@ def main(args) -> int:
         if args.duration is None:
             args.duration = 20.0
         return _build(args)
+    if args.action == "merge":
+        return _merge(args.libraries, args.out)
     try:
         lib = load_library(args.library)
         if args.action == "show":
@@ -121,6 +133,35 @@ def main(args) -> int:
     values = result.parameters.to_dict()
     for spec in FIELDS:
         print(f"  {spec.name:<30} {values[spec.name]:12.6f} {spec.unit:<6} {'/'.join(spec.library_columns)}")
+    return 0
+
+
+def _merge(paths: list[str], out: str) -> int:
+    """``flexgait library merge``: the rows of ``paths`` in order, into ``out``."""
+    import pathlib
+
+    from flexgait_supraspinal.library import LibraryFileError, library_from_points, load_library
+
+    points, seen = [], {}
+    try:
+        for path in paths:
+            for k, pt in enumerate(load_library(path).points):
+                key = (pt.cadence_steps_per_min, pt.step_length_m)
+                if key in seen:
+                    raise LibraryFileError(f"{path}, row {k + 1} has the gait point ({key[0]:g} steps/min, "
+                                           f"{key[1]:g} m) of {seen[key]}; gait points must be unique")
+                seen[key] = f"{path}, row {k + 1}"
+                points.append(pt)
+    except LibraryFileError as e:
+        print(f"flexgait library merge: {e}", file=sys.stderr)
+        return EXIT_REFUSED
+    target = pathlib.Path(out)
+    if target.resolve() in {pathlib.Path(p).resolve() for p in paths}:
+        print(f"flexgait library merge: --out {out} is one of the libraries merged; write a new file",
+              file=sys.stderr)
+        return EXIT_REFUSED
+    library_from_points(points).write(target)
+    print(f"wrote {target}: {len(points)} points from {len(paths)} libraries")
     return 0
 
 
