@@ -10,6 +10,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 from flexgait_bringup import cli
@@ -194,9 +195,11 @@ def test_play_republishes_in_order_with_the_recorded_spacing(small_bag):
                              1000, raw=True)
     node.create_subscription(Clock, "/clock", lambda m: clocks.append(m.clock.sec * 10 ** 9 + m.clock.nanosec), 1000)
     late = None
-    # --delay: time for DDS discovery to match our subscriber before the first (volatile) message
+    # --wait-for-subscriber: DDS discovery matches our subscriber before the first (volatile)
+    # message, however long it takes on a loaded machine (a fixed --delay 2 lost messages there)
     proc = subprocess.Popen([sys.executable, "-m", "flexgait_bringup.cli", "bag", "play", str(small_bag),
-                             "--rate", "2", "--delay", "2.0"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             "--rate", "2", "--delay", "0.2", "--wait-for-subscriber", "/bagtest/chatter"],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True, env=os.environ.copy())
     try:
         deadline = time.monotonic() + 30
@@ -225,11 +228,15 @@ def test_play_republishes_in_order_with_the_recorded_spacing(small_bag):
     # every message once, in recorded order, byte for byte
     assert [recorded[raw] for _, raw in chatter] == [i * 10_000_000 for i in range(100)]
     assert status == ["ready"]
-    # spacing: recorded 10 ms / rate 2 = 5 ms. Tolerance: each arrival within 25 ms of its
-    # schedule relative to the first (two busy processes on two cores), the median within 2 ms
-    t0 = chatter[0][0]
-    errors = [abs((t - t0) - i * 0.005) for i, (t, _) in enumerate(chatter)]
-    assert max(errors) < 0.025 and statistics.median(errors) < 0.002, (max(errors), statistics.median(errors))
+    # spacing: recorded 10 ms / rate 2 = 5 ms. The arrivals' straight-line fit against the index
+    # has that slope within 10 %; each arrival lies within 25 ms of the line (two busy processes
+    # on two cores), the median within 2 ms. A fit, not the first arrival as the origin: one
+    # early first message would shift every later error by a constant that is no spacing error
+    arrival = np.array([t for t, _ in chatter])
+    slope, offset = np.polyfit(np.arange(len(arrival)), arrival, 1)
+    errors = np.abs(arrival - (offset + slope * np.arange(len(arrival))))
+    assert 0.0045 < slope < 0.0055, slope
+    assert errors.max() < 0.025 and np.median(errors) < 0.002, (errors.max(), np.median(errors))
     # /clock: the recorded times, never going back, up to the last message (990 ms)
     assert clocks and clocks == sorted(clocks) and clocks[-1] == 990_000_000
     assert set(clocks) <= set(recorded.values()) | {0}
@@ -280,3 +287,11 @@ def test_play_refuses_a_topic_recorded_with_another_message_definition(tmp_path,
     assert cli.main(["bag", "play", str(w.path)]) == 2
     err = capsys.readouterr().err
     assert "/bagtest/old (std_msgs/msg/String)" in err and "another definition" in err
+
+
+def test_play_refuses_to_wait_for_a_topic_it_does_not_play(small_bag, capsys):
+    code = cli.main(["bag", "play", str(small_bag), "--topics", "/bagtest/chatter",
+                     "--wait-for-subscriber", "/bagtest/status"])
+    err = capsys.readouterr().err
+    assert code == 2 and "--wait-for-subscriber /bagtest/status: not a topic played" in err
+    assert "allowed /bagtest/chatter" in err

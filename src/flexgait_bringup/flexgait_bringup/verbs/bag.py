@@ -10,6 +10,9 @@ import signal
 import sys
 import time
 
+# --wait-for-subscriber: how long discovery may take before playing starts anyway
+WAIT_FOR_SUBSCRIBER_S = 30.0
+
 
 def _action(sub, name: str, run, help: str):
     """The parser of the action ``name`` (``help``: its one-line help), done by ``run(reader, args)``
@@ -36,6 +39,9 @@ def add_arguments(p) -> None:
     play.add_argument("--delay", type=float, default=0.5, metavar="S",
                       help="wall seconds to wait after creating the publishers, for subscribers to "
                       "match (default 0.5)")
+    play.add_argument("--wait-for-subscriber", action="append", default=[], metavar="TOPIC",
+                      help="after --delay, also wait until TOPIC (one of those played) has a matched "
+                      "subscriber, at most %g s; repeatable" % WAIT_FOR_SUBSCRIBER_S)
     play.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
     export = _action(sub, "export", _export, help="one CSV per topic (flattened fields, a stamp column in s)")
@@ -172,6 +178,11 @@ def _play(reader, args) -> int:
         print(f"flexgait bag play: no topic {', '.join(missing)} in {reader.path}; it has "
               f"{', '.join(sorted(topics))}", file=sys.stderr)
         return 2
+    unplayed = [t for t in args.wait_for_subscriber if t not in selected]
+    if unplayed:
+        print(f"flexgait bag play: --wait-for-subscriber {', '.join(unplayed)}: not a topic played; allowed "
+              f"{', '.join(selected)}", file=sys.stderr)
+        return 2
     if not args.rate > 0:
         print(f"flexgait bag play: --rate must be positive, got {args.rate}", file=sys.stderr)
         return 2
@@ -228,6 +239,15 @@ def _play(reader, args) -> int:
         deadline = time.monotonic() + max(0.0, args.delay)
         while time.monotonic() < deadline and not stop["requested"]:
             time.sleep(0.01)
+        # DDS discovery on a loaded machine can take longer than any fixed delay
+        deadline = time.monotonic() + WAIT_FOR_SUBSCRIBER_S
+        waiting = [t for t in args.wait_for_subscriber if pubs[t].get_subscription_count() == 0]
+        while waiting and time.monotonic() < deadline and not stop["requested"]:
+            time.sleep(0.01)
+            waiting = [t for t in waiting if pubs[t].get_subscription_count() == 0]
+        if waiting:
+            print(f"flexgait bag play: no subscriber matched on {', '.join(waiting)} within "
+                  f"{WAIT_FOR_SUBSCRIBER_S:g} s; playing anyway", file=sys.stderr)
         if not args.quiet:
             print(f"playing {reader.path}: {sum(topics[t].count for t in pubs)} messages on {len(pubs)} "
                   f"topics, {reader.duration_s:.3f} s at rate {args.rate:g}", flush=True)
