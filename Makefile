@@ -12,9 +12,9 @@ setup:
 walk: setup
 	$(ENV) flexgait walk --duration 30 --switch 15 $(SWITCH_CADENCE) $(SWITCH_STEP_LENGTH) --video
 
-# a gait inside the shipped library (the original's basis gaits that walk on this body,
-# docs/GAIT_LIBRARY.md) that no basis point has: interpolated from its five nearest points
-SWITCH_CADENCE ?= 110
+# a gait inside the shipped library of this body (docs/GAIT_LIBRARY.md) that no basis point has,
+# interpolated as the set says (simplex), where live switches from the self-selected gait walk on
+SWITCH_CADENCE ?= 117
 SWITCH_STEP_LENGTH ?= 0.80
 
 test: setup

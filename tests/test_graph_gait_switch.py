@@ -10,11 +10,13 @@ import sys
 
 from flexgait_bringup.parameter_set import ParameterSet
 from flexgait_bringup.recording import BagReader
-from flexgait_supraspinal.library import N_NEIGHBOURS
+from flexgait_supraspinal.gait_commands import GaitRequest, resolve
 
-# 110 steps/min, 0.80 m: inside the shipped library (its convex hull), no basis point of it; the
-# switch at 5 s comes while the self-selected gait is still settling
-SWITCH = ["--switch", "5", "110", "0.80"]
+# 117 steps/min, 0.80 m: inside the shipped library (its convex hull), no basis point of it, in a
+# stretch where switches from the self-selected gait walk on (docs/GAIT_LIBRARY.md, "Live
+# switches"); the switch at 5 s comes while the self-selected gait is still settling
+TARGET = (117.0, 0.80)
+SWITCH = ["--switch", "5", *map(str, TARGET)]
 
 
 def _walk(tmp_path, runner, record):
@@ -36,10 +38,11 @@ def test_graph_switches_to_a_library_target_and_walks_on(tmp_path):
     switched = [m for m in msgs if math.isfinite(m.target_cadence_steps_per_min)]
     assert switched, "no /gait/active with a target"
     m = switched[-1]
-    assert (m.target_cadence_steps_per_min, m.target_step_length_m) == (110.0, 0.80)
-    # the original method's five neighbours, or every point of a smaller library
-    lib = ParameterSet.load("self_selected").gait_library()
-    assert "library" in m.source and len(m.neighbour_rows) == min(N_NEIGHBOURS, len(lib))
+    assert (m.target_cadence_steps_per_min, m.target_step_length_m) == TARGET
+    # the rows the set's interpolation method combines for that target, resolved here again
+    ps = ParameterSet.load("self_selected")
+    rows = resolve(GaitRequest.target(*TARGET), ps.gait_library(), ps.library_method).neighbour_rows
+    assert "library" in m.source and list(m.neighbour_rows) == list(rows) and len(rows) > 1
     assert abs(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 - 5.0) < 1e-9
     # the planner's answer to the start-up schedule is in the bag too (a recorder that joined after
     # the answer still gets it: the status topic keeps its history for late joiners)

@@ -39,7 +39,8 @@ def rss_kib(pid: int) -> int | None:
     return None
 
 
-def random_schedule(library, duration_s: float, every_s: float, seed: int, initial_speed_m_s: float) -> list:
+def random_schedule(library, duration_s: float, every_s: float, seed: int, initial_speed_m_s: float,
+                    method: str = "original") -> list:
     """Targets inside the library's covered region (rejection sampling in its bounding box), one
     every ``every_s``, resolved as the planner will (gait_commands.ScheduledCommand). A covered
     target whose neighbours do not combine into a valid set (the planner refuses it, naming why)
@@ -58,7 +59,7 @@ def random_schedule(library, duration_s: float, every_s: float, seed: int, initi
                 continue
             try:
                 out.append(ScheduledCommand.build(GaitRequest.target(c, s, apply_at_s=t), library,
-                                                  keep_initial_speed=initial_speed_m_s))
+                                                  keep_initial_speed=initial_speed_m_s, method=method))
                 break
             except GaitRequestError:
                 continue
@@ -123,7 +124,7 @@ def main() -> int:
     out.mkdir(parents=True, exist_ok=True)
     ps = ParameterSet.load(args.params or default_parameter_set())
     schedule = random_schedule(ps.gait_library(), args.duration, args.switch_every, args.seed,
-                               ps.control.initial_speed_m_s)
+                               ps.control.initial_speed_m_s, ps.library_method)
     run_id = f"soak-{time.strftime('%Y%m%dT%H%M%S')}"
     if not (0.0 < args.rate <= 10.0):
         print(f"soak: --rate {args.rate} is not allowed (0 < rate <= 10 simulated s per wall s)", file=sys.stderr)

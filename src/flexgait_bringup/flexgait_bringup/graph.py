@@ -191,6 +191,7 @@ class GraphLauncher:
                             "planner_constants_json": json.dumps(ps.planner.constants),
                             "spinal_parameters": str(spinal_file), "form": self.spinal_form,
                             "control_json": ps.control.to_json(), "library": ps.library,
+                            "library_method": ps.library_method,
                             "startup_commands": len(self._startup_schedule),
                             "peers": ["plant", "spinal_cord"], "stop_with": ["plant"]},
             "live": {**(self.live or {}), "library": ps.library or "", "model": self.model,

@@ -38,6 +38,9 @@ class ParameterSet:
     # the gait library learned for this body (spinal parameters + gains): the file target gait
     # commands interpolate in; absolute once loaded, "" = none (the original model's library)
     library: str = ""
+    # how target commands interpolate in that library (GaitLibrary.interpolate's method):
+    # "original" (the paper's five-neighbour recombination) unless the set names another
+    library_method: str = "original"
 
     # ---------------------------------------------------------------- layout
     @staticmethod
@@ -57,7 +60,8 @@ class ParameterSet:
             raise ParameterSetError(f"parameter vector: expected {n_s + n_g + len(FIELD_NAMES)} values, got {v.size}")
         return ParameterSet(spinal=self.spinal.from_vector(v[:n_s]), planner=self.planner.from_vector(v[n_s:n_s + n_g]),
                             control=ControlParameters(**dict(zip(FIELD_NAMES, v[n_s + n_g:]))), name=self.name,
-                            provenance=dict(self.provenance), library=self.library)
+                            provenance=dict(self.provenance), library=self.library,
+                            library_method=self.library_method)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         lo_s, hi_s = self.spinal.bounds()
@@ -120,8 +124,14 @@ class ParameterSet:
             if not lp.is_file():
                 raise ParameterSetError(f"{p}: its gait library {raw['library']} is not there (looked for {lp})")
             library = str(lp.resolve())
+        from flexgait_supraspinal.library import METHODS
+
+        method = raw.get("library_method", "original")
+        if method not in METHODS:
+            raise ParameterSetError(f"{p}: library_method {method!r} is not an interpolation method; allowed "
+                                    f"{', '.join(METHODS)}")
         return cls(spinal=spinal, planner=planner, control=control, name=str(raw.get("name", p.stem)),
-                   provenance=dict(raw.get("provenance", {})), library=library)
+                   provenance=dict(raw.get("provenance", {})), library=library, library_method=method)
 
     def save(self, path: str | pathlib.Path, **provenance) -> pathlib.Path:
         p = pathlib.Path(path)
@@ -134,6 +144,8 @@ class ParameterSet:
             lp = pathlib.Path(self.library)
             # next to the file: relative, so that a folder of sets and their library moves as one
             data["library"] = lp.name if lp.parent.resolve() == p.parent.resolve() else str(lp)
+        if self.library_method != "original":
+            data["library_method"] = self.library_method
         p.parent.mkdir(parents=True, exist_ok=True)
         p.write_text("# flexgait walking parameter set (flexgait_bringup.parameter_set)\n" + yaml.safe_dump(data, sort_keys=False))
         return p

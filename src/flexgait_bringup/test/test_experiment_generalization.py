@@ -60,3 +60,17 @@ def test_the_simplex_method_is_walked_and_recorded_and_an_unknown_method_refused
         except ControlParameterError:
             invalid += 1
     assert s["refused"] == invalid
+
+
+def test_switch_from_walks_the_set_then_switches_and_refuses_a_switch_outside_the_walk(tmp_path):
+    p, s = walk_then_refuse("generalization", ["--grid", "coarse", "--duration", "1.0", "--method", "simplex",
+                                               "--switch-from", "self_selected", "--switch-at", "0.5"],
+                            tmp_path, ["--switch-at", "1.5"], "--switch-at 1.5")
+    assert (s["switch_from"], s["switch_at_s"]) == ("self_selected", 0.5)
+    assert "switched at 0.5 s from self_selected" in p.stdout
+    # a walk of 1 s that starts as the shipped set walks: it does not fall before its switch
+    import csv
+
+    rows = list(csv.DictReader((tmp_path / "generalization.csv").open()))
+    assert len(rows) == 19
+    assert all(r["fall_time_s"] == "" or float(r["fall_time_s"]) > 0.5 for r in rows)

@@ -33,17 +33,24 @@ def test_each_target_lies_within_the_interval_of_the_previous_and_inside_the_cov
 
 
 def test_a_draw_whose_interpolation_is_invalid_is_drawn_again():
-    # the own library's interpolation at 98.74 steps/min, 0.7803 m extrapolates the swing ankle
-    # target to -0.36 rad (allowed [0, 2 pi]): such a point is covered yet not commandable
+    # five neighbours that do not surround a target can extrapolate a swing target out of its
+    # range inside the cover too: such a point is covered yet not commandable. A 0.5 steps/min x
+    # 0.005 m scan of the own library's cover finds one
     from flexgait_bringup.experiments.random_transitions import commandable
     from flexgait_bringup.experiments.transfer import load
     from flexgait_supraspinal.control_parameters import ControlParameterError
 
     _, own = load("own")
-    bad = (98.7419, 0.78026)
-    assert own.covers(*bad)
-    with pytest.raises(ControlParameterError):
-        own.interpolate(*bad, method="original")
+    g = own.gait
+    bad = None
+    for c in np.arange(g[:, 0].min(), g[:, 0].max(), 0.5):
+        for s in np.arange(g[:, 1].min(), g[:, 1].max(), 0.005):
+            if bad is None and own.covers(c, s):
+                try:
+                    own.interpolate(c, s, method="original")
+                except ControlParameterError:
+                    bad = (float(c), float(s))
+    assert bad is not None
     assert not commandable(own, *bad)
     start = start_rows(own)[0]
     for seed in range(3):

@@ -69,7 +69,10 @@ def test_own_names_the_library_of_the_shipped_default_set():
     # 'own' is the library the default set's target commands interpolate in, next to the set
     from flexgait_bringup.parameter_set import ParameterSet, shipped_path
 
-    path = shipped_path("self_selected").with_name("self_selected.library.csv")
+    import yaml
+
+    src = shipped_path("self_selected")
+    path = src.with_name(yaml.safe_load(src.read_text())["library"])
     with path.open() as f:
         rows = list(csv.DictReader(f))
     name, lib = tr.load("own")

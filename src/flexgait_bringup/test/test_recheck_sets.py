@@ -14,9 +14,9 @@ def test_write_records_the_new_evaluation_and_keeps_the_old_one(tmp_path, monkey
     src = shipped_path("self_selected")
     copy = tmp_path / "self_selected.yaml"
     shutil.copy(src, copy)
-    lib = src.with_name("self_selected.library.csv")
-    if lib.exists():
-        shutil.copy(lib, tmp_path / lib.name)
+    named = yaml.safe_load(src.read_text()).get("library")
+    if named:                                       # the set's library, next to the copy as it is shipped
+        shutil.copy(src.with_name(named), tmp_path / named)
     monkeypatch.setattr(recheck_sets, "shipped_path", lambda name: tmp_path / f"{name}.yaml")
     before = yaml.safe_load(copy.read_text())
     new20 = {"cost": 501.0, "fell": False, "x_fall_m": 20.0, "speed_m_s": 1.0, "cadence_steps_per_min": 100.0,

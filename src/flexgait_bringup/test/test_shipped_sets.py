@@ -57,3 +57,21 @@ def test_a_shipped_set_names_a_library_it_belongs_to(name):
     lib = GaitLibrary.load(ps.library)
     # the library's rows are gaits of this body, the set's own among them
     assert ps.control in [p.parameters for p in lib.points]
+
+
+def test_a_set_names_how_its_library_is_interpolated_and_keeps_it_through_save(tmp_path):
+    import dataclasses
+
+    from flexgait_bringup.parameter_set import ParameterSetError
+
+    ps = ParameterSet.load("self_selected")
+    assert ps.library_method == "simplex"                       # the shipped body's choice (GAIT_LIBRARY.md)
+    assert ParameterSet.reference().library_method == "original"  # the paper's, where a set says nothing
+    back = ParameterSet.load(ps.save(tmp_path / "copy.yaml"))
+    assert back.library_method == "simplex" and back.library == ps.library
+    assert ParameterSet.load(dataclasses.replace(ps, library_method="original").save(tmp_path / "o.yaml")
+                             ).library_method == "original"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text((tmp_path / "copy.yaml").read_text().replace("library_method: simplex", "library_method: spline"))
+    with pytest.raises(ParameterSetError, match="library_method 'spline'.*allowed original, paper, nearest, simplex"):
+        ParameterSet.load(bad)

@@ -33,7 +33,7 @@ from flexgait_spinal.parameters import SpinalParameters
 
 from .control_parameters import ControlParameters, GaitRequestError
 from .gait_commands import GaitRequest, GaitSchedule, ScheduledCommand
-from .library import GaitLibrary
+from .library import METHODS, GaitLibrary
 from .planner import Supraspinal
 from .planner_parameters import PlannerParameters
 from .switch_record import SWITCH_DEPTH, SWITCH_TOPIC, fill_switch
@@ -54,6 +54,7 @@ class SupraspinalNode(BatchingNode):
         dp("form", "original")
         dp("control_json", "")
         dp("library", "")
+        dp("library_method", "original")
         dp("max_batch_ticks", 50)
         # commands a launcher publishes before the run (its schedule): the planner says it runs
         # only once it has answered them all, so the plant cannot pass an apply time before the
@@ -73,6 +74,9 @@ class SupraspinalNode(BatchingNode):
         control = (ControlParameters.from_json(g("control_json")) if g("control_json")
                    else ControlParameters.reference_default())
         self.library = GaitLibrary.load(g("library") or None)
+        self.library_method = str(g("library_method"))
+        if self.library_method not in METHODS:
+            raise ValueError(f"parameter library_method = {self.library_method!r}: allowed {', '.join(METHODS)}")
         self.planner = Supraspinal(self.params, planner, control, pw, spinal=SpinalParameters.load(g("spinal_parameters")),
                                    spinal_form=str(g("form")))
         self.tick_s = pw.tick_s
@@ -134,7 +138,7 @@ class SupraspinalNode(BatchingNode):
         status.command_id = req.command_id
         status.header.stamp = stamp_of_tick(self.next_tick, self.aff.tns)
         try:
-            command = ScheduledCommand.build(req, self.library,
+            command = ScheduledCommand.build(req, self.library, method=self.library_method,
                                              keep_initial_speed=self.planner.control.initial_speed_m_s)
         except GaitRequestError as exc:
             status.accepted = False

@@ -1,6 +1,7 @@
 """Generalization: walk gaits no optimization learned, interpolated from a library (paper 3.3, figs. 3-4).
 
     flexgait experiment generalization --grid coarse|fine --library original [--duration 20]
+                                       [--method original|simplex] [--switch-from SET [--switch-at T]]
                                        [--out DIR] [--workers N]
 
 Targets: a lattice over the normal human walking region widened by 10 % of each of its three
@@ -14,6 +15,8 @@ lies outside the library's points; ``--method simplex``: barycentric weights on 
 basis points that holds it), walked from rest with the reference spinal parameters and
 gains, in-process. Success: ``duration_s`` without a fall (the paper: 20 s). The error is realized
 minus target gait over the last 10 s, for the walks that succeed.
+``--switch-from SET --switch-at T``: each target is reached by a live switch instead, from the
+walk of SET at T s (SET's initial speed kept), the way a gait command reaches it.
 """
 from __future__ import annotations
 
@@ -73,14 +76,24 @@ def _walk(job) -> dict:
     from ..inprocess import InProcessRunner
     from ..parameter_set import ParameterSet
 
-    k, (c, s), library, duration_s, method = job
+    k, (c, s), library, duration_s, method, switch = job
     out = {"target": k, "cadence_target": c, "step_length_target": s, "fell": None, "fall_time_s": None,
            "cadence_steps_per_min": None, "step_length_m": None, "error_cadence": None,
            "error_step_length_m": None, "refused": ""}
-    control, out["refused"] = interpolated(library, c, s, method, allow_extrapolation=True)
-    if control is None:
-        return out
-    res = InProcessRunner(dataclasses.replace(ParameterSet.reference(), control=control)).run(duration_s)
+    if switch is None:
+        control, out["refused"] = interpolated(library, c, s, method, allow_extrapolation=True)
+        if control is None:
+            return out
+        res = InProcessRunner(dataclasses.replace(ParameterSet.reference(), control=control)).run(duration_s)
+    else:
+        from flexgait_supraspinal.gait_commands import ScheduledCommand
+
+        start, t_s = ParameterSet.load(switch[0]), switch[1]
+        v0 = start.control.initial_speed_m_s
+        control, out["refused"] = interpolated(library, c, s, method, allow_extrapolation=True, initial_speed_m_s=v0)
+        if control is None:
+            return out
+        res = InProcessRunner(start).run(duration_s, [ScheduledCommand.explicit(t_s, control, "target")])
     sm = res.summary()
     fin = lambda x: float(x) if x is not None and math.isfinite(x) else None  # noqa: E731
     out.update(fell=bool(res.fell), fall_time_s=float(res.fall_time_s) if res.fell else None,
@@ -102,27 +115,48 @@ def summarize(results: list[dict]) -> dict:
 
 
 def run(library: str, grid: str, duration_s: float, out: str | None, workers: int | None,
-        method: str = "original") -> dict:
+        method: str = "original", switch_from: str | None = None, switch_at_s: float = 10.0) -> dict:
     name, lib, duration_s = library_and_duration(library, duration_s, GeneralizationInputError)
     method = check_method(method, GeneralizationInputError)
+    switch = _check_switch(switch_from, switch_at_s, duration_s)
     grid = grid_name(grid)
     pts = targets(grid)
     t0 = time.monotonic()
-    jobs = [(k + 1, p, lib, duration_s, method) for k, p in enumerate(pts)]
-    label = name + method_suffix(method)
+    jobs = [(k + 1, p, lib, duration_s, method, switch) for k, p in enumerate(pts)]
+    label = name + method_suffix(method) + (f"-from-{switch[0]}" if switch else "")
     folder = output_folder(out, f"generalization-{grid}-{label}")
     results = run_jobs(_walk, jobs, workers, folder, run_settings("generalization", lib, name, grid=grid,
-                                                                  duration_s=duration_s, method=method))
+                                                                  duration_s=duration_s, method=method,
+                                                                  switch=list(switch) if switch else None))
     s = summarize(results)
     write_table(folder / "generalization.csv", COLUMNS, results)
     _plot(results, folder / "generalization.png", f"{name} ({method}), {grid} grid: {s['stable']} of {s['targets']} stable")
     ec, es = s["abs_error_cadence_mean_sd"], s["abs_error_step_length_m_mean_sd"]
     err = (f"; errors {es[0]:.4f} +- {es[1]:.4f} m and {ec[0]:.2f} +- {ec[1]:.2f} steps/min" if ec[0] is not None
            else "")
-    s["line"] = (f"generalization {label}, {grid} grid: {s['stable']} of {s['targets']} stable over {duration_s:g} s"
+    how = f", switched at {switch[1]:g} s from {switch[0]}" if switch else ""
+    s["line"] = (f"generalization {label}, {grid} grid: {s['stable']} of {s['targets']} stable over {duration_s:g} s{how}"
                  f"{err}; paper: {PAPER[grid]}; wall {time.monotonic() - t0:.0f} s")
-    s.update(library=name, method=method, grid=grid, duration_s=duration_s)
+    s.update(library=name, method=method, grid=grid, duration_s=duration_s,
+             switch_from=switch[0] if switch else None, switch_at_s=switch[1] if switch else None)
     return write_summary(folder, s)
+
+
+def _check_switch(switch_from: str | None, switch_at_s: float, duration_s: float):
+    """(set name, switch time) for ``--switch-from``, or None; refuses a set that does not load and
+    a switch time outside the walk."""
+    if not switch_from:
+        return None
+    from ..parameter_set import ParameterSet, ParameterSetError
+
+    try:
+        ParameterSet.load(switch_from)
+    except ParameterSetError as e:
+        raise GeneralizationInputError(f"--switch-from {switch_from}: {e}") from None
+    if not (isinstance(switch_at_s, (int, float)) and math.isfinite(switch_at_s) and 0 < switch_at_s < duration_s):
+        raise GeneralizationInputError(f"--switch-at {switch_at_s}: not allowed; expected a time inside the walk, "
+                                       f"0 < T < {duration_s:g} s")
+    return (switch_from, float(switch_at_s))
 
 
 def _plot(results: list[dict], path: pathlib.Path, title: str) -> None:
@@ -155,10 +189,14 @@ def add_arguments(p) -> None:
     p.add_argument("--library", default="original", help=LIBRARY_HELP)
     p.add_argument("--duration", type=float, default=20.0, help="seconds a walk must last to count as stable")
     p.add_argument("--method", default="original", help=METHOD_HELP)
+    p.add_argument("--switch-from", default=None, metavar="SET",
+                   help="instead of walking each target from rest, walk the parameter set SET and switch to the "
+                        "target's parameters at --switch-at (a live gait switch, initial speed kept)")
+    p.add_argument("--switch-at", type=float, default=10.0, metavar="T", help="seconds into the walk (default 10)")
     p.add_argument("--out", default=None)
     p.add_argument("--workers", type=int, default=None)
 
 
 def main(args) -> int:
     return report("generalization", lambda: run(args.library, args.grid, args.duration, args.out, args.workers,
-                                                args.method), GeneralizationInputError, ("generalization.csv", "generalization.png", "summary.json"))
+                                                args.method, args.switch_from, args.switch_at), GeneralizationInputError, ("generalization.csv", "generalization.png", "summary.json"))

@@ -34,9 +34,10 @@ def _targets(text: str) -> list[tuple[float, float]]:
 def evaluate(base: ParameterSet, library, cadence: float, step_length: float, times, transition_s=2.0,
              duration_s=100.0, max_turn_deg=45.0, workers=1) -> dict:
     """One target: the from-rest walk and the live switches (see the module docstring)."""
-    res = library.interpolate(cadence, step_length)
+    res = library.interpolate(cadence, step_length, method=base.library_method)
     ps = ParameterSet(spinal=base.spinal, planner=base.planner, control=res.parameters,
-                      name=f"target_{cadence:g}_{step_length:g}", library=base.library)
+                      name=f"target_{cadence:g}_{step_length:g}", library=base.library,
+                      library_method=base.library_method)
     walk = InProcessRunner(ps).run(duration_s)
     s = walk.summary()
     turn = s.get("max_turn_deg")

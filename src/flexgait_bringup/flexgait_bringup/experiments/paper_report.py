@@ -24,7 +24,7 @@ PAPER = {
 }
 COMMANDS = {
     "transfer": "flexgait experiment transfer --library {library}",
-    "generalization": "flexgait experiment generalization --grid {grid} --library {library}{method}",
+    "generalization": "flexgait experiment generalization --grid {grid} --library {library}{method}{switch}",
     "transitions": "flexgait experiment transitions --library {library}{method}",
     "random-transitions": "flexgait experiment random-transitions --library {library}{method}",
     "pca": "flexgait experiment pca --library {library}",
@@ -99,7 +99,9 @@ def write(entries: list[dict], path: pathlib.Path, version: str, root: pathlib.P
         s = e["summary"]
         lib = s.get("library", "original")
         method = s.get("method", "original")
-        cmd = COMMANDS[e["kind"]].format(library=lib, grid=s.get("grid", "coarse"),
+        switch = (f" --switch-from {s['switch_from']} --switch-at {s['switch_at_s']:g}" if s.get("switch_from")
+                  else "")
+        cmd = COMMANDS[e["kind"]].format(library=lib, grid=s.get("grid", "coarse"), switch=switch,
                                          method="" if method == "original" else f" --method {method}")
         fig = ""
         if e.get("figure"):

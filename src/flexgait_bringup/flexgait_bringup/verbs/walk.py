@@ -108,12 +108,12 @@ def main(args) -> int:
     try:
         library = ps.gait_library() if (args.gait or args.switch) else None
         if args.gait:
-            ps.control = resolve(GaitRequest.target(*args.gait), library).control
+            ps.control = resolve(GaitRequest.target(*args.gait), library, ps.library_method).control
         for t, c, s in sorted(args.switch):
             if not (math.isfinite(t) and 0 <= t < args.duration):
                 return _fail(f"--switch: time {t} is not inside the run (0 to {args.duration} s)")
             schedule.append(ScheduledCommand.build(GaitRequest.target(c, s, apply_at_s=t), library,
-                                                   label=_label(c, s),
+                                                   label=_label(c, s), method=ps.library_method,
                                                    keep_initial_speed=ps.control.initial_speed_m_s))
     except GaitRequestError as exc:
         return _fail(f"gait target refused ({exc.field}): {exc.reason}")

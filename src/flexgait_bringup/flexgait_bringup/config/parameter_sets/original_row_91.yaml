@@ -189,4 +189,5 @@ control:
   swing_ankle_target_rad: 2.3522104636953447
   early_swing_hip_target_rad: 4.280430453810181
   early_swing_knee_target_rad: 3.3880183852782153
-library: self_selected.library.csv
+library: own.library.csv
+library_method: simplex

@@ -189,4 +189,5 @@ control:
   swing_ankle_target_rad: 2.4
   early_swing_hip_target_rad: 4.227479050783643
   early_swing_knee_target_rad: 3.505994588753822
-library: self_selected.library.csv
+library: own.library.csv
+library_method: simplex
