@@ -16,8 +16,9 @@ pytestmark = pytest.mark.ros
 
 DURATION_S = 30.0
 # from the self-selected gait (about 103 steps/min, 0.845 m) toward a faster one inside the
-# library's covered region: in-process, a switch there settles at about 109 steps/min
-TARGET = (110.0, 0.80)
+# library's covered region, where switches walk on (the Makefile's walk target): in-process, a
+# switch there at 5 s or 15 s settles at about 118.7 steps/min, 0.785 m
+TARGET = (117.0, 0.80)
 HUMAN_RANGE = (135.0 - 91.0, 0.925 - 0.625)      # gait_region: one unit of each axis
 STEPS_BEFORE, STEPS_AFTER = 6, 10
 
