@@ -13,8 +13,8 @@ from flexgait_bringup.recording import BagReader
 from flexgait_supraspinal.gait_commands import GaitRequest, resolve
 
 # 117 steps/min, 0.80 m: inside the shipped library (its convex hull), no basis point of it, in a
-# stretch where switches from the self-selected gait walk on (docs/GAIT_LIBRARY.md, "Live
-# switches"); the switch at 5 s comes while the self-selected gait is still settling
+# stretch where switches from the self-selected gait walk on (docs/GAIT_LIBRARY.md, "This
+# body's library"); the switch at 5 s comes while the self-selected gait is still settling
 TARGET = (117.0, 0.80)
 SWITCH = ["--switch", "5", *map(str, TARGET)]
 
