@@ -57,7 +57,10 @@ def run_manifest(ps, model, args, run_id: str, schedule: list) -> dict:
                           "spinal": dict(zip(ps.spinal.names, map(float, ps.spinal.to_vector()))),
                           "gains": dict(zip(ps.planner.names, map(float, ps.planner.to_vector()))),
                           "planner_constants": ps.planner.constants,
-                          "control": ps.control.to_dict()},
+                          "control": ps.control.to_dict(),
+                          # where and how its gait targets were interpolated (the schedule below
+                          # holds what each resolved to)
+                          "library": ps.library, "library_method": ps.library_method},
         "schedule": [{"t_s": c.t_s, "cadence": c.resolved.target_cadence,
                       "step_length": c.resolved.target_step_length, "control": c.control.to_dict()}
                      for c in schedule],
