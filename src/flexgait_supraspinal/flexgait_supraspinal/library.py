@@ -392,10 +392,9 @@ class GaitLibrary:
         lam = np.einsum("kij,kj->ki", tri.transform[:, :2], t - tri.transform[:, 2])
         bary = np.hstack([lam, 1.0 - lam.sum(axis=1, keepdims=True)])
         k = int(np.argmax(bary.min(axis=1)))
-        order = np.argsort(np.sqrt(((self.gait_normalized[tri.simplices[k]] - t) ** 2).sum(axis=1)), kind="stable")
-        rows = tri.simplices[k][order]
-        w = bary[k][order]
-        dist = np.sqrt(((self.gait_normalized[rows] - t) ** 2).sum(axis=1))
+        d = np.sqrt(((self.gait_normalized[tri.simplices[k]] - t) ** 2).sum(axis=1))
+        order = np.argsort(d, kind="stable")
+        rows, w, dist = tri.simplices[k][order], bary[k][order], d[order]
         # a column-wise sum, so that identical columns (the two ankle entries) stay identical
         vec = (self.parameter_matrix[rows] * w[:, None]).sum(axis=0)
         pred = (self.gait[rows] * w[:, None]).sum(axis=0)
@@ -522,6 +521,22 @@ def interpolate(target_cadence: float, target_step_length: float, method: str = 
     shipped one)."""
     lib = library if isinstance(library, GaitLibrary) else load_library(library)
     return lib.interpolate(target_cadence, target_step_length, method, allow_extrapolation)
+
+
+def merge_libraries(libraries: Sequence[GaitLibrary]) -> GaitLibrary:
+    """One in-memory library of the rows of ``libraries`` in order, each keeping its source
+    columns; LibraryFileError if two rows share a gait point (the recombinations need unique
+    points). The libraries must be of one body (a CSV does not record it)."""
+    points, seen = [], {}
+    for lib in libraries:
+        for k, pt in enumerate(lib.points):
+            key = (pt.cadence_steps_per_min, pt.step_length_m)
+            if key in seen:
+                raise LibraryFileError(f"{lib.name}, row {k + 1} has the gait point ({key[0]:g} steps/min, "
+                                       f"{key[1]:g} m) of {seen[key]}; gait points must be unique")
+            seen[key] = f"{lib.name}, row {k + 1}"
+            points.append(pt)
+    return library_from_points(points)
 
 
 def library_from_points(points: Iterable[BasisPoint]) -> GaitLibrary:

@@ -80,20 +80,17 @@ def _walk(job) -> dict:
     out = {"target": k, "cadence_target": c, "step_length_target": s, "fell": None, "fall_time_s": None,
            "cadence_steps_per_min": None, "step_length_m": None, "error_cadence": None,
            "error_step_length_m": None, "refused": ""}
+    # a live switch keeps the running set's initial speed (v_init acts only at t = 0)
+    v0 = switch[2].control.initial_speed_m_s if switch else None
+    control, out["refused"] = interpolated(library, c, s, method, allow_extrapolation=True, initial_speed_m_s=v0)
+    if control is None:
+        return out
     if switch is None:
-        control, out["refused"] = interpolated(library, c, s, method, allow_extrapolation=True)
-        if control is None:
-            return out
         res = InProcessRunner(dataclasses.replace(ParameterSet.reference(), control=control)).run(duration_s)
     else:
         from flexgait_supraspinal.gait_commands import ScheduledCommand
 
-        start, t_s = ParameterSet.load(switch[0]), switch[1]
-        v0 = start.control.initial_speed_m_s
-        control, out["refused"] = interpolated(library, c, s, method, allow_extrapolation=True, initial_speed_m_s=v0)
-        if control is None:
-            return out
-        res = InProcessRunner(start).run(duration_s, [ScheduledCommand.explicit(t_s, control, "target")])
+        res = InProcessRunner(switch[2]).run(duration_s, [ScheduledCommand.explicit(switch[1], control, "target")])
     sm = res.summary()
     fin = lambda x: float(x) if x is not None and math.isfinite(x) else None  # noqa: E731
     out.update(fell=bool(res.fell), fall_time_s=float(res.fall_time_s) if res.fell else None,
@@ -127,7 +124,7 @@ def run(library: str, grid: str, duration_s: float, out: str | None, workers: in
     folder = output_folder(out, f"generalization-{grid}-{label}")
     results = run_jobs(_walk, jobs, workers, folder, run_settings("generalization", lib, name, grid=grid,
                                                                   duration_s=duration_s, method=method,
-                                                                  switch=list(switch) if switch else None))
+                                                                  switch=list(switch[:2]) if switch else None))
     s = summarize(results)
     write_table(folder / "generalization.csv", COLUMNS, results)
     _plot(results, folder / "generalization.png", f"{name} ({method}), {grid} grid: {s['stable']} of {s['targets']} stable")
@@ -143,20 +140,20 @@ def run(library: str, grid: str, duration_s: float, out: str | None, workers: in
 
 
 def _check_switch(switch_from: str | None, switch_at_s: float, duration_s: float):
-    """(set name, switch time) for ``--switch-from``, or None; refuses a set that does not load and
-    a switch time outside the walk."""
+    """(set name, switch time, the set) for ``--switch-from``, or None; refuses a set that does not
+    load and a switch time outside the walk."""
     if not switch_from:
         return None
     from ..parameter_set import ParameterSet, ParameterSetError
 
     try:
-        ParameterSet.load(switch_from)
+        start = ParameterSet.load(switch_from)
     except ParameterSetError as e:
         raise GeneralizationInputError(f"--switch-from {switch_from}: {e}") from None
     if not (isinstance(switch_at_s, (int, float)) and math.isfinite(switch_at_s) and 0 < switch_at_s < duration_s):
         raise GeneralizationInputError(f"--switch-at {switch_at_s}: not allowed; expected a time inside the walk, "
                                        f"0 < T < {duration_s:g} s")
-    return (switch_from, float(switch_at_s))
+    return (switch_from, float(switch_at_s), start)
 
 
 def _plot(results: list[dict], path: pathlib.Path, title: str) -> None:

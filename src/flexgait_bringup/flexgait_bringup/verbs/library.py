@@ -140,28 +140,20 @@ def _merge(paths: list[str], out: str) -> int:
     """``flexgait library merge``: the rows of ``paths`` in order, into ``out``."""
     import pathlib
 
-    from flexgait_supraspinal.library import LibraryFileError, library_from_points, load_library
+    from flexgait_supraspinal.library import LibraryFileError, load_library, merge_libraries
 
-    points, seen = [], {}
-    try:
-        for path in paths:
-            for k, pt in enumerate(load_library(path).points):
-                key = (pt.cadence_steps_per_min, pt.step_length_m)
-                if key in seen:
-                    raise LibraryFileError(f"{path}, row {k + 1} has the gait point ({key[0]:g} steps/min, "
-                                           f"{key[1]:g} m) of {seen[key]}; gait points must be unique")
-                seen[key] = f"{path}, row {k + 1}"
-                points.append(pt)
-    except LibraryFileError as e:
-        print(f"flexgait library merge: {e}", file=sys.stderr)
-        return EXIT_REFUSED
     target = pathlib.Path(out)
     if target.resolve() in {pathlib.Path(p).resolve() for p in paths}:
         print(f"flexgait library merge: --out {out} is one of the libraries merged; write a new file",
               file=sys.stderr)
         return EXIT_REFUSED
-    library_from_points(points).write(target)
-    print(f"wrote {target}: {len(points)} points from {len(paths)} libraries")
+    try:
+        merged = merge_libraries([load_library(p) for p in paths])
+    except LibraryFileError as e:
+        print(f"flexgait library merge: {e}", file=sys.stderr)
+        return EXIT_REFUSED
+    merged.write(target)
+    print(f"wrote {target}: {len(merged)} points from {len(paths)} libraries")
     return 0
 
 
