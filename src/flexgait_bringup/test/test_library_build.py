@@ -219,6 +219,59 @@ def test_a_target_whose_candidates_fail_the_check_is_recorded_and_left_out(tmp_p
                                               "cadence margins of their targets), region covered 0.0 %")
 
 
+def _eq15_by_hand(gait, target, d_steady=0.1):
+    # eq. 15 with the affine body's d_steady: speed tier (0.02 m/s), cadence tier (2 steps/min), else c3
+    v, v_tar = gait[0] * gait[1] / 60, target[0] * target[1] / 60
+    if abs(v - v_tar) > 0.02:
+        return 500 + abs(v - v_tar)
+    if abs(gait[0] - target[0]) > 2:
+        return 250 + abs(gait[0] - target[0])
+    return 125 + d_steady
+
+
+def test_given_targets_and_the_best_warm_start(tmp_path):
+    _setup(tmp_path)
+    targets = [(104.0, 0.70), (112.0, 0.66)]
+    camp = _campaign(tmp_path, "--warm-start", "best", *[a for c, s in targets for a in ("--target", f"{c},{s}")])
+    assert [tuple(t) for t in camp.targets] == targets and camp.state["settings"]["warm_start"] == "best"
+    pool = camp.pool()
+    lb.run(camp, lb.Evaluators(workers=1), max_targets=1, log=lambda *_: None)
+    r = camp.records[0]
+    w = r["warm_start"]
+    # the candidates: both recombinations, then the five nearest points' own sets
+    assert w["method"] == "best" and [c["method"] for c in w["candidates"][:2]] == ["original", "simplex"]
+    rows, _ = pool.nearest(*r["target"], k=5)
+    assert [c["rows"] for c in w["candidates"][2:]] == [[int(x)] for x in rows]
+    # on an affine body both recombinations hit the target (c3 + d_steady); a point's own set costs
+    # what its gait costs by eq. 15 worked by hand
+    assert [c["cost"] for c in w["candidates"][:2]] == [pytest.approx(125.1)] * 2
+    for c in w["candidates"][2:]:
+        assert c["cost"] == pytest.approx(_eq15_by_hand(pool.gait[c["rows"][0]], r["target"]))
+    assert w["chosen"] == 0      # the first of equal costs
+    # the evaluations count the candidates too (the CMA stopped at its first generation of 4)
+    assert r["evaluations"] == 4 + len(w["candidates"])
+    # resumed, the campaign keeps its settings and the given targets
+    again = _campaign(tmp_path, "--resume", "--warm-start", "best",
+                      *[a for c, s in targets for a in ("--target", f"{c},{s}")])
+    lb.run(again, lb.Evaluators(workers=1), log=lambda *_: None)
+    assert [x["target"] for x in again.records] == [list(t) for t in targets]
+    with pytest.raises(lb.CampaignInputError, match="warm_start: 'best' there, 'recombination' now"):
+        _campaign(tmp_path, "--resume", *[a for c, s in targets for a in ("--target", f"{c},{s}")])
+
+
+def test_a_campaign_from_before_the_warm_start_and_target_settings_resumes(tmp_path):
+    _setup(tmp_path)
+    _campaign(tmp_path)
+    path = tmp_path / "camp" / lb.STATE
+    st = json.loads(path.read_text())
+    for k in ("warm_start", "targets"):
+        del st["settings"][k]
+    path.write_text(json.dumps(st))
+    assert len(_campaign(tmp_path, "--resume").targets) == 19
+    with pytest.raises(lb.CampaignInputError, match="warm_start: 'recombination' there, 'best' now"):
+        _campaign(tmp_path, "--resume", "--warm-start", "best")
+
+
 # ---------------------------------------------------------------------------------- refusals
 
 
@@ -231,6 +284,10 @@ def test_a_target_whose_candidates_fail_the_check_is_recorded_and_left_out(tmp_p
     (("--budget-evals", "0"), "--budget-evals 0"),
     (("--from", "no_such_set"), "--from"),
     (("--resume",), "is not there"),
+    (("--target", "100"), "--target '100'"),
+    (("--target", "nan,0.7"), "--target 'nan,0.7'"),
+    (("--target", "100,-0.7"), "step_length_m"),
+    (("--target", "100,0.7", "--target", "100,0.70"), "given twice"),
 ])
 def test_bad_input_is_refused_with_the_reason(tmp_path, extra, words):
     _setup(tmp_path)

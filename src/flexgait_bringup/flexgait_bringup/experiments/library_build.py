@@ -3,13 +3,16 @@
     flexgait library build --out DIR [--margin 0.10] [--spacing 5,0.03] [--from SET]
                            [--start-library FILE] [--workers N | --ray [ADDRESS]]
                            [--budget-evals 400] [--seed S] [--resume] [--max-targets N]
+                           [--target C,S ...] [--warm-start recombination|best]
 
 Targets: lattice points (91 + i dc, 0.625 + j ds) inside the MODEL_REFERENCE 7.3 polygon with
-its edges moved outward by ``margin`` (range-normalized units), taken one at a time, the pending
-one nearest to a known point first. Per target: the optimizer of ``flexgait optimize`` (stage
-target, eq. 15), warm-started from the five-nearest recombination of the known points; its result
-must walk 100 s (no fall, at most 45 degrees off +x) or the target counts as failed. Files, resume
-and compute: docs/GAIT_LIBRARY.md, "Building a library".
+its edges moved outward by ``margin`` (range-normalized units), or the given ``--target``s, taken
+one at a time, the pending one nearest to a known point first. Per target: the optimizer of
+``flexgait optimize`` (stage target, eq. 15), warm-started from the five-nearest recombination of
+the known points (the paper's), or with ``--warm-start best`` from the cheapest of that
+recombination, the simplex one and the five nearest points' own sets; its result must walk 100 s
+(no fall, at most 45 degrees off +x) or the target counts as failed. Files, resume and compute:
+docs/GAIT_LIBRARY.md, "Building a library".
 """
 from __future__ import annotations
 
@@ -31,6 +34,7 @@ LIBRARY = "library.csv"
 PROVENANCE = "library.provenance.json"
 FORMAT = "flexgait-library-campaign/1"
 REGIONS = ("normal",)
+WARM_STARTS = ("recombination", "best")
 EVAL_S, CHECK_S, MAX_TURN_DEG = 20.0, 100.0, 45.0
 SMOKE_S = 11.0      # --smoke: evaluations and checks this long (the measures need 10 s)
 
@@ -181,6 +185,51 @@ def warm_start(pool, cadence: float, step_length: float):
     return pool.points[int(rows[0])].parameters, {"method": "nearest", "rows": [int(rows[0])], "why": why}
 
 
+def warm_start_candidates(pool, cadence: float, step_length: float) -> list:
+    """[(ControlParameters, description)] for ``--warm-start best``: :func:`warm_start`'s
+    recombination, the simplex recombination (extrapolating if needed) and the five nearest
+    points' own sets, in that order, each set once. Near the region's edges the recombinations
+    extrapolate from neighbours that lie to one side; a neighbour's own set then often walks
+    where they fall."""
+    from flexgait_supraspinal.control_parameters import ControlParameterError
+    from flexgait_supraspinal.library import MIN_POINTS, N_NEIGHBOURS
+
+    out = [warm_start(pool, cadence, step_length)]
+    if len(pool) >= MIN_POINTS:
+        try:
+            ip = pool.interpolate(cadence, step_length, method="simplex", allow_extrapolation=True)
+            out.append((ip.parameters, {"method": "simplex", "rows": list(ip.neighbour_rows),
+                                        "coefficients": list(ip.coefficients), "extrapolated": ip.extrapolated}))
+        except ControlParameterError:
+            pass
+    rows, _ = pool.nearest(cadence, step_length, k=min(N_NEIGHBOURS, len(pool)))
+    out += [(pool.points[int(r)].parameters, {"method": "nearest", "rows": [int(r)]}) for r in rows]
+    unique, seen = [], set()
+    for control, desc in out:
+        key = control.to_library_vector().tobytes()
+        if key not in seen:
+            seen.add(key)
+            unique.append((control, desc))
+    return unique
+
+
+def best_warm_start(camp, cadence: float, step_length: float, evaluators):
+    """(ControlParameters, description, evaluations): the cheapest by eq. 15 of
+    :func:`warm_start_candidates` (the first of equal costs), each walked once."""
+    cands = warm_start_candidates(camp.pool(), cadence, step_length)
+    jobs = []
+    for control, _ in cands:
+        start = dataclasses.replace(camp.body.base, control=control, provenance={})
+        objective = camp.body.objective(cadence, step_length, start)
+        jobs.append((objective, objective.layout.normalize(start.to_vector())))
+    results = evaluators.evaluate_each(jobs)
+    costs = [float(r.cost) for r in results]
+    best = int(np.argmin(costs))
+    desc = {"method": "best", "chosen": best,
+            "candidates": [{**d, "cost": cst} for (_, d), cst in zip(cands, costs)]}
+    return cands[best][0], desc, len(jobs)
+
+
 # ---------------------------------------------------------------------------------- bodies
 
 
@@ -259,11 +308,18 @@ class Settings:
     check_s: float = CHECK_S
     max_turn_deg: float = MAX_TURN_DEG
     smoke: bool = False
+    warm_start: str = "recombination"
+    targets: tuple | None = None      # explicit targets instead of the lattice
 
     def to_dict(self) -> dict:
         d = dataclasses.asdict(self)
         d["spacing"] = list(self.spacing)
+        d["targets"] = None if self.targets is None else [list(t) for t in self.targets]
         return d
+
+
+# settings added after campaigns were run: what a state without them meant
+SETTINGS_BEFORE = {"warm_start": "recombination", "targets": None}
 
 
 def _digest(data: bytes) -> str:
@@ -298,8 +354,9 @@ class Campaign:
             if st.get("format") != FORMAT:
                 raise CampaignInputError(f"{path}: not a campaign state of this version ({st.get('format')!r})")
             want = settings.to_dict()
-            diff = [f"{k}: {st['settings'].get(k)!r} there, {want[k]!r} now" for k in want
-                    if k not in WHERE_NOT_WHAT and st["settings"].get(k) != want[k]]
+            had = {**SETTINGS_BEFORE, **st["settings"]}
+            diff = [f"{k}: {had.get(k)!r} there, {want[k]!r} now" for k in want
+                    if k not in WHERE_NOT_WHAT and had.get(k) != want[k]]
             if diff:
                 raise CampaignInputError(f"{folder}: --resume with other settings than the campaign's: "
                                          + "; ".join(diff))
@@ -307,7 +364,8 @@ class Campaign:
         else:
             if resume:
                 raise CampaignInputError(f"--resume: {path} is not there (no campaign to continue in {folder})")
-            targets = lattice_targets(settings.margin, tuple(settings.spacing), settings.region)
+            targets = (list(settings.targets) if settings.targets is not None else
+                       lattice_targets(settings.margin, tuple(settings.spacing), settings.region))
             if not targets:
                 raise CampaignInputError(f"--spacing {settings.spacing[0]},{settings.spacing[1]}: no lattice "
                                          f"point lies in the region")
@@ -441,7 +499,13 @@ def run_target(camp: Campaign, k: int, evaluators, *, log=print, verbose: bool =
 
     st_set = camp.settings
     c, s = camp.targets[k]
-    control, warm = warm_start(camp.pool(), c, s)
+    t_warm = time.perf_counter()
+    if st_set.warm_start == "best":
+        # deterministic, so a resumed target chooses again the same start
+        control, warm, n_warm = best_warm_start(camp, c, s, evaluators)
+    else:
+        (control, warm), n_warm = warm_start(camp.pool(), c, s), 0
+    t_warm = time.perf_counter() - t_warm
     start = dataclasses.replace(camp.body.base, control=control, provenance={})
     objective = camp.body.objective(c, s, start)
     ckpt = camp.folder / CHECKPOINT
@@ -494,7 +558,7 @@ def run_target(camp: Campaign, k: int, evaluators, *, log=print, verbose: bool =
         cores = getattr(evaluators.shared, "workers", None) or evaluators.workers or 1
     from ..optimize.costs import C2
 
-    rec = {"index": k, "target": [c, s], "cma_seed": seed, "warm_start": warm, "evaluations": st.evaluations,
+    rec = {"index": k, "target": [c, s], "cma_seed": seed, "warm_start": warm, "evaluations": st.evaluations + n_warm,
            "generations": len(st.history), "checks": t_checks[1], "rejected_by_check": st.rejected,
            "code_version": _code_version(), "date": datetime.date.today().isoformat(),
            "cores": cores}
@@ -509,7 +573,7 @@ def run_target(camp: Campaign, k: int, evaluators, *, log=print, verbose: bool =
                    speed_m_s=float(r.speed_m_s), control=[float(x) for x in ps.control.to_library_vector()], check=v)
     else:
         rec.update(status="failed", cost=None, within_margins=False, gait=None, control=None, check=None)
-    rec["wall_s"] = st.wall_s + t_checks[0]
+    rec["wall_s"] = st.wall_s + t_checks[0] + t_warm
     rec["core_hours"] = rec["wall_s"] * cores / 3600.0
     return rec
 
@@ -595,6 +659,13 @@ def add_arguments(bp) -> None:
     bp.add_argument("--seed", type=int, default=1, help="campaign: seed (default 1)")
     bp.add_argument("--resume", action="store_true", help="campaign: continue the campaign in --out")
     bp.add_argument("--max-targets", type=int, default=None, help="campaign: stop after this many targets")
+    bp.add_argument("--target", action="append", default=None, metavar="C,S", dest="targets",
+                    help="campaign: a target gait (steps/min, m) instead of the lattice, e.g. to fill a hole "
+                         "(repeatable)")
+    bp.add_argument("--warm-start", choices=WARM_STARTS, default="recombination",
+                    help="campaign: recombination (the paper's: the five nearest known points), or best: the "
+                         "cheapest by eq. 15 of both recombinations and the five nearest points' own sets "
+                         "(near the region's edges, where the recombinations extrapolate)")
     bp.add_argument("--verbose", action="store_true", help="campaign: one line per CMA generation and check too")
     bp.add_argument("--smoke", action="store_true",
                     help=f"campaign, test only: {SMOKE_S:g} s evaluations and {SMOKE_S:g} s checks instead of 20 "
@@ -611,6 +682,23 @@ def _parse_spacing(text: str) -> tuple[float, float]:
     return dc, ds
 
 
+def _parse_targets(texts) -> tuple | None:
+    from flexgait_supraspinal.library import check_target
+
+    if texts is None:
+        return None
+    out = []
+    for text in texts:
+        try:
+            c, s = (float(x) for x in str(text).split(","))
+            out.append(tuple(check_target(c, s)))
+        except ValueError as e:
+            raise CampaignInputError(f"--target {text!r}: allowed C,S, a cadence and a step length ({e})") from None
+    if len(set(out)) != len(out):
+        raise CampaignInputError("--target: a target is given twice")
+    return tuple(out)
+
+
 def prepare(args, command: str, body_factory=WalkBody) -> Campaign:
     """Check the arguments, load the body and the start library, open (or resume) the campaign."""
     from flexgait_supraspinal.library import LibraryFileError, load_library
@@ -620,6 +708,7 @@ def prepare(args, command: str, body_factory=WalkBody) -> Campaign:
 
     check_margin(args.margin)
     spacing = _parse_spacing(args.spacing)
+    targets = _parse_targets(getattr(args, "targets", None))
     if args.region not in REGIONS:
         raise CampaignInputError(f"--region {args.region!r}: allowed {', '.join(REGIONS)}")
     for name, v, lo in (("--budget-evals", args.budget_evals, 1), ("--popsize", args.popsize, 2),
@@ -648,7 +737,8 @@ def prepare(args, command: str, body_factory=WalkBody) -> Campaign:
                         start_library=str(pathlib.Path(lib_path).resolve()),
                         start_library_digest=_digest(pathlib.Path(lib_path).read_bytes()),
                         budget_evals=args.budget_evals, popsize=args.popsize, sigma=float(args.sigma), seed=args.seed,
-                        target_cost=float(args.target_cost), eval_s=eval_s, check_s=check_s, smoke=bool(args.smoke))
+                        target_cost=float(args.target_cost), eval_s=eval_s, check_s=check_s, smoke=bool(args.smoke),
+                        warm_start=getattr(args, "warm_start", "recombination"), targets=targets)
     folder = pathlib.Path(args.out)
     if folder.suffix.lower() in (".csv", ".yaml", ".yml"):
         raise CampaignInputError(f"--out {folder}: a campaign writes a folder (its library is DIR/{LIBRARY}); "
@@ -715,6 +805,19 @@ class Evaluators:
         if not ray_address:
             n = workers or usable_cpus()
             self.shared = SerialBackend(None) if n == 1 else LocalPoolBackend(None, n)
+
+    def evaluate_each(self, jobs) -> list:
+        """[objective(z) for (objective, z) in jobs], in parallel where the backend allows."""
+        if self.shared is not None:
+            return self.shared.run(_evaluate, list(jobs))
+        out = []
+        for objective, z in jobs:
+            backend = self.open(objective)
+            try:
+                out += backend.map([z])
+            finally:
+                self.done(backend)
+        return out
 
     def open(self, objective):
         if self.shared is not None:
