@@ -259,6 +259,22 @@ def test_given_targets_and_the_best_warm_start(tmp_path):
         _campaign(tmp_path, "--resume", *[a for c, s in targets for a in ("--target", f"{c},{s}")])
 
 
+def test_a_target_that_ends_at_a_known_points_own_set_adds_no_row(tmp_path):
+    from flexgait_supraspinal.library import load_library
+
+    _setup(tmp_path)
+    known = load_library(tmp_path / "start.csv")
+    c, s = (float(x) for x in known.gait[2])
+    # at a known gait the recombination is that point's own set (its weights are all 0), the
+    # affine body walks it at cost c3 + d_steady and no candidate can cost less
+    camp = _campaign(tmp_path, "--target", f"{c!r},{s!r}", "--target", "104,0.70")
+    lb.run(camp, lb.Evaluators(workers=1), max_targets=1, log=lambda *_: None)
+    r = camp.records[0]
+    assert r["target"] == [c, s] and r["status"] == "failed" and r["control"] is None
+    assert r["why"].startswith("its best candidate is known point 2's own set")
+    assert not (tmp_path / "camp" / lb.LIBRARY).exists()
+
+
 def test_a_campaign_from_before_the_warm_start_and_target_settings_resumes(tmp_path):
     _setup(tmp_path)
     _campaign(tmp_path)

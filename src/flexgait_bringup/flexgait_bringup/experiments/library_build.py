@@ -429,8 +429,10 @@ class Campaign:
         d = np.sqrt(((tn[:, None, :] - pool.gait_normalized[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
         return pending[int(np.argmin(d))]
 
-    def covered(self) -> float:
+    def covered(self, with_start: bool = False) -> float:
         g = [r["gait"] for r in self.accepted()]
+        if with_start and self.start_pool is not None:
+            g = [list(x) for x in self.start_pool.gait] + g
         return covered_fraction(g, self.settings.margin, self.settings.region)
 
     def write_library(self) -> pathlib.Path | None:
@@ -458,8 +460,10 @@ class Campaign:
                 "projected_core_hours_all_targets": per_target * n_t if recs else float("nan"),
                 "evaluations_per_s": evals / wall if wall > 0 else float("nan"),
                 "covered_fraction": self.covered(),
+                "covered_fraction_with_start_library": self.covered(with_start=True),
                 "definitions": "core-hours = wall time x worker processes; covered = fraction of the region's area "
-                               "inside the convex hull of the accepted points' measured gaits; projected = core-hours "
+                               "inside the convex hull of the accepted points' measured gaits (with_start_library: "
+                               "and the start library's); projected = core-hours "
                                "per finished target x all targets"}
 
     def write_provenance(self) -> None:
@@ -562,7 +566,21 @@ def run_target(camp: Campaign, k: int, evaluators, *, log=print, verbose: bool =
            "generations": len(st.history), "checks": t_checks[1], "rejected_by_check": st.rejected,
            "code_version": _code_version(), "date": datetime.date.today().isoformat(),
            "cores": cores}
+    known = None
     if st.best_z is not None:
+        vec = objective.parameter_set(st.best_z).control.to_library_vector()
+        pool = camp.pool()
+        # equal but for the rounding of the search's normalization round trip
+        known = next((i for i, pt in enumerate(pool.points)
+                      if np.allclose(pt.parameters.to_library_vector(), vec, rtol=0.0, atol=1e-9)), None)
+    if known is not None:
+        # the search never beat its start, a known point's own set: a second row of one set adds
+        # no gait to the library (and merging would refuse it)
+        g = pool.points[known]
+        rec.update(status="failed", cost=float(st.best_result.cost), within_margins=False, gait=None, control=None,
+                   check=None, why=f"its best candidate is known point {known}'s own set "
+                                   f"({g.cadence_steps_per_min:.1f} steps/min, {g.step_length_m:.3f} m)")
+    elif st.best_z is not None:
         v = checks.get(st.best_z.tobytes())
         if v is None:      # checked in an interrupted session: deterministic, so walk it again
             v = camp.body.check(objective, st.best_z)
@@ -585,11 +603,12 @@ def progress_line(camp: Campaign, rec: dict) -> str:
         what = (f"accepted at {rec['gait'][0]:.1f} steps/min {rec['gait'][1]:.3f} m (cost {rec['cost']:.2f}, "
                 f"{rec['check']['verdict']})")
     else:
-        what = "failed (no candidate walked the check)"
+        what = f"failed ({rec.get('why', 'no candidate walked the check')})"
     left = (comp["targets"] - comp["done"]) * comp["wall_s"] / max(comp["done"], 1)
     return (f"[{comp['done']:3d}/{comp['targets']}] target {c:g} steps/min {s:g} m: {what}; {rec['evaluations']} "
             f"evaluations, {rec['wall_s']:.0f} s | accepted {comp['accepted']}, region covered "
-            f"{100 * comp['covered_fraction']:.1f} %, {comp['evaluations_per_s']:.2f} evaluations/s, "
+            f"{100 * comp['covered_fraction']:.1f} % ({100 * comp['covered_fraction_with_start_library']:.1f} % with "
+            f"the start library), {comp['evaluations_per_s']:.2f} evaluations/s, "
             f"left ~{_fmt_h(left)}")
 
 
