@@ -392,9 +392,19 @@ class GaitLibrary:
         lam = np.einsum("kij,kj->ki", tri.transform[:, :2], t - tri.transform[:, 2])
         bary = np.hstack([lam, 1.0 - lam.sum(axis=1, keepdims=True)])
         k = int(np.argmax(bary.min(axis=1)))
-        d = np.sqrt(((self.gait_normalized[tri.simplices[k]] - t) ** 2).sum(axis=1))
+        # the weights again from the triangle's own three points (Cramer's rule, rows ascending):
+        # qhull's transforms carry rounding of the whole point set, so a point added far away
+        # would change the last bits of every target's set, and a walk is chaotic in them
+        tri_rows = np.sort(tri.simplices[k])
+        p0, p1, p2 = self.gait_normalized[tri_rows]
+        a, b, r = p1 - p0, p2 - p0, t - p0
+        det = a[0] * b[1] - a[1] * b[0]
+        w1 = (r[0] * b[1] - r[1] * b[0]) / det
+        w2 = (a[0] * r[1] - a[1] * r[0]) / det
+        w_tri = np.array([1.0 - w1 - w2, w1, w2])
+        d = np.sqrt(((self.gait_normalized[tri_rows] - t) ** 2).sum(axis=1))
         order = np.argsort(d, kind="stable")
-        rows, w, dist = tri.simplices[k][order], bary[k][order], d[order]
+        rows, w, dist = tri_rows[order], w_tri[order], d[order]
         # a column-wise sum, so that identical columns (the two ankle entries) stay identical
         vec = (self.parameter_matrix[rows] * w[:, None]).sum(axis=0)
         pred = (self.gait[rows] * w[:, None]).sum(axis=0)

@@ -464,6 +464,22 @@ def test_simplex_extrapolates_from_the_least_extrapolating_triangle(lib):
         assert min(r.coefficients) == pytest.approx(best, abs=1e-9)
 
 
+def test_simplex_sets_do_not_change_when_a_point_is_added_outside_their_triangle(lib):
+    # A point added beyond the cover changes the triangles near it and no other: a target in a
+    # triangle both triangulations share gets the same set bit for bit (a walk is chaotic in the
+    # last bits, so a grown library must not move the gaits it already had).
+    p = lib.points[0]
+    grown = library_from_points(list(lib.points) + [BasisPoint(p.parameters, 75.0, 1.10, "test")])
+    same = 0
+    for c, s in _inside_targets(lib, 100, seed=5):
+        a = lib.interpolate(c, s, method="simplex")
+        b = grown.interpolate(c, s, method="simplex")
+        if sorted(a.neighbour_rows) == sorted(b.neighbour_rows):
+            same += 1
+            assert a.coefficients == b.coefficients and a.parameters == b.parameters
+    assert same >= 80     # the new point is far from most of the cover
+
+
 def test_simplex_refuses_a_library_whose_points_span_no_triangle():
     p = load_library().points[0]
     line = [BasisPoint(p.parameters, 100.0 + k, 0.7 + 0.01 * k, "test") for k in range(4)]
