@@ -19,8 +19,22 @@ def test_the_coarse_lattice_is_the_papers_19_points_inside_the_widened_region():
     # the paper's names by count: 19 is the coarse lattice; 340 the fine one (329 here, no evenly
     # spaced lattice under the paper's rule has 340)
     assert targets("19") == pts and len(targets("340")) == 329
-    with pytest.raises(GeneralizationInputError, match="allowed coarse, fine"):
+    with pytest.raises(GeneralizationInputError, match="allowed coarse, fine, basis"):
         targets("100")
+
+
+def test_the_basis_grid_is_the_librarys_points_each_given_its_own_set():
+    from flexgait_supraspinal.library import load_library
+
+    lib = load_library()
+    pts = targets("basis", lib)
+    assert len(pts) == len(lib) == 98 and pts[5] == (lib.points[5].cadence_steps_per_min, lib.points[5].step_length_m)
+    # at its own point a basis set is returned unchanged by both methods (weights all 0, or one 1)
+    for k in (0, 5, 97):
+        for method in ("original", "simplex"):
+            assert lib.interpolate(*pts[k], method=method).parameters == lib.points[k].parameters
+    with pytest.raises(GeneralizationInputError, match="name the library"):
+        targets("basis")
 
 
 def test_success_and_errors_are_counted_as_the_paper_does():

@@ -1,6 +1,6 @@
 """Generalization: walk gaits no optimization learned, interpolated from a library (paper 3.3, figs. 3-4).
 
-    flexgait experiment generalization --grid coarse|fine --library original [--duration 20]
+    flexgait experiment generalization --grid coarse|fine|basis --library original [--duration 20]
                                        [--method original|simplex] [--switch-from SET [--switch-at T]]
                                        [--out DIR] [--workers N]
 
@@ -9,6 +9,8 @@ interval widths (cadence 91-135 steps/min, step length 0.625-0.925 m, speed 1.10
 points inside all three widened intervals. ``coarse``: 5 x 5 over the widened cadence and step
 length ranges, 19 points inside, the paper's 19. ``fine``: 20 x 20, 329 inside; the paper's 340
 comes from a lattice it does not describe, and no evenly spaced lattice under this rule gives 340.
+``basis``: the library's own gait points (where both methods give a basis point its own set), to
+tell a basis set that falls when switched into from one that falls from rest.
 Each target's control parameters are the library's five-nearest-neighbour combination (the
 original's ``LinearCombinationsNN``, library method ``original``, extrapolating where the target
 lies outside the library's points; ``--method simplex``: barycentric weights on the triangle of
@@ -30,13 +32,14 @@ import numpy as np
 from . import METHOD_HELP, check_method, interpolated, library_and_duration, method_suffix, output_folder, report, run_jobs, run_settings, write_summary, write_table
 from .transfer import LIBRARY_HELP
 
-GRIDS = {"coarse": 5, "fine": 20}
+GRIDS = {"coarse": 5, "fine": 20, "basis": None}
 # the paper's names of the two grids, by their number of targets
 GRID_ALIASES = {"19": "coarse", "340": "fine"}
 MARGIN = 0.10
 COLUMNS = ("target", "cadence_target", "step_length_target", "fell", "fall_time_s", "cadence_steps_per_min",
            "step_length_m", "error_cadence", "error_step_length_m", "refused")
-PAPER = {"coarse": "12 of 19 stable", "fine": "179 of 340 stable; errors 0.0297 +- 0.0520 m and 0.96 +- 1.76 steps/min"}
+PAPER = {"coarse": "12 of 19 stable", "fine": "179 of 340 stable; errors 0.0297 +- 0.0520 m and 0.96 +- 1.76 steps/min",
+         "basis": "each basis set walks 100 s from rest (its acceptance)"}
 
 
 class GeneralizationInputError(ValueError):
@@ -52,11 +55,16 @@ def grid_name(grid: str) -> str:
     return grid
 
 
-def targets(grid: str) -> list[tuple[float, float]]:
-    """The lattice's (cadence [steps/min], step length [m]) points inside the widened region."""
+def targets(grid: str, library=None) -> list[tuple[float, float]]:
+    """The lattice's (cadence [steps/min], step length [m]) points inside the widened region; for
+    ``basis`` the gait points of ``library`` (a GaitLibrary) in its row order."""
     from flexgait_supraspinal.gait_region import HUMAN_CADENCE_STEPS_PER_MIN, HUMAN_SPEED_M_S, HUMAN_STEP_LENGTH_M
 
     grid = grid_name(grid)
+    if grid == "basis":
+        if library is None:
+            raise GeneralizationInputError("--grid basis: the targets are a library's points; name the library")
+        return [(float(c), float(s)) for c, s in library.gait]
     n = GRIDS[grid]
     (c0, c1), (s0, s1), (v0, v1) = HUMAN_CADENCE_STEPS_PER_MIN, HUMAN_STEP_LENGTH_M, HUMAN_SPEED_M_S
     dc, ds, dv = MARGIN * (c1 - c0), MARGIN * (s1 - s0), MARGIN * (v1 - v0)
@@ -117,7 +125,7 @@ def run(library: str, grid: str, duration_s: float, out: str | None, workers: in
     method = check_method(method, GeneralizationInputError)
     switch = _check_switch(switch_from, switch_at_s, duration_s)
     grid = grid_name(grid)
-    pts = targets(grid)
+    pts = targets(grid, lib)
     t0 = time.monotonic()
     jobs = [(k + 1, p, lib, duration_s, method, switch) for k, p in enumerate(pts)]
     label = name + method_suffix(method) + (f"-from-{switch[0]}" if switch else "")
@@ -181,8 +189,9 @@ def _plot(results: list[dict], path: pathlib.Path, title: str) -> None:
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--grid", default="coarse", help=f"{' or '.join(GRIDS)}, or the paper's 19 or 340 for them (default coarse, the paper's 19 "
-                        f"targets; fine has 329, see the module docstring)")
+    p.add_argument("--grid", default="coarse", help=f"{' or '.join(GRIDS)}, or the paper's 19 or 340 for the first two (default "
+                        f"coarse, the paper's 19 targets; fine has 329; basis: the library's own points; see the module "
+                        f"docstring)")
     p.add_argument("--library", default="original", help=LIBRARY_HELP)
     p.add_argument("--duration", type=float, default=20.0, help="seconds a walk must last to count as stable")
     p.add_argument("--method", default="original", help=METHOD_HELP)
