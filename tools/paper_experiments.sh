@@ -8,7 +8,9 @@
 # OUT (default out/experiments) gets one folder per run and report.md. Each run is deterministic;
 # a run whose summary.json exists is skipped, so an interrupted script resumes where it stopped.
 # Besides the paper's: "generalization-switch-*", each fine-grid target reached by a live switch
-# from the shipped self_selected set at 10 s (25 s walks), as a gait command reaches it.
+# from the shipped self_selected set at 10 s (25 s walks), as a gait command reaches it; and
+# "generalization-*basis-*", the library's own points as targets, from rest and by that switch
+# (both methods give a basis point its own set, so one method).
 set -euo pipefail
 OUT=${1:-out/experiments}
 WORKERS=${2:-2}
@@ -22,6 +24,9 @@ run() {   # run FOLDER ARGS...: one experiment into OUT/FOLDER unless it is done
 run transfer-original transfer --library original --duration 20 --workers "$WORKERS"
 for lib in original own; do
   run "pca-$lib" pca --library "$lib"
+  run "generalization-basis-$lib" generalization --grid basis --library "$lib" --workers "$WORKERS"
+  run "generalization-switch-basis-$lib" generalization --grid basis --library "$lib" --workers "$WORKERS" \
+      --duration 25 --switch-from self_selected --switch-at 10
   for method in original simplex; do
     sfx=""; [[ $method == original ]] || sfx="-$method"
     m=(--library "$lib" --method "$method" --workers "$WORKERS")
