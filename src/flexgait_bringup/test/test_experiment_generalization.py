@@ -88,3 +88,20 @@ def test_switch_from_walks_the_set_then_switches_and_refuses_a_switch_outside_th
     rows = list(csv.DictReader((tmp_path / "generalization.csv").open()))
     assert len(rows) == 19
     assert all(r["fall_time_s"] == "" or float(r["fall_time_s"]) > 0.5 for r in rows)
+
+
+def test_a_campaign_points_error_is_zero_because_label_and_error_use_one_measure():
+    # A campaign labels its point with the original's measures of the 20 s eq. 15 walk from rest;
+    # the experiment walks the same set from rest and measures it the same way, so the error at
+    # that point is exactly zero (the per-step means, another measure, differ).
+    from flexgait_bringup.experiments.generalization import _walk
+    from flexgait_supraspinal.library import GaitLibrary
+
+    from flexgait_bringup.verbs.walk import default_parameter_set
+    from flexgait_bringup.parameter_set import ParameterSet
+
+    lib = GaitLibrary.load(ParameterSet.load(default_parameter_set()).library)
+    k = next(i for i, p in enumerate(lib.points) if p.source.startswith("campaign:"))
+    r = _walk((k + 1, targets("basis", lib)[k], lib, 20.0, "simplex", None))
+    assert r["fell"] is False and r["error_cadence"] == 0.0 and r["error_step_length_m"] == 0.0
+    assert r["per_step_cadence_steps_per_min"] is not None

@@ -16,7 +16,10 @@ original's ``LinearCombinationsNN``, library method ``original``, extrapolating 
 lies outside the library's points; ``--method simplex``: barycentric weights on the triangle of
 basis points that holds it), walked from rest with the reference spinal parameters and
 gains, in-process. Success: ``duration_s`` without a fall (the paper: 20 s). The error is realized
-minus target gait over the last 10 s, for the walks that succeed.
+minus target gait for the walks that succeed, realized by the original's measures (10 s moving
+averages at the walk's end, cadence = 60 v / s, MODEL_REFERENCE 6.1), the measures the
+libraries' gaits are labelled with; the per-step means over the last 10 s (60 / mean step time,
+heel-to-heel step length at each heel strike) are in the table too.
 ``--switch-from SET --switch-at T``: each target is reached by a live switch instead, from the
 walk of SET at T s (SET's initial speed kept), the way a gait command reaches it.
 """
@@ -37,7 +40,8 @@ GRIDS = {"coarse": 5, "fine": 20, "basis": None}
 GRID_ALIASES = {"19": "coarse", "340": "fine"}
 MARGIN = 0.10
 COLUMNS = ("target", "cadence_target", "step_length_target", "fell", "fall_time_s", "cadence_steps_per_min",
-           "step_length_m", "error_cadence", "error_step_length_m", "refused")
+           "step_length_m", "error_cadence", "error_step_length_m", "refused", "per_step_cadence_steps_per_min",
+           "per_step_step_length_m")
 PAPER = {"coarse": "12 of 19 stable", "fine": "179 of 340 stable; errors 0.0297 +- 0.0520 m and 0.96 +- 1.76 steps/min",
          "basis": "each basis set walks 100 s from rest (its acceptance)"}
 
@@ -87,7 +91,8 @@ def _walk(job) -> dict:
     k, (c, s), library, duration_s, method, switch = job
     out = {"target": k, "cadence_target": c, "step_length_target": s, "fell": None, "fall_time_s": None,
            "cadence_steps_per_min": None, "step_length_m": None, "error_cadence": None,
-           "error_step_length_m": None, "refused": ""}
+           "error_step_length_m": None, "refused": "", "per_step_cadence_steps_per_min": None,
+           "per_step_step_length_m": None}
     # a live switch keeps the running set's initial speed (v_init acts only at t = 0)
     v0 = switch[2].control.initial_speed_m_s if switch else None
     control, out["refused"] = interpolated(library, c, s, method, allow_extrapolation=True, initial_speed_m_s=v0)
@@ -100,9 +105,12 @@ def _walk(job) -> dict:
 
         res = InProcessRunner(switch[2]).run(duration_s, [ScheduledCommand.explicit(switch[1], control, "target")])
     sm = res.summary()
+    om = sm["original_measures"]
     fin = lambda x: float(x) if x is not None and math.isfinite(x) else None  # noqa: E731
     out.update(fell=bool(res.fell), fall_time_s=float(res.fall_time_s) if res.fell else None,
-               cadence_steps_per_min=fin(sm["cadence_steps_per_min"]), step_length_m=fin(sm["step_length_m"]))
+               cadence_steps_per_min=fin(om["cadence_steps_per_min"]), step_length_m=fin(om["mean_step_length_m"]),
+               per_step_cadence_steps_per_min=fin(sm["cadence_steps_per_min"]),
+               per_step_step_length_m=fin(sm["step_length_m"]))
     if not res.fell and out["cadence_steps_per_min"] is not None and out["step_length_m"] is not None:
         out["error_cadence"] = out["cadence_steps_per_min"] - c
         out["error_step_length_m"] = out["step_length_m"] - s
