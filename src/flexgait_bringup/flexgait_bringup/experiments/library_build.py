@@ -566,13 +566,8 @@ def run_target(camp: Campaign, k: int, evaluators, *, log=print, verbose: bool =
            "generations": len(st.history), "checks": t_checks[1], "rejected_by_check": st.rejected,
            "code_version": _code_version(), "date": datetime.date.today().isoformat(),
            "cores": cores}
-    known = None
-    if st.best_z is not None:
-        vec = objective.parameter_set(st.best_z).control.to_library_vector()
-        pool = camp.pool()
-        # equal but for the rounding of the search's normalization round trip
-        known = next((i for i, pt in enumerate(pool.points)
-                      if np.allclose(pt.parameters.to_library_vector(), vec, rtol=0.0, atol=1e-9)), None)
+    pool = camp.pool()
+    known = None if st.best_z is None else _known_row(pool, objective.parameter_set(st.best_z).control)
     if known is not None:
         # the search never beat its start, a known point's own set: a second row of one set adds
         # no gait to the library (and merging would refuse it)
@@ -594,6 +589,15 @@ def run_target(camp: Campaign, k: int, evaluators, *, log=print, verbose: bool =
     rec["wall_s"] = st.wall_s + t_checks[0] + t_warm
     rec["core_hours"] = rec["wall_s"] * cores / 3600.0
     return rec
+
+
+def _known_row(pool, control) -> int | None:
+    """The first row of ``pool`` whose set is ``control``, equal but for the rounding of the
+    search's normalization round trip (1e-9 per parameter); None if there is none."""
+    if len(pool) == 0:
+        return None
+    rows = np.flatnonzero(np.all(np.abs(pool.parameter_matrix - control.to_library_vector()) <= 1e-9, axis=1))
+    return int(rows[0]) if len(rows) else None
 
 
 def progress_line(camp: Campaign, rec: dict) -> str:
