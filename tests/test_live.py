@@ -64,7 +64,8 @@ def test_a_websocket_client_watches_the_walk_in_sim_time_and_steers_it(tmp_path)
         for ch, data in hostile:
             c.publish(ch, data)
         answers = lambda: [m for _, m in c.json_messages("/live/answer")]  # noqa: E731
-        c.pump(5, until=lambda: len(answers()) >= 6)
+        # the bridge's status messages travel apart from its answers: wait for both
+        c.pump(5, until=lambda: len(answers()) >= 6 and any("refused" in s["message"] for s in c.statuses))
         refused = answers()
         assert [a["field"] for a in refused] == ["channel", "message", "message", "exec", "message", "channel"], refused
         assert all(a["source"] == "bridge" and not a["accepted"] and a["reason"] for a in refused)
