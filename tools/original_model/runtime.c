@@ -126,6 +126,21 @@ int om_step(double h) {
   if (rtS->error) return 1;
   return rtS->stop_requested ? 2 : 0;
 }
+/* for a variable-step solver (variable_step.py): a major step at time t in state x (outputs,
+   then the discrete updates, as om_step does before it integrates), and the derivatives at
+   (t, x) in a minor step; codes as om_step. The update may reset continuous states (the
+   integrators' resets): om_major writes the state it leaves back into x */
+int om_major(double t, double *x) {
+  memcpy(&rtX, x, sizeof(X)); t_now = t;
+  set_time(t, 1); rtS->dx = k1; MdlOutputs(0); rtS->t_last_output = t; MdlUpdate(0);
+  memcpy(x, &rtX, sizeof(X));
+  if (rtS->error) return 1;
+  return rtS->stop_requested ? 2 : 0;
+}
+int om_derivs(double t, const double *x, double *dx) {
+  memcpy(xt, x, sizeof(X)); derivatives_at(t, xt, dx);
+  return rtS->error ? 1 : 0;
+}
 /* block outputs at the current state (a minor-step evaluation: after om_step they hold the
    last RK4 stage's) */
 void om_refresh(void) { memcpy(xt, &rtX, sizeof(X)); derivatives_at(t_now, xt, k4); memcpy(&rtX, xt, sizeof(X)); }

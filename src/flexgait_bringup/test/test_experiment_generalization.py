@@ -105,3 +105,24 @@ def test_a_campaign_points_error_is_zero_because_label_and_error_use_one_measure
     r = _walk((k + 1, targets("basis", lib)[k], lib, 20.0, "simplex", None))
     assert r["fell"] is False and r["error_cadence"] == 0.0 and r["error_step_length_m"] == 0.0
     assert r["per_step_cadence_steps_per_min"] is not None
+
+
+def test_write_library_keeps_the_basis_points_that_walked_as_they_were(tmp_path):
+    # the bookkeeping of --write-library: rows 2 and 4 of five fell (results as the walks give
+    # them, in row order), so rows 1, 3, 5 are written, their sets and labels bit for bit, the
+    # check in their notes; a grid other than basis is refused before anything walks
+    from flexgait_bringup.experiments.generalization import GeneralizationInputError, _write_walking, run
+    from flexgait_supraspinal.library import GaitLibrary, library_from_points, load_library
+
+    lib = library_from_points(load_library().points[:5])
+    results = [{"fell": f} for f in (False, True, False, True, False)]
+    path = _write_walking(lib, results, str(tmp_path / "kept.csv"), 25.0, ("self_selected", 10.0, None))
+    kept = GaitLibrary.load(path)
+    assert [p.parameters for p in kept.points] == [lib.points[k].parameters for k in (0, 2, 4)]
+    assert (kept.gait == lib.gait[[0, 2, 4]]).all()
+    assert all("kept: walks 25 s with a live switch into it at 10 s from self_selected" in p.notes for p in kept.points)
+    with pytest.raises(GeneralizationInputError, match="fewer than the 3"):
+        _write_walking(lib, [{"fell": True}] * 4 + [{"fell": False}], str(tmp_path / "few.csv"), 20.0, None)
+    with pytest.raises(GeneralizationInputError, match="--grid basis only"):
+        run("original", "coarse", 0.5, str(tmp_path / "out"), 1, write_library=str(tmp_path / "x.csv"))
+    assert not (tmp_path / "out").exists()

@@ -18,6 +18,24 @@ def test_start_points_are_the_three_nearest_the_median_speed():
     assert len(set(rows)) == 3 and max(dist[rows]) <= np.sort(dist)[2] + 1e-12
 
 
+def test_start_points_that_fall_without_a_switch_are_passed_over(monkeypatch):
+    # the bookkeeping of the check (the walks are stubbed: which rows fall is the stub's): of the
+    # rows nearest the median speed, nearest first, the first three that stand are the starts, and
+    # those passed over are reported with their fall times; fewer than three is refused
+    from flexgait_bringup.experiments import random_transitions as rt
+
+    lib = load_library()
+    order = start_rows(lib, None)
+    falls = {order[0]: 3.5, order[2]: 40.0}
+    monkeypatch.setattr(rt, "_stands", lambda job: (job[1], falls.get(job[1])))
+    chosen, skipped = rt.walking_start_rows(lib, 120.0, workers=1)
+    assert chosen == [order[1], order[3], order[4]]
+    assert skipped == [(order[0], 3.5), (order[2], 40.0)]
+    monkeypatch.setattr(rt, "_stands", lambda job: (job[1], 1.0 if job[1] not in order[:2] else None))
+    with pytest.raises(RandomTransitionsInputError, match="fewer than three basis points walk 120 s"):
+        rt.walking_start_rows(lib, 120.0, workers=1)
+
+
 @pytest.mark.parametrize("interval", [1.0, 10.0])
 def test_each_target_lies_within_the_interval_of_the_previous_and_inside_the_cover(interval):
     lib = load_library()

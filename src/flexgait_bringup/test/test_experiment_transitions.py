@@ -39,10 +39,14 @@ def test_the_summary_counts_falls_per_path_and_the_papers_mean_and_max_errors():
 
 
 class _Steady:
-    """Measures of a walk at 100 steps/min and 0.7 m in every window."""
+    """Measures of a walk at 100 steps/min and 0.7 m by the original's moving averages at every
+    time, and 98 steps/min, 0.71 m per step in every window (the two measures differ on a real walk)."""
+
+    def original_window(self, t):
+        return {"cadence_steps_per_min": 100.0, "mean_step_length_m": 0.7, "mean_speed_m_s": 100.0 * 0.7 / 60}
 
     def window_stats(self, t0, t1):
-        return {"cadence_steps_per_min": 100.0, "step_length_m": 0.7}
+        return {"cadence_steps_per_min": 98.0, "step_length_m": 0.71}
 
 
 def test_a_path_ends_before_a_target_the_interpolation_refuses():
@@ -52,6 +56,10 @@ def test_a_path_ends_before_a_target_the_interpolation_refuses():
     rows = _rows(1, path, 20.0, False, float("nan"), _Steady(), 2, "knee target out of range")
     assert [r["segment"] for r in rows] == [1, 2, 3]
     assert [r["error_cadence"] for r in rows] == [0.0, -5.0, None]
+    assert [r["error_step_length_m"] for r in rows] == [0.0, pytest.approx(-0.02), None]
+    # the per-step means of the segment's last 10 s beside them, not in the errors
+    assert [r["per_step_cadence_steps_per_min"] for r in rows] == [98.0, 98.0, None]
+    assert [r["per_step_step_length_m"] for r in rows] == [0.71, 0.71, None]
     assert rows[2]["refused"] == "knee target out of range" and rows[2]["fell"] is None
     s = summarize(rows)
     assert s["paths_fell"] == [] and s["paths_refused"] == [1] and s["segments_measured"] == 2

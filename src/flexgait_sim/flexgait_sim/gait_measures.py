@@ -145,6 +145,7 @@ class GaitMeasures:
         self.t = 0.0
         self._xy: list[tuple[float, float]] = []     # trunk (x, y) every SAMPLE_PERIOD_S
         self._vh: list[float] = []                   # trunk velocity . heading, every SAMPLE_PERIOD_S
+        self._slh: list[float] = []                  # the held step length, every SAMPLE_PERIOD_S
         self._t_first_sample = None                  # the time of the first sample ever taken
         self._dropped = 0                            # samples dropped from the front of _xy and _vh
         if self.history_s is not None and not (math.isfinite(self.history_s) and self.history_s > 0):
@@ -217,6 +218,7 @@ class GaitMeasures:
         vh = _dot3(velocity, fwd)
         self._v.append(vh)
         self._vh.append(vh)
+        self._slh.append(self._held_sl)
         self._xy.append((float(trunk[0]), float(trunk[1])))
         if self._keep is not None and len(self._vh) >= 2 * self._keep:
             self._drop_old()
@@ -225,6 +227,7 @@ class GaitMeasures:
         # in place (quiet_samples holds references) and in halves, so a sample costs O(1)
         n = len(self._vh) - self._keep
         del self._vh[:n]
+        del self._slh[:n]
         del self._xy[:n]
         self._dropped += n
 
@@ -236,7 +239,7 @@ class GaitMeasures:
         # a tick of the in-process loop): the same operations in the same order, so the same bits
         held = self._held_sl
         hypot = math.hypot
-        sl, v, vhs, xy = self._sl, self._v, self._vh, self._xy
+        sl, v, vhs, slh, xy = self._sl, self._v, self._vh, self._slh, self._xy
         x = self.x
         for hlx, hly, _, hrx, hry, _, x, y, _, v0, v1, v2 in np.asarray(rows, dtype=float).tolist():
             dx = hrx - hlx
@@ -247,6 +250,7 @@ class GaitMeasures:
             sl.append(held)
             v.append(vh)
             vhs.append(vh)
+            slh.append(held)
             xy.append((x, y))
         self.x = x
         if self._keep is not None and len(self._vh) >= 2 * self._keep:
@@ -331,6 +335,47 @@ class GaitMeasures:
     def cadence_steps_per_min(self) -> float:
         s = self.mean_step_length_m
         return 60.0 * self.mean_speed_m_s / s if s > 0 else float("nan")
+
+    def original_window(self, t_to: float) -> dict:
+        """The original's measures as they read at time ``t_to`` (MODEL_REFERENCE 6.1): the means of
+        the held step length and of v . heading over the WINDOW_SAMPLES 10 ms samples up to ``t_to``
+        (the prefill before the run's first sample, as the moving averages have it), cadence =
+        60 mean speed / mean step length. At the last sample these are the end-of-run properties
+        exactly. All nan if the window reaches into history already dropped (``history_s``)."""
+        nan = float("nan")
+        out = {"mean_speed_m_s": nan, "mean_step_length_m": nan, "cadence_steps_per_min": nan}
+        if self._t_first_sample is None or not self._vh:
+            return out
+        # sample i (0 = the first ever) at t_first + i * SAMPLE_PERIOD_S; 1e-9 keeps t_to on the grid
+        i1 = min(len(self._vh) - 1 + self._dropped,
+                 math.floor((t_to - self._t_first_sample) / SAMPLE_PERIOD_S + 1e-9))
+        i0 = i1 - WINDOW_SAMPLES + 1
+        if i1 < 0 or (self._dropped and i0 < self._dropped):
+            return out
+        pad = max(0, -i0)
+        lo, hi = max(i0, 0) - self._dropped, i1 + 1 - self._dropped
+        fill_s = PREFILL_STEP_LENGTH_M if self.prefill else nan
+        fill_v = PREFILL_SPEED_M_S if self.prefill else nan
+        s = float(np.mean([fill_s] * pad + self._slh[lo:hi]))
+        v = float(np.mean([fill_v] * pad + self._vh[lo:hi]))
+        return {"mean_speed_m_s": v, "mean_step_length_m": s,
+                "cadence_steps_per_min": 60.0 * v / s if s > 0 else nan}
+
+    def sample_series(self) -> dict:
+        """The kept 10 ms samples that :meth:`original_window` and the speed windows read (for a run
+        summary that another process turns back into measures with :meth:`restore_samples`)."""
+        return {"t_first_sample_s": self._t_first_sample, "dropped": self._dropped,
+                "held_step_length_m": list(self._slh), "heading_speed_m_s": list(self._vh),
+                "trunk_xy_m": [list(p) for p in self._xy]}
+
+    def restore_samples(self, series: dict) -> None:
+        """The samples of :meth:`sample_series` back."""
+        sl, vh, xy = (list(series[k]) for k in ("held_step_length_m", "heading_speed_m_s", "trunk_xy_m"))
+        if not len(sl) == len(vh) == len(xy):
+            raise ValueError(f"restore_samples: {len(sl)} step-length, {len(vh)} speed and {len(xy)} position "
+                             f"samples; they must be as many")
+        self._t_first_sample, self._dropped = series["t_first_sample_s"], int(series["dropped"])
+        self._slh, self._vh, self._xy = sl, vh, [(float(x), float(y)) for x, y in xy]
 
     @property
     def d_steady(self) -> float:

@@ -217,7 +217,7 @@ class PlantNode(ModelNode):
         t_end = self.next_tick * self.tick_s
         out = {"fell": self.fall_tick is not None, "fall_time_s": None if self.fall_tick is None else self.fall_time_s(),
                "fall_reason": self.plant.fallen, "duration_s": t_end, **m.summary(t_end),
-               "steps": [vars(s) for s in m.steps],
+               "steps": [vars(s) for s in m.steps], "samples": m.sample_series(),
                "stop_reason": getattr(self, "stop_reason", None),
                "wall_s": None if self.wall0 is None else (self.wall_end or time.monotonic()) - self.wall0}
         pathlib.Path(self.summary_path).write_text(json.dumps(out, default=float))

@@ -202,6 +202,7 @@ def test_quiet_samples_equal_the_one_by_one_samples_bit_for_bit():
         return np.asarray(list(x), dtype=float).tobytes()
     assert bits(batch._v) == bits(single._v) and bits(batch._vh) == bits(single._vh)
     assert bits(batch._xy) == bits(single._xy) and bits(batch._sl) == bits(single._sl) and batch.x == single.x
+    assert bits(batch._slh) == bits(single._slh)
     assert all(type(v) is float for v in batch._vh[-5:])
 
 
@@ -222,6 +223,45 @@ def test_a_bounded_history_keeps_memory_flat_and_recent_windows_exact():
     assert math.degrees(kept.max_travel_deviation_rad(2.0)) == pytest.approx(math.degrees(0.3), abs=1e-6)
     # a window reaching back beyond the kept history averages what is left of it
     assert kept.window_stats(0.0, 60.0)["heading_speed_m_s"] == pytest.approx(w_kept.v, abs=1e-12)
+
+
+def test_the_moving_averages_read_back_at_any_time_are_those_a_run_ending_then_reports():
+    # original_window(T) of a 20 s run must be, to the bit, the end-of-run moving averages of the
+    # same walk stopped at T: the same 1001 samples (the 1.0 m / 1.2 m/s prefill in front before
+    # 10 s) averaged in the same order; T off the 10 ms grid reads the last sample before it
+    m = walk(Walker(s=0.7, c=110.0), 20.0)
+    for t_end in (3.0, 9.995, 12.345, 20.0):
+        short = walk(Walker(s=0.7, c=110.0), t_end)
+        got = m.original_window(t_end)
+        assert got == {"mean_speed_m_s": short.mean_speed_m_s, "mean_step_length_m": short.mean_step_length_m,
+                       "cadence_steps_per_min": short.cadence_steps_per_min}
+    # 3 s in, 300 of the 1001 samples are real: the speed is the prefill's and the walker's, weighted
+    w = Walker(s=0.7, c=110.0)
+    n_real = math.floor((3.0 - TICK) / 0.01) + 1          # samples at 1 ms + k 10 ms, up to 3 s: 300
+    assert m.original_window(3.0)["mean_speed_m_s"] == pytest.approx((1001 - n_real) * 1.2 / 1001 + n_real * w.v / 1001,
+                                                                      abs=1e-12)
+    # after 10 s only the walk: its own gait
+    got = m.original_window(15.0)
+    assert got["mean_step_length_m"] == pytest.approx(0.7, abs=1e-9)
+    assert got["cadence_steps_per_min"] == pytest.approx(110.0, abs=1e-6)
+
+
+def test_the_samples_survive_a_json_summary_and_a_bounded_history_refuses_what_it_dropped():
+    import json
+
+    m = walk(Walker(s=0.7, c=110.0), 20.0)
+    back = GaitMeasures(tick_s=TICK)
+    back.restore_samples(json.loads(json.dumps(m.sample_series())))
+    for t in (5.0, 14.2, 20.0):
+        assert back.original_window(t) == m.original_window(t)
+        assert back._sampled_window(t - 4.0, t) == m._sampled_window(t - 4.0, t)
+    kept = walk(Walker(s=0.7, c=110.0), 60.0, history_s=12.0)
+    full = walk(Walker(s=0.7, c=110.0), 60.0)
+    assert kept.original_window(60.0) == full.original_window(60.0)
+    assert all(math.isnan(x) for x in kept.original_window(20.0).values())
+    with pytest.raises(ValueError, match="samples"):
+        back.restore_samples({"t_first_sample_s": 0.0, "dropped": 0, "held_step_length_m": [1.0], "heading_speed_m_s": [],
+                              "trunk_xy_m": []})
 
 
 @pytest.mark.parametrize("bad", [0.0, -1.0, float("nan"), float("inf")])

@@ -2,7 +2,7 @@
 
     flexgait experiment generalization --grid coarse|fine|basis --library original [--duration 20]
                                        [--method original|simplex] [--switch-from SET [--switch-at T]]
-                                       [--out DIR] [--workers N]
+                                       [--write-library FILE] [--out DIR] [--workers N]
 
 Targets: a lattice over the normal human walking region widened by 10 % of each of its three
 interval widths (cadence 91-135 steps/min, step length 0.625-0.925 m, speed 1.105-1.80 m/s), the
@@ -22,6 +22,10 @@ libraries' gaits are labelled with; the per-step means over the last 10 s (60 / 
 heel-to-heel step length at each heel strike) are in the table too.
 ``--switch-from SET --switch-at T``: each target is reached by a live switch instead, from the
 walk of SET at T s (SET's initial speed kept), the way a gait command reaches it.
+``--write-library FILE`` (grid ``basis`` only): the library of the basis points whose walk did
+not fall, each row as it was (its gait label and provenance), the check it passed added to its
+notes; e.g. with ``--switch-from self_selected --duration 25``, the points that walk on when a
+gait command switches to them (docs/GAIT_LIBRARY.md).
 """
 from __future__ import annotations
 
@@ -128,11 +132,15 @@ def summarize(results: list[dict]) -> dict:
 
 
 def run(library: str, grid: str, duration_s: float, out: str | None, workers: int | None,
-        method: str = "original", switch_from: str | None = None, switch_at_s: float = 10.0) -> dict:
+        method: str = "original", switch_from: str | None = None, switch_at_s: float = 10.0,
+        write_library: str | None = None) -> dict:
     name, lib, duration_s = library_and_duration(library, duration_s, GeneralizationInputError)
     method = check_method(method, GeneralizationInputError)
     switch = _check_switch(switch_from, switch_at_s, duration_s)
     grid = grid_name(grid)
+    if write_library and grid != "basis":
+        raise GeneralizationInputError(f"--write-library {write_library}: allowed with --grid basis only (a library "
+                                       f"of the basis points that walked); got --grid {grid}")
     pts = targets(grid, lib)
     t0 = time.monotonic()
     jobs = [(k + 1, p, lib, duration_s, method, switch) for k, p in enumerate(pts)]
@@ -152,7 +160,29 @@ def run(library: str, grid: str, duration_s: float, out: str | None, workers: in
                  f"{err}; paper: {PAPER[grid]}; wall {time.monotonic() - t0:.0f} s")
     s.update(library=name, method=method, grid=grid, duration_s=duration_s,
              switch_from=switch[0] if switch else None, switch_at_s=switch[1] if switch else None)
+    if write_library:
+        s.update(library_written=str(_write_walking(lib, results, write_library, duration_s, switch)))
     return write_summary(folder, s)
+
+
+def _write_walking(lib, results: list[dict], path: str, duration_s: float, switch) -> pathlib.Path:
+    """The basis points of ``lib`` whose walk (``results``, in row order) did not fall, as a
+    library at ``path``, each with the check it passed in its notes."""
+    import dataclasses
+
+    from flexgait_supraspinal.library import MIN_POINTS, library_from_points
+
+    from . import code_version
+
+    how = (f"walks {duration_s:g} s with a live switch into it at {switch[1]:g} s from {switch[0]}" if switch
+           else f"walks {duration_s:g} s from rest")
+    check = f"kept: {how} (flexgait experiment generalization --grid basis, code {code_version()})"
+    kept = [dataclasses.replace(pt, notes=f"{pt.notes}; {check}" if pt.notes else check)
+            for pt, r in zip(lib.points, results) if r["fell"] is False]
+    if len(kept) < MIN_POINTS:
+        raise GeneralizationInputError(f"--write-library {path}: {len(kept)} basis points walked, fewer than the "
+                                       f"{MIN_POINTS} a library needs; no library written")
+    return library_from_points(kept).write(path)
 
 
 def _check_switch(switch_from: str | None, switch_at_s: float, duration_s: float):
@@ -207,10 +237,13 @@ def add_arguments(p) -> None:
                    help="instead of walking each target from rest, walk the parameter set SET and switch to the "
                         "target's parameters at --switch-at (a live gait switch, initial speed kept)")
     p.add_argument("--switch-at", type=float, default=10.0, metavar="T", help="seconds into the walk (default 10)")
+    p.add_argument("--write-library", default=None, metavar="FILE",
+                   help="with --grid basis: write the library of the basis points whose walk did not fall")
     p.add_argument("--out", default=None)
     p.add_argument("--workers", type=int, default=None)
 
 
 def main(args) -> int:
     return report("generalization", lambda: run(args.library, args.grid, args.duration, args.out, args.workers,
-                                                args.method, args.switch_from, args.switch_at), GeneralizationInputError, ("generalization.csv", "generalization.png", "summary.json"))
+                                                args.method, args.switch_from, args.switch_at,
+                                                args.write_library), GeneralizationInputError, ("generalization.csv", "generalization.png", "summary.json"))

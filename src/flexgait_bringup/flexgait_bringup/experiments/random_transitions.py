@@ -1,10 +1,11 @@
 """Random transitions: how far the gait can jump at once (paper 3.4, fig. 7).
 
-    flexgait experiment random-transitions --library original [--walks 12] [--duration 120]
+    flexgait experiment random-transitions --library original [--walks 12] [--duration 120] [--unchecked-starts]
                                            [--seed 7] [--out DIR] [--workers N]
 
-Walks of up to ``duration_s`` from three start points of similar speed (the library's three basis
-points nearest its median speed), a new target every 20 s drawn uniformly from +-I steps/min and
+Walks of up to ``duration_s`` from three start points of similar speed (of the library's basis
+points nearest its median speed, the first three whose own set walks ``duration_s`` without a
+switch; ``--unchecked-starts``: the three nearest), a new target every 20 s drawn uniformly from +-I steps/min and
 +-I cm around the current target, for I = 1, 3, 5, 7.5, 10 (the paper's five intervals), control
 parameters by the library's five-nearest-neighbour combination. A draw outside the library's
 covered region is drawn again (up to 1000 times, then the walk is refused). ``walks`` per start
@@ -32,10 +33,51 @@ class RandomTransitionsInputError(ValueError):
     """A refused argument; the message names what was wrong and what is allowed."""
 
 
-def start_rows(library) -> list[int]:
-    """The three 0-based rows whose speed (cadence x step length / 60) is nearest the median."""
+def start_rows(library, n: int | None = 3) -> list[int]:
+    """The ``n`` (None: all) 0-based rows whose speed (cadence x step length / 60) is nearest the
+    median, nearest first."""
     v = library.gait[:, 0] * library.gait[:, 1] / 60.0
-    return [int(i) for i in np.argsort(np.abs(v - np.median(v)), kind="stable")[:3]]
+    order = [int(i) for i in np.argsort(np.abs(v - np.median(v)), kind="stable")]
+    return order if n is None else order[:n]
+
+
+def _stands(job) -> tuple[int, float | None]:
+    """(row, fall time or None): the row's own set walked ``duration_s`` from rest, no switch."""
+    import dataclasses
+
+    from ..inprocess import InProcessRunner
+    from ..parameter_set import ParameterSet
+
+    library, row, duration_s = job
+    res = InProcessRunner(dataclasses.replace(ParameterSet.reference(), control=library.points[row].parameters)
+                          ).run(duration_s, [])
+    return row, (float(res.fall_time_s) if res.fell else None)
+
+
+def walking_start_rows(library, duration_s: float, workers: int | None) -> tuple[list[int], list[tuple[int, float]]]:
+    """(the three start rows, the rows passed over with their fall times): of the rows nearest the
+    median speed, nearest first, the first three whose own set walks the whole ``duration_s``
+    without a switch. The paper's start points walk in the original; a point that falls here
+    without any switch says nothing about transitions (on the original library row 42, third
+    nearest, falls at 33 s). The choice does not depend on ``workers``: candidates are taken in
+    order, in batches."""
+    from ..inprocess import usable_cpus
+
+    order = start_rows(library, None)
+    batch = max(1, workers or usable_cpus())
+    chosen, skipped = [], []
+    for k in range(0, len(order), batch):
+        for row, fall in run_jobs(_stands, [(library, r, duration_s) for r in order[k:k + batch]], batch):
+            if len(chosen) == 3:
+                break
+            if fall is None:
+                chosen.append(row)
+            else:
+                skipped.append((row, fall))
+        if len(chosen) == 3:
+            return chosen, skipped
+    raise RandomTransitionsInputError(f"library {library.name}: fewer than three basis points walk {duration_s:g} s "
+                                      f"without a switch ({len(chosen)} do)")
 
 
 def commandable(library, c: float, s: float, method: str = "original") -> bool:
@@ -96,27 +138,34 @@ def summarize(rows: list[dict]) -> dict:
 
 
 def run(library: str, walks: int, duration_s: float, seed: int, out: str | None, workers: int | None,
-        method: str = "original") -> dict:
+        method: str = "original", check_starts: bool = True) -> dict:
     if isinstance(walks, bool) or not isinstance(walks, int) or walks < 1:
         raise RandomTransitionsInputError(f"--walks {walks}: not allowed; expected a whole number >= 1 per start "
                                           f"and interval (the paper: 12)")
     name, lib, duration_s = library_and_duration(library, duration_s, RandomTransitionsInputError)
     method = check_method(method, RandomTransitionsInputError)
-    starts = start_rows(lib)
+    skipped = []
+    if check_starts:
+        starts, skipped = walking_start_rows(lib, duration_s, workers)
+    else:
+        starts = start_rows(lib)
     jobs = [(iv, st, k, int(np.random.SeedSequence([seed, int(iv * 10), st, k]).generate_state(1)[0]), lib,
              duration_s, method) for iv in INTERVALS for st in starts for k in range(walks)]
     t0 = time.monotonic()
     label = name + method_suffix(method)
     folder = output_folder(out, f"random-transitions-{label}")
     rows = run_jobs(_walk, jobs, workers, folder, run_settings("random-transitions", lib, name, walks=walks,
-                                                               duration_s=duration_s, seed=seed, method=method))
+                                                               duration_s=duration_s, seed=seed, method=method,
+                                                               starts=[x + 1 for x in starts]))
     s = summarize(rows)
     write_table(folder / "random_transitions.csv", COLUMNS, rows)
     _plot(rows, folder / "random_transitions.png", label, duration_s)
     rates = ", ".join(f"+-{i}: {s['successes'][i]}/{len(starts) * walks}" for i in s["success_rate"])
     s["line"] = (f"random transitions {label}: walks lasting {duration_s:g} s per interval {rates}; paper: success "
                  f"falls as the interval grows (fig. 7); wall {time.monotonic() - t0:.0f} s")
-    s.update(library=name, method=method, start_rows=[x + 1 for x in starts], duration_s=duration_s, seed=seed)
+    s.update(library=name, method=method, start_rows=[x + 1 for x in starts], duration_s=duration_s, seed=seed,
+             start_rows_checked=check_starts,
+             start_rows_passed_over=[{"row": r + 1, "fall_time_s": f} for r, f in skipped])
     return write_summary(folder, s)
 
 
@@ -150,11 +199,14 @@ def add_arguments(p) -> None:
     p.add_argument("--duration", type=float, default=120.0, help="seconds a walk must last (the paper: 120)")
     p.add_argument("--seed", type=int, default=7)
     p.add_argument("--method", default="original", help=METHOD_HELP)
+    p.add_argument("--unchecked-starts", action="store_true",
+                   help="start from the three points nearest the median speed even if one falls without a switch "
+                        "(default: the three nearest that walk the whole duration unswitched)")
     p.add_argument("--out", default=None)
     p.add_argument("--workers", type=int, default=None)
 
 
 def main(args) -> int:
     return report("random-transitions", lambda: run(args.library, args.walks, args.duration, args.seed, args.out,
-                                                    args.workers, args.method),
+                                                    args.workers, args.method, not args.unchecked_starts),
                   RandomTransitionsInputError, ("random_transitions.csv", "random_transitions.png", "summary.json"))

@@ -12,8 +12,9 @@ human region's centre and of its two quarter points along its cadence range), th
 through the part of its line inside the library's covered region, seven evenly spaced targets.
 The paper shows its paths only in figures; these are this project's, by that rule. Control
 parameters: the library's five-nearest-neighbour combination (method ``original``) on the
-reference spinal parameters and gains. Per segment: the realized gait over its last 10 s against
-the target; a path that falls ends there. ``--runner graph`` walks each path through the ROS 2 node
+reference spinal parameters and gains. Per segment: the realized gait at its end by the original's
+measures (10 s moving averages, the measures the libraries are labelled with) against the target,
+the per-step means of its last 10 s beside them; a path that falls ends there. ``--runner graph`` walks each path through the ROS 2 node
 graph instead, one path after the other, the switches sent over /gait_command and every path
 recorded to a bag under DIR/bags; it gives the same rows as the in-process runner
 (test_experiment_transitions.py), the cost being wall time (the graph runs at about real time).
@@ -31,7 +32,8 @@ from .transfer import LIBRARY_HELP
 
 N_PATHS, N_GAITS = 6, 7
 COLUMNS = ("path", "kind", "segment", "t_start_s", "cadence_target", "step_length_target", "fell", "fall_time_s",
-           "cadence_steps_per_min", "step_length_m", "error_cadence", "error_step_length_m", "refused")
+           "cadence_steps_per_min", "step_length_m", "error_cadence", "error_step_length_m", "refused",
+           "per_step_cadence_steps_per_min", "per_step_step_length_m")
 STEP_COLUMNS = ("path", "t_s", "cadence_steps_per_min", "step_length_m")
 PAPER = "six paths, no falls; mean (max) error 0.53 (4.60) cm and 0.25 (1.08) steps/min"
 
@@ -150,6 +152,7 @@ def _walk_graph(k: int, path: dict, library, seg_s: float, method: str, folder) 
     # statistics below are computed from them exactly as the in-process runner computes its own
     measures = GaitMeasures(tick_s=Pathways.load().tick_s)
     measures.steps = [StepRecord(**s) for s in res.summary["steps"]]
+    measures.restore_samples(res.summary["samples"])
     fell = bool(res.summary.get("fell"))
     t_fall = res.summary.get("fall_time_s")
     return {"rows": _rows(k, path, seg_s, fell, float(t_fall) if t_fall is not None else math.nan, measures, n,
@@ -158,7 +161,9 @@ def _walk_graph(k: int, path: dict, library, seg_s: float, method: str, folder) 
 
 def _rows(k: int, path: dict, seg_s: float, fell: bool, fall_time_s: float, measures, walked: int,
           refused: str = "") -> list[dict]:
-    """Per segment: the realized gait over its last 10 s against its target, up to a fall; after
+    """Per segment: the realized gait at its end against its target, by the original's measures
+    (the 10 s moving averages, GaitMeasures.original_window; the per-step means of its last 10 s
+    beside them), up to a fall; after
     the ``walked`` segments, a row for the target that was refused (``refused``: why), if any."""
     rows = []
     for i, (c, s) in enumerate(path["targets"]):
@@ -166,20 +171,28 @@ def _rows(k: int, path: dict, seg_s: float, fell: bool, fall_time_s: float, meas
         row = {"path": k, "kind": path["kind"], "segment": i + 1, "t_start_s": t0, "cadence_target": c,
                "step_length_target": s, "fell": bool(fell and fall_time_s <= t1),
                "fall_time_s": float(fall_time_s) if fell else None, "cadence_steps_per_min": None,
-               "step_length_m": None, "error_cadence": None, "error_step_length_m": None, "refused": ""}
+               "step_length_m": None, "error_cadence": None, "error_step_length_m": None, "refused": "",
+               "per_step_cadence_steps_per_min": None, "per_step_step_length_m": None}
         if i >= walked:
             row.update(fell=None, fall_time_s=None, refused=refused)
             rows.append(row)
             break
         if not fell or fall_time_s > t1:
+            o = measures.original_window(t1)
+            if math.isfinite(o["cadence_steps_per_min"]) and math.isfinite(o["mean_step_length_m"]):
+                row.update(cadence_steps_per_min=o["cadence_steps_per_min"], step_length_m=o["mean_step_length_m"],
+                           error_cadence=o["cadence_steps_per_min"] - c, error_step_length_m=o["mean_step_length_m"] - s)
             w = measures.window_stats(max(t0, t1 - 10.0), t1)
-            if math.isfinite(w["cadence_steps_per_min"]) and math.isfinite(w["step_length_m"]):
-                row.update(cadence_steps_per_min=w["cadence_steps_per_min"], step_length_m=w["step_length_m"],
-                           error_cadence=w["cadence_steps_per_min"] - c, error_step_length_m=w["step_length_m"] - s)
+            row.update(per_step_cadence_steps_per_min=_finite(w["cadence_steps_per_min"]),
+                       per_step_step_length_m=_finite(w["step_length_m"]))
         rows.append(row)
         if row["fell"]:
             break
     return rows
+
+
+def _finite(x: float):
+    return float(x) if math.isfinite(x) else None
 
 
 def summarize(rows: list[dict]) -> dict:

@@ -161,7 +161,7 @@ def main(args) -> int:
             summary["stride_plot"] = str(plot_targets(bag))
         except Exception as exc:  # a figure must not lose the run's result
             print(f"flexgait walk: could not write the stride figure: {exc}", file=sys.stderr)
-        report.append_manifest(bag, {"result": {k: v for k, v in summary.items() if k != "steps"}})
+        report.append_manifest(bag, {"result": {k: v for k, v in summary.items() if k not in ("steps", "samples")}})
     if args.video and bag:
         try:
             from ..visual import render_bag
@@ -171,7 +171,7 @@ def main(args) -> int:
         except Exception as exc:
             print(f"flexgait walk: could not render the video: {exc}", file=sys.stderr)
     if args.json:
-        print(json.dumps({k: v for k, v in summary.items() if k != "steps"}, default=report.json_default))
+        print(json.dumps({k: v for k, v in summary.items() if k not in ("steps", "samples")}, default=report.json_default))
     else:
         print(report.stride_table(summary.get("steps", [])))
         print(report.summary_text(summary))
