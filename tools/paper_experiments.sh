@@ -10,7 +10,8 @@
 # Besides the paper's: "generalization-switch-*", each fine-grid target reached by a live switch
 # from the shipped self_selected set at 10 s (25 s walks), as a gait command reaches it; and
 # "generalization-*basis-*", the library's own points as targets, from rest and by that switch
-# (both methods give a basis point its own set, so one method).
+# (both methods give a basis point its own set, so one method). Transitions: the paper's, through
+# basis points ("transitions-*-basis"), and through interpolated targets, by each method.
 set -euo pipefail
 OUT=${1:-out/experiments}
 WORKERS=${2:-2}
@@ -34,8 +35,9 @@ for lib in original own; do
     run "generalization-fine-$lib$sfx" generalization --grid 340 "${m[@]}"
     run "generalization-switch-fine-$lib$sfx" generalization --grid 340 "${m[@]}" --duration 25 \
         --switch-from self_selected --switch-at 10
-    run "transitions-$lib$sfx" transitions "${m[@]}"
+    run "transitions-$lib$sfx" transitions "${m[@]}" --points interpolated
   done
+  run "transitions-$lib-basis" transitions --library "$lib" --points basis --workers "$WORKERS"
 done
 for lib in original own; do      # the longest runs last
   for method in original simplex; do

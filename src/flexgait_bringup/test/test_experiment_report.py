@@ -11,6 +11,8 @@ def test_the_report_lists_each_run_with_the_papers_number_and_its_command(tmp_pa
             "generalization-fine-original": {"line": "7 of 329 stable", "library": "original", "grid": "fine"},
             "random-transitions-original": {"line": "+-1: 0/36", "library": "original"},
             "transitions-original": {"line": "0 of 6 paths", "library": "original"},
+            "transitions-original-basis": {"line": "1 of 6 paths", "library": "original", "points": "basis",
+                                           "method": None},
             "something-else": {"line": "not an experiment"}}
     for name, s in runs.items():
         (tmp_path / name).mkdir()
@@ -28,7 +30,10 @@ def test_the_report_lists_each_run_with_the_papers_number_and_its_command(tmp_pa
     kinds = [r.split(" | ")[0][2:] for r in rows]
     # five experiment folders (the broken one reported as such), the unrelated folder left out;
     # random-transitions is not mistaken for transitions
-    assert sorted(kinds) == ["generalization", "pca", "random-transitions", "transfer", "transitions"]
+    assert sorted(kinds) == ["generalization", "pca", "random-transitions", "transfer", "transitions", "transitions"]
+    # transitions through basis points take no method; a run from before --points was interpolated
+    assert "`flexgait experiment transitions --library original --points basis`" in text
+    assert "`flexgait experiment transitions --library original --points interpolated`" in text
     assert "179 of 340" in text and "`flexgait experiment generalization --grid fine --library original`" in text
     assert "unreadable summary.json" in text and "not an experiment" not in text
     assert "![](../generalization-fine-original/generalization.png)" in text

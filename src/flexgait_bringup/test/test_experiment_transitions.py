@@ -4,7 +4,8 @@ from __future__ import annotations
 import pytest
 
 from experiment_cli import walk_then_refuse
-from flexgait_bringup.experiments.transitions import _rows, paths, summarize
+from flexgait_bringup.experiments.transitions import _path_run, _rows, basis_paths, paths, summarize
+from flexgait_supraspinal.gait_region import normalize_gait
 from flexgait_supraspinal.library import load_library
 
 
@@ -24,6 +25,28 @@ def test_six_paths_of_seven_covered_targets_three_at_a_ratio_three_at_a_speed():
         assert max(v) - min(v) < 1e-9
         r = [c / s for c, s in p["targets"]]
         assert r[-1] > r[0]
+
+
+def test_basis_paths_take_the_nearest_unused_basis_point_to_each_target_and_walk_its_own_set():
+    # the paper's paths are basis points: for each evenly spaced target of a line, the nearest
+    # basis point (normalized gait space) not already on the path; walked with its own set (the
+    # first from rest with its own initial speed, the others keeping it), its label the target
+    import numpy as np
+
+    lib = load_library()
+    for line, bp in zip(paths(lib), basis_paths(lib)):
+        rows = bp["rows"]
+        assert len(rows) == 7 and len(set(rows)) == 7 and bp["kind"] == line["kind"]
+        for k, (c, s) in enumerate(line["targets"]):
+            cn, sn = normalize_gait(c, s)         # the library's normalized gait space
+            dist = np.hypot(lib.gait_normalized[:, 0] - cn, lib.gait_normalized[:, 1] - sn)
+            free = [r for r in np.argsort(dist, kind="stable") if r not in rows[:k]]
+            assert rows[k] == free[0]
+        assert bp["targets"] == [tuple(map(float, lib.gait[r])) for r in rows]
+        ps, sched, n, refused = _path_run(bp, lib, 20.0)
+        assert n == 7 and refused == "" and ps.control == lib.points[rows[0]].parameters
+        v0 = lib.points[rows[0]].parameters.initial_speed_m_s
+        assert [c.resolved.control for c in sched] == [lib.points[r].parameters.replace(initial_speed_m_s=v0) for r in rows[1:]]
 
 
 def test_the_summary_counts_falls_per_path_and_the_papers_mean_and_max_errors():
@@ -77,3 +100,11 @@ def test_the_command_walks_the_paths_and_writes_its_results(tmp_path):
     steps = (tmp_path / "transitions_steps.csv").read_text().splitlines()
     assert steps[0] == "path,t_s,cadence_steps_per_min,step_length_m" and len(steps) > 1
     assert (tmp_path / "transitions.png").stat().st_size > 0               # figs. 5-6
+
+
+def test_an_unknown_kind_of_path_point_is_refused_before_anything_walks(tmp_path):
+    from flexgait_bringup.experiments.transitions import TransitionsInputError, run
+
+    with pytest.raises(TransitionsInputError, match="--points grid: not allowed; expected basis"):
+        run("original", 20.0, str(tmp_path / "out"), 1, points="grid")
+    assert not (tmp_path / "out").exists()

@@ -25,7 +25,7 @@ PAPER = {
 COMMANDS = {
     "transfer": "flexgait experiment transfer --library {library}",
     "generalization": "flexgait experiment generalization --grid {grid} --library {library}{method}{switch}",
-    "transitions": "flexgait experiment transitions --library {library}{method}",
+    "transitions": "flexgait experiment transitions --library {library}{points}{method}",
     "random-transitions": "flexgait experiment random-transitions --library {library}{method}",
     "pca": "flexgait experiment pca --library {library}",
 }
@@ -98,11 +98,14 @@ def write(entries: list[dict], path: pathlib.Path, version: str, root: pathlib.P
     for e in entries:
         s = e["summary"]
         lib = s.get("library", "original")
-        method = s.get("method", "original")
+        method = s.get("method") or "original"
         switch = (f" --switch-from {s['switch_from']} --switch-at {s['switch_at_s']:g}" if s.get("switch_from")
                   else "")
+        # transitions through basis points take no method; runs before --points were interpolated
+        points = s.get("points", "interpolated") if e["kind"] == "transitions" else ""
         cmd = COMMANDS[e["kind"]].format(library=lib, grid=s.get("grid", "coarse"), switch=switch,
-                                         method="" if method == "original" else f" --method {method}")
+                                         points=f" --points {points}" if points else "",
+                                         method="" if method == "original" or points == "basis" else f" --method {method}")
         fig = ""
         if e.get("figure"):
             fig = f"![]({pathlib.Path(os.path.relpath(root / e['folder'] / e['figure'], here)).as_posix()})"

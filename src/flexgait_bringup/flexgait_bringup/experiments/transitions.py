@@ -1,18 +1,23 @@
 """Transitions: walk paths of gaits switched in real time (paper 3.4, figs. 5-6).
 
     flexgait experiment transitions --library original [--segment 20] [--runner inprocess|graph]
-        [--paths 1,2,...] [--out DIR] [--workers N]
+        [--points basis|interpolated [--method M]] [--paths 1,2,...] [--out DIR] [--workers N]
 
-Six paths of seven target gaits each, ``segment_s`` per gait (the paper: 20 s, 140 s a path),
+Six paths of seven gaits each, ``segment_s`` per gait (the paper: 20 s, 140 s a path),
 switched irrespective of the gait phase by the planner's scheduled commands; the first gait walks
 from rest with its interpolated initial speed, later ones keep the running gait (v_init acts at
 t = 0 only). Three paths change speed at a constant cadence/step-length ratio (the ratios of the
 human region's centre and of its two quarter points along its cadence range), three keep a constant speed
 (the region's centre speed and the two quarter speeds) while the ratio changes. Each path runs
 through the part of its line inside the library's covered region, seven evenly spaced targets.
-The paper shows its paths only in figures; these are this project's, by that rule. Control
-parameters: the library's five-nearest-neighbour combination (method ``original``) on the
-reference spinal parameters and gains. Per segment: the realized gait at its end by the original's
+The paper shows its paths only in figures; these are this project's, by that rule. ``--points
+basis`` (default): the paper walks basis points ("we initialize the model with the parameter
+vector of the first basis point ... switch the control parameters to the subsequent set"; its
+random transitions are where recombined sets are switched), so each of the seven targets is
+replaced by the nearest basis point not yet on the path, walked with its own set, its gait label
+the target. ``--points interpolated``: the evenly spaced targets themselves, their parameters by
+the library's recombination ``--method`` (default ``original``, five nearest neighbours), a
+harder test than the paper's. Reference spinal parameters and gains throughout. Per segment: the realized gait at its end by the original's
 measures (10 s moving averages, the measures the libraries are labelled with) against the target,
 the per-step means of its last 10 s beside them; a path that falls ends there. ``--runner graph`` walks each path through the ROS 2 node
 graph instead, one path after the other, the switches sent over /gait_command and every path
@@ -61,6 +66,26 @@ def paths(library) -> list[dict]:
     return out
 
 
+def basis_paths(library) -> list[dict]:
+    """The six paths through basis points (the paper's: "we initialize the model with the parameter
+    vector of the first basis point ... switch the control parameters to the subsequent set"; its
+    random transitions are the experiment that recombines): for each of a path's seven targets
+    (:func:`paths`), the nearest basis point not yet on the path (normalized gait space), in the
+    path's order; each walked with its own set, its target its own gait label. ``rows``: 0-based."""
+    out = []
+    for p in paths(library):
+        rows = []
+        for c, s in p["targets"]:
+            order, _ = library.nearest(c, s, k=len(library))
+            rows.append(next(int(r) for r in order if int(r) not in rows))
+        out.append({"kind": p["kind"], "rows": rows,
+                    "targets": [(float(library.gait[r][0]), float(library.gait[r][1])) for r in rows]})
+    return out
+
+
+POINTS = ("basis", "interpolated")
+
+
 def _inside(library, line) -> list[tuple[float, float]]:
     """Seven evenly spaced points of the longest run of ``line`` inside the library's cover."""
     inside = [library.covers(c, s) for c, s in line]
@@ -91,7 +116,9 @@ def _path_run(path: dict, library, seg_s: float, method: str = "original"):
     from ..parameter_set import ParameterSet
 
     ctrl, refused = [], ""
-    for c, s in path["targets"]:
+    if "rows" in path:                        # basis points: their own sets
+        ctrl = [library.points[r].parameters for r in path["rows"]]
+    for c, s in path["targets"] if "rows" not in path else ():
         control, refused = interpolated(library, c, s, method, allow_extrapolation=True)
         if control is None:
             break
@@ -225,7 +252,7 @@ def parse_paths(text: str | None) -> list[int]:
 
 
 def run(library: str, segment_s: float, out: str | None, workers: int | None, runner: str = "inprocess",
-        which: str | None = None, method: str = "original") -> dict:
+        which: str | None = None, method: str = "original", points: str = "basis") -> dict:
     from .transfer import TransferInputError, load
 
     if not (isinstance(segment_s, (int, float)) and math.isfinite(segment_s) and segment_s > 0):
@@ -235,20 +262,25 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
         raise TransitionsInputError(f"--runner {runner}: not allowed; expected one of {', '.join(RUNNERS)}")
     chosen = parse_paths(which)
     method = check_method(method, TransitionsInputError)
+    if points not in POINTS:
+        raise TransitionsInputError(f"--points {points}: not allowed; expected basis (the paper's: basis points "
+                                    f"along each path, their own sets) or interpolated (evenly spaced targets, "
+                                    f"recombined by --method)")
     try:
         name, lib = load(library)
     except TransferInputError as e:
         raise TransitionsInputError(str(e)) from None
-    ps_ = paths(lib)
+    ps_ = basis_paths(lib) if points == "basis" else paths(lib)
     t0 = time.monotonic()
-    label = name + method_suffix(method)
+    label = name + ("-basis" if points == "basis" else method_suffix(method))
     folder = output_folder(out, f"transitions-{label}")
     jobs = [(k, ps_[k - 1], lib, segment_s, method) for k in chosen]
     if runner == "graph":
         # one path at a time: the graph's nodes take the machine's cores
         walks = [_walk_graph(*job, folder) for job in jobs]
     else:
-        settings = run_settings("transitions", lib, name, segment_s=segment_s, paths=chosen, method=method)
+        settings = run_settings("transitions", lib, name, segment_s=segment_s, paths=chosen, method=method,
+                                points=points)
         walks = run_jobs(_walk, jobs, workers, folder, settings)
     rows = [r for w in walks for r in w["rows"]]
     steps = [st for w in walks for st in w["steps"]]
@@ -264,8 +296,10 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
     whole = s["paths"] - len(s["paths_fell"]) - len(s["paths_refused"])
     s["line"] = (f"transitions {label}: {whole} of {s['paths']} paths walked whole without a fall{cut}"
                  f"{err}; paper: {PAPER}; wall {time.monotonic() - t0:.0f} s")
-    s.update(library=name, method=method, segment_s=segment_s, runner=runner, paths_walked=chosen,
-             targets=[ps_[k - 1]["targets"] for k in chosen], kinds=[ps_[k - 1]["kind"] for k in chosen])
+    s.update(library=name, method=method if points == "interpolated" else None, points=points, segment_s=segment_s,
+             runner=runner, paths_walked=chosen, targets=[ps_[k - 1]["targets"] for k in chosen],
+             kinds=[ps_[k - 1]["kind"] for k in chosen],
+             basis_rows=[[r + 1 for r in ps_[k - 1]["rows"]] for k in chosen] if points == "basis" else None)
     return write_summary(folder, s)
 
 
@@ -308,10 +342,13 @@ def add_arguments(p) -> None:
     p.add_argument("--runner", default="inprocess", help="inprocess (default) or graph: each path through the ROS 2 "
                    "node graph, switched over /gait_command and recorded to a bag under DIR/bags")
     p.add_argument("--paths", default=None, help="which paths to walk, e.g. 1,4 (default: all six)")
-    p.add_argument("--method", default="original", help=METHOD_HELP)
+    p.add_argument("--points", default="basis", help="basis (default, the paper's): each path's seven gaits are "
+                   "basis points near its line, walked with their own sets; interpolated: seven evenly spaced "
+                   "targets on the line, recombined by --method")
+    p.add_argument("--method", default="original", help=f"with --points interpolated: {METHOD_HELP}")
 
 
 def main(args) -> int:
     return report("transitions", lambda: run(args.library, args.segment, args.out, args.workers, args.runner,
-                                             args.paths, args.method),
+                                             args.paths, args.method, args.points),
                   TransitionsInputError, ("transitions.csv", "transitions_steps.csv", "transitions.png", "summary.json"))
