@@ -38,6 +38,7 @@ for lib in original own; do
     run "transitions-$lib$sfx" transitions "${m[@]}" --points interpolated
   done
   run "transitions-$lib-basis" transitions --library "$lib" --points basis --workers "$WORKERS"
+  run "transitions-$lib-basis-blend0s" transitions --library "$lib" --points basis --blend 0 --workers "$WORKERS"
 done
 for lib in original own; do      # the longest runs last
   for method in original simplex; do

@@ -107,4 +107,15 @@ def test_an_unknown_kind_of_path_point_is_refused_before_anything_walks(tmp_path
 
     with pytest.raises(TransitionsInputError, match="--points grid: not allowed; expected basis"):
         run("original", 20.0, str(tmp_path / "out"), 1, points="grid")
+    with pytest.raises(TransitionsInputError, match="--blend -1: not allowed; expected seconds >= 0"):
+        run("original", 20.0, str(tmp_path / "out"), 1, blend_s=-1)
     assert not (tmp_path / "out").exists()
+
+
+def test_blend_sets_the_planners_switch_blend_of_the_path():
+    # --blend S: the path's parameter set carries gait_transition_s = S; without it, the planner's own
+    lib = load_library()
+    bp = basis_paths(lib)[0]
+    own = _path_run(bp, lib, 20.0)[0].planner.constants["gait_transition_s"]
+    jump = _path_run(dict(bp, blend_s=0.0), lib, 20.0)[0].planner.constants["gait_transition_s"]
+    assert own == 2.0 and jump == 0.0

@@ -25,7 +25,7 @@ PAPER = {
 COMMANDS = {
     "transfer": "flexgait experiment transfer --library {library}",
     "generalization": "flexgait experiment generalization --grid {grid} --library {library}{method}{switch}",
-    "transitions": "flexgait experiment transitions --library {library}{points}{method}",
+    "transitions": "flexgait experiment transitions --library {library}{points}{method}{blend}",
     "random-transitions": "flexgait experiment random-transitions --library {library}{method}",
     "pca": "flexgait experiment pca --library {library}",
 }
@@ -105,6 +105,7 @@ def write(entries: list[dict], path: pathlib.Path, version: str, root: pathlib.P
         points = s.get("points", "interpolated") if e["kind"] == "transitions" else ""
         cmd = COMMANDS[e["kind"]].format(library=lib, grid=s.get("grid", "coarse"), switch=switch,
                                          points=f" --points {points}" if points else "",
+                                         blend=f" --blend {s['blend_s']:g}" if s.get("blend_s") is not None else "",
                                          method="" if method == "original" or points == "basis" else f" --method {method}")
         fig = ""
         if e.get("figure"):

@@ -1,7 +1,7 @@
 """Transitions: walk paths of gaits switched in real time (paper 3.4, figs. 5-6).
 
     flexgait experiment transitions --library original [--segment 20] [--runner inprocess|graph]
-        [--points basis|interpolated [--method M]] [--paths 1,2,...] [--out DIR] [--workers N]
+        [--points basis|interpolated [--method M]] [--blend S] [--paths 1,2,...] [--out DIR] [--workers N]
 
 Six paths of seven gaits each, ``segment_s`` per gait (the paper: 20 s, 140 s a path),
 switched irrespective of the gait phase by the planner's scheduled commands; the first gait walks
@@ -127,6 +127,8 @@ def _path_run(path: dict, library, seg_s: float, method: str = "original"):
         return None, [], 0, refused
     v0 = ctrl[0].initial_speed_m_s
     ps = dataclasses.replace(ParameterSet.reference(), control=ctrl[0])
+    if path.get("blend_s") is not None:      # --blend: the planner's switch blend instead of its own
+        ps = dataclasses.replace(ps, planner=ps.planner.with_constants(gait_transition_s=float(path["blend_s"])))
     sched = [ScheduledCommand.explicit(i * seg_s, cp.replace(initial_speed_m_s=v0), f"gait {i + 1}")
              for i, cp in enumerate(ctrl) if i > 0]
     return ps, sched, len(ctrl), refused
@@ -252,7 +254,8 @@ def parse_paths(text: str | None) -> list[int]:
 
 
 def run(library: str, segment_s: float, out: str | None, workers: int | None, runner: str = "inprocess",
-        which: str | None = None, method: str = "original", points: str = "basis") -> dict:
+        which: str | None = None, method: str = "original", points: str = "basis",
+        blend_s: float | None = None) -> dict:
     from .transfer import TransferInputError, load
 
     if not (isinstance(segment_s, (int, float)) and math.isfinite(segment_s) and segment_s > 0):
@@ -262,6 +265,9 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
         raise TransitionsInputError(f"--runner {runner}: not allowed; expected one of {', '.join(RUNNERS)}")
     chosen = parse_paths(which)
     method = check_method(method, TransitionsInputError)
+    if blend_s is not None and not (isinstance(blend_s, (int, float)) and math.isfinite(blend_s) and blend_s >= 0):
+        raise TransitionsInputError(f"--blend {blend_s}: not allowed; expected seconds >= 0 over which a switch "
+                                    f"blends the two sets (0: the paper's jump; default: the planner's own, 2 s)")
     if points not in POINTS:
         raise TransitionsInputError(f"--points {points}: not allowed; expected basis (the paper's: basis points "
                                     f"along each path, their own sets) or interpolated (evenly spaced targets, "
@@ -271,8 +277,11 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
     except TransferInputError as e:
         raise TransitionsInputError(str(e)) from None
     ps_ = basis_paths(lib) if points == "basis" else paths(lib)
+    if blend_s is not None:
+        ps_ = [dict(p, blend_s=float(blend_s)) for p in ps_]
     t0 = time.monotonic()
-    label = name + ("-basis" if points == "basis" else method_suffix(method))
+    label = (name + ("-basis" if points == "basis" else method_suffix(method))
+             + (f"-blend{blend_s:g}s" if blend_s is not None else ""))
     folder = output_folder(out, f"transitions-{label}")
     jobs = [(k, ps_[k - 1], lib, segment_s, method) for k in chosen]
     if runner == "graph":
@@ -280,7 +289,7 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
         walks = [_walk_graph(*job, folder) for job in jobs]
     else:
         settings = run_settings("transitions", lib, name, segment_s=segment_s, paths=chosen, method=method,
-                                points=points)
+                                points=points, blend_s=blend_s)
         walks = run_jobs(_walk, jobs, workers, folder, settings)
     rows = [r for w in walks for r in w["rows"]]
     steps = [st for w in walks for st in w["steps"]]
@@ -296,7 +305,8 @@ def run(library: str, segment_s: float, out: str | None, workers: int | None, ru
     whole = s["paths"] - len(s["paths_fell"]) - len(s["paths_refused"])
     s["line"] = (f"transitions {label}: {whole} of {s['paths']} paths walked whole without a fall{cut}"
                  f"{err}; paper: {PAPER}; wall {time.monotonic() - t0:.0f} s")
-    s.update(library=name, method=method if points == "interpolated" else None, points=points, segment_s=segment_s,
+    s.update(library=name, method=method if points == "interpolated" else None, points=points, blend_s=blend_s,
+             segment_s=segment_s,
              runner=runner, paths_walked=chosen, targets=[ps_[k - 1]["targets"] for k in chosen],
              kinds=[ps_[k - 1]["kind"] for k in chosen],
              basis_rows=[[r + 1 for r in ps_[k - 1]["rows"]] for k in chosen] if points == "basis" else None)
@@ -346,9 +356,12 @@ def add_arguments(p) -> None:
                    "basis points near its line, walked with their own sets; interpolated: seven evenly spaced "
                    "targets on the line, recombined by --method")
     p.add_argument("--method", default="original", help=f"with --points interpolated: {METHOD_HELP}")
+    p.add_argument("--blend", type=float, default=None, metavar="S",
+                   help="seconds over which a switch blends the two sets (0: the paper's jump; default: the "
+                        "planner's constant gait_transition_s, 2 s)")
 
 
 def main(args) -> int:
     return report("transitions", lambda: run(args.library, args.segment, args.out, args.workers, args.runner,
-                                             args.paths, args.method, args.points),
+                                             args.paths, args.method, args.points, args.blend),
                   TransitionsInputError, ("transitions.csv", "transitions_steps.csv", "transitions.png", "summary.json"))
