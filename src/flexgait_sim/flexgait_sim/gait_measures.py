@@ -336,6 +336,12 @@ class GaitMeasures:
         s = self.mean_step_length_m
         return 60.0 * self.mean_speed_m_s / s if s > 0 else float("nan")
 
+    def _last_sample_at(self, t_s: float) -> int:
+        """Index (0 = the first sample ever, dropped ones counted) of the last 10 ms sample at or
+        before ``t_s``: sample i was taken at t_first + i * SAMPLE_PERIOD_S; 1e-9 keeps a time on
+        the grid on it."""
+        return math.floor((t_s - self._t_first_sample) / SAMPLE_PERIOD_S + 1e-9)
+
     def original_window(self, t_to: float) -> dict:
         """The original's measures as they read at time ``t_to`` (MODEL_REFERENCE 6.1): the means of
         the held step length and of v . heading over the WINDOW_SAMPLES 10 ms samples up to ``t_to``
@@ -346,9 +352,7 @@ class GaitMeasures:
         out = {"mean_speed_m_s": nan, "mean_step_length_m": nan, "cadence_steps_per_min": nan}
         if self._t_first_sample is None or not self._vh:
             return out
-        # sample i (0 = the first ever) at t_first + i * SAMPLE_PERIOD_S; 1e-9 keeps t_to on the grid
-        i1 = min(len(self._vh) - 1 + self._dropped,
-                 math.floor((t_to - self._t_first_sample) / SAMPLE_PERIOD_S + 1e-9))
+        i1 = min(len(self._vh) - 1 + self._dropped, self._last_sample_at(t_to))
         i0 = i1 - WINDOW_SAMPLES + 1
         if i1 < 0 or (self._dropped and i0 < self._dropped):
             return out
@@ -444,9 +448,8 @@ class GaitMeasures:
         """(mean v . heading [m/s], direction of travel [deg]) over the 10 ms samples in [t_from, t_to]."""
         if self._t_first_sample is None or not self._vh:
             return float("nan"), float("nan")
-        # sample i was taken at t_first + i * SAMPLE_PERIOD_S; 1e-9 keeps the window's ends on the grid
         i0 = max(0, math.ceil((t_from - self._t_first_sample) / SAMPLE_PERIOD_S - 1e-9) - self._dropped)
-        i1 = min(len(self._vh) - 1, math.floor((t_to - self._t_first_sample) / SAMPLE_PERIOD_S + 1e-9) - self._dropped)
+        i1 = min(len(self._vh) - 1, self._last_sample_at(t_to) - self._dropped)
         if i1 <= i0:
             return float("nan"), float("nan")
         vh = float(np.mean(self._vh[i0:i1 + 1]))

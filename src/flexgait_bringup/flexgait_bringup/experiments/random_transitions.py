@@ -68,14 +68,12 @@ def walking_start_rows(library, duration_s: float, workers: int | None) -> tuple
     chosen, skipped = [], []
     for k in range(0, len(order), batch):
         for row, fall in run_jobs(_stands, [(library, r, duration_s) for r in order[k:k + batch]], batch):
-            if len(chosen) == 3:
-                break
-            if fall is None:
-                chosen.append(row)
-            else:
+            if fall is not None:
                 skipped.append((row, fall))
-        if len(chosen) == 3:
-            return chosen, skipped
+                continue
+            chosen.append(row)
+            if len(chosen) == 3:          # candidates after the third in the batch are not looked at
+                return chosen, skipped
     raise RandomTransitionsInputError(f"library {library.name}: fewer than three basis points walk {duration_s:g} s "
                                       f"without a switch ({len(chosen)} do)")
 

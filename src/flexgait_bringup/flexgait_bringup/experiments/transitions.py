@@ -118,11 +118,12 @@ def _path_run(path: dict, library, seg_s: float, method: str = "original"):
     ctrl, refused = [], ""
     if "rows" in path:                        # basis points: their own sets
         ctrl = [library.points[r].parameters for r in path["rows"]]
-    for c, s in path["targets"] if "rows" not in path else ():
-        control, refused = interpolated(library, c, s, method, allow_extrapolation=True)
-        if control is None:
-            break
-        ctrl.append(control)
+    else:
+        for c, s in path["targets"]:
+            control, refused = interpolated(library, c, s, method, allow_extrapolation=True)
+            if control is None:
+                break
+            ctrl.append(control)
     if not ctrl:
         return None, [], 0, refused
     v0 = ctrl[0].initial_speed_m_s
